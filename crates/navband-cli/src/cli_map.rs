@@ -1,0 +1,98 @@
+//! Map and costmap arguments shared by the subcommands.
+
+use anyhow::{bail, Context};
+use navband::geom::Pose2;
+use navband::map::{self, movingai, Costmap, CostmapParams};
+use std::path::{Path, PathBuf};
+
+/// Costmap options (costmap_2d names).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct CostmapArgs {
+    /// Inscribed radius of the robot [m] (costmap_2d robot_radius; default 0.46, 0 for MovingAI maps).
+    #[arg(long)]
+    pub robot_radius: Option<f64>,
+    /// Inflation radius [m] (default 0.55, 0 for MovingAI maps).
+    #[arg(long)]
+    pub inflation_radius: Option<f64>,
+    /// Exponential decay of inflated costs [1/m] (default 10).
+    #[arg(long)]
+    pub cost_scaling_factor: Option<f64>,
+}
+
+/// A loaded map with its costmap and how to read coordinates on it.
+pub struct LoadedMap {
+    /// The costmap the planner runs on.
+    pub costmap: Costmap,
+    /// For a MovingAI map, its height: coordinates are benchmark cells (y down).
+    pub movingai_height: Option<usize>,
+}
+
+impl LoadedMap {
+    /// Converts a user coordinate (metres, or benchmark cells for MovingAI) to a world pose.
+    pub fn to_world(&self, p: Pose2) -> Pose2 {
+        match self.movingai_height {
+            Some(h) => Pose2::new(p.x + 0.5, h as f64 - p.y - 0.5, -p.theta),
+            None => p,
+        }
+    }
+    /// Converts a world pose back to user coordinates.
+    pub fn from_world(&self, p: Pose2) -> Pose2 {
+        match self.movingai_height {
+            Some(h) => Pose2::new(p.x - 0.5, h as f64 - p.y - 0.5, -p.theta),
+            None => p,
+        }
+    }
+}
+
+/// Loads `path` and builds its costmap.
+pub fn load(path: &Path, c: &CostmapArgs) -> anyhow::Result<LoadedMap> {
+    let is_movingai = path.extension().is_some_and(|e| e == "map");
+    let grid = map::load_map(path)?;
+    let mut p = if is_movingai {
+        CostmapParams {
+            robot_radius: 0.0,
+            inflation_radius: 0.0,
+            ..CostmapParams::default()
+        }
+    } else {
+        CostmapParams::default()
+    };
+    if let Some(v) = c.robot_radius {
+        p.robot_radius = v;
+    }
+    if let Some(v) = c.inflation_radius {
+        p.inflation_radius = v;
+    }
+    if let Some(v) = c.cost_scaling_factor {
+        p.cost_scaling_factor = v;
+    }
+    p.validate(Path::new("command line"))?;
+    let movingai_height = if is_movingai {
+        Some(movingai::load_map(path)?.height)
+    } else {
+        None
+    };
+    Ok(LoadedMap {
+        costmap: Costmap::from_occupancy(&grid, &p),
+        movingai_height,
+    })
+}
+
+/// Parses `X,Y` or `X,Y,YAW`.
+pub fn parse_pose(s: &str) -> anyhow::Result<Pose2> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .with_context(|| format!("`{s}`: expected X,Y or X,Y,YAW (numbers)"))?;
+    if !(v.len() == 2 || v.len() == 3) || v.iter().any(|x| !x.is_finite()) {
+        bail!("`{s}`: expected X,Y or X,Y,YAW with finite numbers");
+    }
+    Ok(Pose2::new(v[0], v[1], v.get(2).copied().unwrap_or(0.0)))
+}
+
+/// Writes `bytes` whole or not at all, naming the file on failure.
+pub fn write_out(path: &PathBuf, bytes: &[u8]) -> anyhow::Result<()> {
+    navband::fsio::write_atomic(path, bytes)
+        .with_context(|| format!("cannot write {}", path.display()))
+}

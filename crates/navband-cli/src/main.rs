@@ -1,0 +1,57 @@
+//! `navband`: the command-line face of the navband library. Each subcommand lives in its own
+//! file and only parses arguments, calls the library and prints.
+
+mod cli_map;
+mod cmd_costmap;
+mod cmd_demo;
+mod cmd_maps;
+mod cmd_movingai;
+mod cmd_plan;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Motion planning among moving obstacles: potential-field global planning (A*/Dijkstra +
+/// gradient descent) on ROS and MovingAI maps.
+#[derive(Parser)]
+#[command(name = "navband", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Plan a global path on a map (ROS map_server YAML, MovingAI .map, PGM or PNG).
+    Plan(cmd_plan::Args),
+    /// Run a MovingAI .map.scen file with the exact octile A* and score it against the optima.
+    Movingai(cmd_movingai::Args),
+    /// Build the costmap of a map and write it as PNG or PGM.
+    Costmap(cmd_costmap::Args),
+    /// Write a built-in map as ROS map_server YAML + PGM.
+    Maps(cmd_maps::Args),
+    /// The main job (also what runs with no subcommand): the paper's Fig. 1 on the built-in parking lot.
+    Demo(cmd_demo::Args),
+}
+
+/// What a subcommand returns: its exit code, or an error that becomes exit code 2.
+pub type Outcome = anyhow::Result<ExitCode>;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Command::Plan(a)) => cmd_plan::run(a),
+        Some(Command::Movingai(a)) => cmd_movingai::run(a),
+        Some(Command::Costmap(a)) => cmd_costmap::run(a),
+        Some(Command::Maps(a)) => cmd_maps::run(a),
+        Some(Command::Demo(a)) => cmd_demo::run(a),
+        None => cmd_demo::run(cmd_demo::Args::default()),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("navband: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,19 @@
+//! navband: motion planning for vehicles and mobile robots among moving obstacles.
+//!
+//! Layers, lowest first (a layer never imports a higher one):
+//! - [`geom`]: points, poses and angles.
+//! - [`map`]: occupancy grids, map loaders (ROS map_server, MovingAI, PNG), costmaps with
+//!   inflation, the exact Euclidean distance field.
+//! - [`global`]: the potential-field global planner of the paper (A*/Dijkstra expansion,
+//!   simple/quadratic potentials, gradient and grid tracebacks) and an exact octile A*.
+//! - [`scenario`]: built-in maps and scenarios.
+//! - [`report`]: SVG and PNG figures.
+//!
+//! All units are SI: metres, seconds, radians.
+
+pub mod fsio;
+pub mod geom;
+pub mod global;
+pub mod map;
+pub mod report;
+pub mod scenario;

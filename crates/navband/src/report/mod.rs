@@ -1,0 +1,3 @@
+//! Figures: SVG drawings of maps, potentials and paths.
+
+pub mod svg;

@@ -1,0 +1,3 @@
+//! Built-in maps and scenarios.
+
+pub mod parking;
