@@ -3,19 +3,19 @@
 use anyhow::{bail, Context};
 use navband::geom::Pose2;
 use navband::map::{self, movingai, Costmap, CostmapParams};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Costmap options (costmap_2d names).
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct CostmapArgs {
     /// Inscribed radius of the robot [m] (costmap_2d robot_radius; default 0.46, 0 for MovingAI maps).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub robot_radius: Option<f64>,
     /// Inflation radius [m] (default 0.55, 0 for MovingAI maps).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub inflation_radius: Option<f64>,
     /// Exponential decay of inflated costs [1/m] (default 10).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub cost_scaling_factor: Option<f64>,
 }
 
@@ -36,7 +36,7 @@ impl LoadedMap {
         }
     }
     /// Converts a world pose back to user coordinates.
-    pub fn from_world(&self, p: Pose2) -> Pose2 {
+    pub fn to_user(&self, p: Pose2) -> Pose2 {
         match self.movingai_height {
             Some(h) => Pose2::new(p.x - 0.5, h as f64 - p.y - 0.5, -p.theta),
             None => p,
@@ -92,7 +92,6 @@ pub fn parse_pose(s: &str) -> anyhow::Result<Pose2> {
 }
 
 /// Writes `bytes` whole or not at all, naming the file on failure.
-pub fn write_out(path: &PathBuf, bytes: &[u8]) -> anyhow::Result<()> {
-    navband::fsio::write_atomic(path, bytes)
-        .with_context(|| format!("cannot write {}", path.display()))
+pub fn write_out(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    navband::fsio::write_atomic(path, bytes).with_context(|| format!("cannot write {}", path.display()))
 }

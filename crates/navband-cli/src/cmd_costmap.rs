@@ -26,10 +26,7 @@ pub fn run(a: Args) -> Outcome {
     let bytes = match a.out.extension().and_then(|e| e.to_str()) {
         Some("png") => export::png(&export::costmap_rgb(&m.costmap)),
         Some("pgm") => export::costmap_pgm(&m.costmap),
-        _ => bail!(
-            "--out {}: expected a file ending in .png or .pgm",
-            a.out.display()
-        ),
+        _ => bail!("--out {}: expected a file ending in .png or .pgm", a.out.display()),
     };
     cli_map::write_out(&a.out, &bytes)?;
     println!("wrote {}", a.out.display());

@@ -43,10 +43,7 @@ pub fn run(a: Args) -> Outcome {
         "{:<10} {:>9} {:>15} {:>18} {:>6}",
         "path", "length_m", "total_turn_rad", "max_curvature_1pm", "kinks"
     );
-    for (name, s) in [
-        ("gradient", &c.gradient_smoothness),
-        ("grid", &c.grid_smoothness),
-    ] {
+    for (name, s) in [("gradient", &c.gradient_smoothness), ("grid", &c.grid_smoothness)] {
         println!(
             "{:<10} {:>9.2} {:>15.2} {:>18.2} {:>6}",
             name, s.length_m, s.total_turn_rad, s.max_curvature, s.kinks

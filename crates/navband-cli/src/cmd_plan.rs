@@ -69,8 +69,7 @@ pub struct Args {
 fn params_of(a: &Args) -> anyhow::Result<GlobalPlannerParams> {
     let mut p = match &a.params {
         Some(f) => {
-            let text = std::fs::read_to_string(f)
-                .with_context(|| format!("cannot read {}", f.display()))?;
+            let text = std::fs::read_to_string(f).with_context(|| format!("cannot read {}", f.display()))?;
             GlobalPlannerParams::from_yaml(f, &text)?
         }
         None => GlobalPlannerParams::default(),
@@ -124,11 +123,11 @@ pub fn run(a: Args) -> Outcome {
             .poses
             .iter()
             .map(|&p| {
-                let q = map.from_world(p);
+                let q = map.to_user(p);
                 [q.x, q.y, q.theta]
             })
             .collect();
-        let g = map.from_world(plan.goal);
+        let g = map.to_user(plan.goal);
         let out = json!({
             "status": "ok",
             "path": path,
@@ -157,10 +156,7 @@ fn report_failure(e: &PlanError, json: bool) -> Outcome {
         anyhow::bail!("{e}");
     }
     if json {
-        println!(
-            "{}",
-            json!({"status": e.status(), "message": e.to_string()})
-        );
+        println!("{}", json!({"status": e.status(), "message": e.to_string()}));
     } else {
         eprintln!("navband: {}: {e}", e.status());
     }
@@ -179,14 +175,7 @@ fn figure(
     let res = cm.info.resolution;
     if a.compare && a.path_kind != Some(PathKind::Octile) {
         let c = compare_tracebacks(planner, cm, start, goal, res)?;
-        return Ok(comparison_svg(
-            cm,
-            planner.potential(),
-            POT_HIGH,
-            &c,
-            start,
-            goal,
-        ));
+        return Ok(comparison_svg(cm, planner.potential(), POT_HIGH, &c, start, goal));
     }
     let pts = plan.points();
     let sm = smoothness(&pts, res);

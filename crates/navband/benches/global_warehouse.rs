@@ -26,12 +26,14 @@ fn main() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(200);
-    let maps: Vec<String> = std::env::args()
-        .skip(1)
-        .filter(|a| !a.starts_with('-'))
-        .collect();
+    let maps: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with('-')).collect();
     let maps = if maps.is_empty() {
-        vec!["warehouse".to_string(), "willow-2010-02-18-0.10".into(), "depot".into(), "tb3_sandbox".into()]
+        vec![
+            "warehouse".to_string(),
+            "willow-2010-02-18-0.10".into(),
+            "depot".into(),
+            "tb3_sandbox".into(),
+        ]
     } else {
         maps
     };
@@ -86,6 +88,10 @@ fn main() {
                 total_cells as f64 / total_s
             );
         }
-        println!("{:<24} median ratio (global_planner config / default): {:.2}x", name, medians[1] / medians[0]);
+        println!(
+            "{:<24} median ratio (global_planner config / default): {:.2}x",
+            name,
+            medians[1] / medians[0]
+        );
     }
 }

@@ -49,7 +49,13 @@ fn peer(m: &MovingAiMap, s: (usize, usize), g: (usize, usize)) -> Option<(Vec<(u
 fn length(cells: &[(usize, usize)]) -> f64 {
     cells
         .windows(2)
-        .map(|w| if w[0].0 != w[1].0 && w[0].1 != w[1].1 { std::f64::consts::SQRT_2 } else { 1.0 })
+        .map(|w| {
+            if w[0].0 != w[1].0 && w[0].1 != w[1].1 {
+                std::f64::consts::SQRT_2
+            } else {
+                1.0
+            }
+        })
         .sum()
 }
 

@@ -8,10 +8,21 @@ fn main() {
     let mut p = GlobalPlanner::new(GlobalPlannerParams::default()).unwrap();
     let mut bad = 0;
     for (k, (s, g)) in random_queries(&cm, 3000, 1, 42).into_iter().enumerate() {
-        if p.plan_octile(&cm, s, g).is_err() { continue; }
+        if p.plan_octile(&cm, s, g).is_err() {
+            continue;
+        }
         for dij in [false, true] {
-            let mut q = GlobalPlanner::new(GlobalPlannerParams { use_dijkstra: dij, ..Default::default() }).unwrap();
-            if let Err(e) = q.plan(&cm, s, g) { bad += 1; if bad < 10 { println!("{k} dij={dij} {s:?} {g:?}: {e}"); } }
+            let mut q = GlobalPlanner::new(GlobalPlannerParams {
+                use_dijkstra: dij,
+                ..Default::default()
+            })
+            .unwrap();
+            if let Err(e) = q.plan(&cm, s, g) {
+                bad += 1;
+                if bad < 10 {
+                    println!("{k} dij={dij} {s:?} {g:?}: {e}");
+                }
+            }
         }
     }
     println!("bad {bad}");

@@ -11,6 +11,9 @@
 //!
 //! All units are SI: metres, seconds, radians.
 
+// `!(x > 0.0)` is deliberate throughout: it rejects NaN along with the out-of-range values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod fsio;
 pub mod geom;
 pub mod global;

@@ -9,8 +9,8 @@
 //! same threshold idea as navfn's priority buffers: O(1) per push and pop, and ties go to the
 //! most recent, deepest cell.
 
-use super::potential::{PotentialCalculator, POT_HIGH};
 use super::bucket::BucketQueue;
+use super::potential::{PotentialCalculator, POT_HIGH};
 
 /// Which search fills the potential.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -133,7 +133,8 @@ impl Workspace {
         };
         self.potential[start] = 0.0;
         self.touched.push(start as u32);
-        self.queue.push(heuristic((start % w) as f32, (start / w) as f32), start as u32);
+        self.queue
+            .push(heuristic((start % w) as f32, (start / w) as f32), start as u32);
         let mut expanded = 0usize;
         while let Some(i) = self.queue.pop() {
             let i = i as usize;
@@ -231,7 +232,15 @@ mod tests {
         let costs = vec![0u8; w * h];
         let mut ws = Workspace::default();
         ws.reset(w, h);
-        let s = ws.expand(&lut(), &costs, w + 1, None, Expansion::Dijkstra, PotentialCalculator::Simple, 50.0);
+        let s = ws.expand(
+            &lut(),
+            &costs,
+            w + 1,
+            None,
+            Expansion::Dijkstra,
+            PotentialCalculator::Simple,
+            50.0,
+        );
         assert!(!s.reached);
         assert_eq!(s.expanded, (w - 2) * (h - 2));
         for y in 1..h - 1 {
@@ -253,10 +262,26 @@ mod tests {
         let (start, goal) = (5 * w + 2, 10 * w + 27);
         let mut ws = Workspace::default();
         ws.reset(w, h);
-        let d = ws.expand(&lut(), &costs, start, Some(goal), Expansion::Dijkstra, PotentialCalculator::Simple, 50.0);
+        let d = ws.expand(
+            &lut(),
+            &costs,
+            start,
+            Some(goal),
+            Expansion::Dijkstra,
+            PotentialCalculator::Simple,
+            50.0,
+        );
         let pd = ws.potential[goal];
         ws.reset(w, h);
-        let a = ws.expand(&lut(), &costs, start, Some(goal), Expansion::AStar, PotentialCalculator::Simple, 50.0);
+        let a = ws.expand(
+            &lut(),
+            &costs,
+            start,
+            Some(goal),
+            Expansion::AStar,
+            PotentialCalculator::Simple,
+            50.0,
+        );
         assert!(d.reached && a.reached);
         assert_eq!(ws.potential[goal], pd);
         assert!(a.expanded < d.expanded);
@@ -274,7 +299,15 @@ mod tests {
         }
         let mut ws = Workspace::default();
         ws.reset(w, h);
-        let s = ws.expand(&lut(), &costs, w + 1, Some(3 * w + 3), Expansion::AStar, PotentialCalculator::Quadratic, 50.0);
+        let s = ws.expand(
+            &lut(),
+            &costs,
+            w + 1,
+            Some(3 * w + 3),
+            Expansion::AStar,
+            PotentialCalculator::Quadratic,
+            50.0,
+        );
         assert!(!s.reached);
         assert_eq!(ws.potential[3 * w + 3], POT_HIGH);
         assert_eq!(s.expanded, 5 * 5 - 9);

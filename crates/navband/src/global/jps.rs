@@ -52,7 +52,8 @@ impl Grid<'_> {
             if i == self.goal {
                 return Some(i);
             }
-            let forced = (self.free(i + side) && !self.free(i + side - d)) || (self.free(i - side) && !self.free(i - side - d));
+            let forced =
+                (self.free(i + side) && !self.free(i + side - d)) || (self.free(i - side) && !self.free(i - side - d));
             if forced {
                 return Some(i);
             }
@@ -264,7 +265,12 @@ mod tests {
                 let rj = j.search(&grid, s, t);
                 match (ra, rj) {
                     (Some(x), Some(y)) => {
-                        assert!((x.length - y.length).abs() < 1e-9, "{s:?}->{t:?}: {} vs {}", x.length, y.length);
+                        assert!(
+                            (x.length - y.length).abs() < 1e-9,
+                            "{s:?}->{t:?}: {} vs {}",
+                            x.length,
+                            y.length
+                        );
                         assert_eq!(y.cells.first(), Some(&s));
                         assert_eq!(y.cells.last(), Some(&t));
                         for c in y.cells.windows(2) {
@@ -272,12 +278,19 @@ mod tests {
                             assert!(dx <= 1 && dy <= 1 && dx + dy > 0);
                             assert!(grid.is_free(c[1].0, c[1].1));
                             if dx == 1 && dy == 1 {
-                                assert!(grid.is_free(c[1].0, c[0].1) && grid.is_free(c[0].0, c[1].1), "corner cut");
+                                assert!(
+                                    grid.is_free(c[1].0, c[0].1) && grid.is_free(c[0].0, c[1].1),
+                                    "corner cut"
+                                );
                             }
                         }
                     }
                     (None, None) => {}
-                    (x, y) => panic!("{s:?}->{t:?}: astar {:?} jps {:?}", x.map(|p| p.length), y.map(|p| p.length)),
+                    (x, y) => panic!(
+                        "{s:?}->{t:?}: astar {:?} jps {:?}",
+                        x.map(|p| p.length),
+                        y.map(|p| p.length)
+                    ),
                 }
             }
         }

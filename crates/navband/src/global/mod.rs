@@ -4,11 +4,11 @@
 //! parts of ROS global_planner, with its parameter names. Also an exact octile A* for shortest
 //! 8-connected paths (the MovingAI rules).
 
-pub mod compare;
 mod bucket;
+pub mod compare;
 mod expander;
-pub mod movingai_eval;
 mod jps;
+pub mod movingai_eval;
 mod octile;
 mod params;
 pub mod path;
@@ -22,7 +22,7 @@ pub use octile::{OctileAStar, OctileGrid, OctilePath};
 pub use params::{GlobalPlannerParams, ParamError, ParamFileError};
 pub use path::{OrientationMode, Smoothness};
 pub use potential::{PotentialCalculator, POT_HIGH};
-pub use traceback::{gradient_path, grid_path, TracebackError};
+pub use traceback::{gradient_path, grid_path, GradientFallback, TracebackError};
 
 use crate::geom::{Pose2, Vec2};
 use crate::map::{cost, Costmap};
@@ -49,9 +49,7 @@ pub enum PlanError {
     #[error("start cell ({0}, {1}) is blocked (cost {2})")]
     StartBlocked(usize, usize, u8),
     /// The goal cell may not be entered and no free cell lies within `default_tolerance`.
-    #[error(
-        "goal cell ({0}, {1}) is blocked (cost {2}) and no free cell lies within default_tolerance"
-    )]
+    #[error("goal cell ({0}, {1}) is blocked (cost {2}) and no free cell lies within default_tolerance")]
     GoalBlocked(usize, usize, u8),
     /// The goal is not connected to the start.
     #[error("no path: the goal is not reachable from the start ({expanded} cells expanded)")]
@@ -135,12 +133,7 @@ impl GlobalPlanner {
     }
 
     /// Plans with the configured traceback (`use_grid_path`).
-    pub fn plan(
-        &mut self,
-        cm: &Costmap,
-        start: Pose2,
-        goal: Pose2,
-    ) -> Result<GlobalPlan, PlanError> {
+    pub fn plan(&mut self, cm: &Costmap, start: Pose2, goal: Pose2) -> Result<GlobalPlan, PlanError> {
         let tb = if self.params.use_grid_path {
             Traceback::Grid
         } else {
@@ -158,23 +151,10 @@ impl GlobalPlanner {
         traceback: Traceback,
     ) -> Result<GlobalPlan, PlanError> {
         let info = cm.info;
-        let (sx, sy) = info
-            .world_to_cell(start.pos())
-            .ok_or(PlanError::StartOutside(start.x, start.y))?;
-        let (gx, gy) = info
-            .world_to_cell(goal.pos())
-            .ok_or(PlanError::GoalOutside(goal.x, goal.y))?;
+        let ((sx, sy), (gx, gy)) = self.endpoints(cm, start, goal)?;
         let s = info.index(sx, sy);
-        let sc = cm.cost[s];
-        let on_border = |x: usize, y: usize| x == 0 || y == 0 || x + 1 == info.width || y + 1 == info.height;
-        if sc == cost::LETHAL || (sc == cost::NO_INFORMATION && !self.params.allow_unknown) || on_border(sx, sy) {
-            return Err(PlanError::StartBlocked(sx, sy, sc));
-        }
         let tol_cells = self.params.default_tolerance / info.resolution;
-        let enterable = |i: usize| {
-            let (x, y) = info.coords(i);
-            self.step_cost[cm.cost[i] as usize].is_finite() && !on_border(x, y)
-        };
+        let enterable = |i: usize| self.enterable(cm, i);
         let mut target = (gx, gy);
         let mut exact_goal = true;
         if !enterable(info.index(gx, gy)) {
@@ -225,7 +205,7 @@ impl GlobalPlanner {
                 } else {
                     (target.0 as f64, target.1 as f64)
                 };
-                gradient_path(pot, w, h, (sx, sy), from, 0.5)
+                gradient_path(pot, w, h, (sx, sy), from, 0.5, self.params.gradient_fallback)
             }
             Traceback::Grid => grid_path(pot, w, h, (sx, sy), target),
         }
@@ -270,28 +250,10 @@ impl GlobalPlanner {
 impl GlobalPlanner {
     /// Exact shortest 8-connected path (octile A*, no corner cutting) over the cells the planner
     /// may enter, from the start cell to the goal cell; the same start/goal outcomes as [`Self::plan`].
-    pub fn plan_octile(
-        &mut self,
-        cm: &Costmap,
-        start: Pose2,
-        goal: Pose2,
-    ) -> Result<GlobalPlan, PlanError> {
+    pub fn plan_octile(&mut self, cm: &Costmap, start: Pose2, goal: Pose2) -> Result<GlobalPlan, PlanError> {
         let info = cm.info;
-        let (sx, sy) = info
-            .world_to_cell(start.pos())
-            .ok_or(PlanError::StartOutside(start.x, start.y))?;
-        let (gx, gy) = info
-            .world_to_cell(goal.pos())
-            .ok_or(PlanError::GoalOutside(goal.x, goal.y))?;
-        let sc = cm.get(sx, sy);
-        if sc == cost::LETHAL || (sc == cost::NO_INFORMATION && !self.params.allow_unknown) {
-            return Err(PlanError::StartBlocked(sx, sy, sc));
-        }
-        let mut passable: Vec<bool> = cm
-            .cost
-            .iter()
-            .map(|&c| self.step_cost[c as usize].is_finite())
-            .collect();
+        let ((sx, sy), (gx, gy)) = self.endpoints(cm, start, goal)?;
+        let mut passable: Vec<bool> = (0..cm.cost.len()).map(|i| self.enterable(cm, i)).collect();
         if !passable[info.index(gx, gy)] {
             return Err(PlanError::GoalBlocked(gx, gy, cm.get(gx, gy)));
         }
@@ -300,11 +262,7 @@ impl GlobalPlanner {
         let p = OctileAStar::default()
             .search(&grid, (sx, sy), (gx, gy))
             .ok_or(PlanError::NoPath { expanded: 0 })?;
-        let mut points: Vec<Vec2> = p
-            .cells
-            .iter()
-            .map(|&(x, y)| info.cell_center(x, y))
-            .collect();
+        let mut points: Vec<Vec2> = p.cells.iter().map(|&(x, y)| info.cell_center(x, y)).collect();
         if points.len() == 1 {
             points.push(goal.pos());
         }
@@ -323,6 +281,38 @@ impl GlobalPlanner {
         })
     }
 }
+
+impl GlobalPlanner {
+    /// Whether cell `i` may be entered: its step cost is finite and it is not on the map's
+    /// border, which is outlined as global_planner's `outline_map` does.
+    fn enterable(&self, cm: &Costmap, i: usize) -> bool {
+        let (x, y) = cm.info.coords(i);
+        let inside = x > 0 && y > 0 && x + 1 < cm.info.width && y + 1 < cm.info.height;
+        inside && self.step_cost[cm.cost[i] as usize].is_finite()
+    }
+
+    /// The start and goal cells, checked: both inside the map, the start not lethal, not
+    /// unknown unless `allow_unknown`, and not on the outlined border (its own inscribed or
+    /// inflated cost is tolerated, as global_planner clears the robot's cell).
+    fn endpoints(&self, cm: &Costmap, start: Pose2, goal: Pose2) -> Result<(Cell, Cell), PlanError> {
+        let info = cm.info;
+        let s = info
+            .world_to_cell(start.pos())
+            .ok_or(PlanError::StartOutside(start.x, start.y))?;
+        let g = info
+            .world_to_cell(goal.pos())
+            .ok_or(PlanError::GoalOutside(goal.x, goal.y))?;
+        let sc = cm.get(s.0, s.1);
+        let on_border = s.0 == 0 || s.1 == 0 || s.0 + 1 == info.width || s.1 + 1 == info.height;
+        if sc == cost::LETHAL || (sc == cost::NO_INFORMATION && !self.params.allow_unknown) || on_border {
+            return Err(PlanError::StartBlocked(s.0, s.1, sc));
+        }
+        Ok((s, g))
+    }
+}
+
+/// Cell coordinates (x, y).
+type Cell = (usize, usize);
 
 /// The cell nearest to `c` (Euclidean, ties by row-major order) within `radius` cells that
 /// satisfies `ok`.

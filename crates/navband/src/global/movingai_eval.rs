@@ -51,10 +51,7 @@ pub fn evaluate(queries: &[Query], search: OctileSearch) -> Result<MovingAiRepor
     for q in queries {
         if !grids.contains_key(&q.map) {
             let m = load_map(&q.map)?;
-            grids.insert(
-                q.map.clone(),
-                OctileGrid::new(m.width, m.height, &m.passable),
-            );
+            grids.insert(q.map.clone(), OctileGrid::new(m.width, m.height, &m.passable));
         }
     }
     let (mut astar, mut jps) = (OctileAStar::default(), OctileJps::default());
@@ -90,22 +87,14 @@ pub fn evaluate(queries: &[Query], search: OctileSearch) -> Result<MovingAiRepor
         }
     }
     times.sort_by(f64::total_cmp);
-    let median_us = if times.is_empty() {
-        0.0
-    } else {
-        times[times.len() / 2]
-    };
+    let median_us = if times.is_empty() { 0.0 } else { times[times.len() / 2] };
     Ok(MovingAiReport {
         queries: queries.len(),
         solved,
         optimal,
         max_abs_error: max_err,
         median_us,
-        expansions_per_s: if total > 0.0 {
-            expanded as f64 / total
-        } else {
-            0.0
-        },
+        expansions_per_s: if total > 0.0 { expanded as f64 / total } else { 0.0 },
         failures,
     })
 }

@@ -22,16 +22,11 @@ pub struct OctileGrid {
 impl OctileGrid {
     /// Builds the grid from `passable[y * width + x]`.
     pub fn new(width: usize, height: usize, passable: &[bool]) -> Self {
-        assert_eq!(
-            passable.len(),
-            width * height,
-            "passability mask has the wrong size"
-        );
+        assert_eq!(passable.len(), width * height, "passability mask has the wrong size");
         let pw = width + 2;
         let mut free = vec![false; pw * (height + 2)];
         for y in 0..height {
-            free[(y + 1) * pw + 1..(y + 1) * pw + 1 + width]
-                .copy_from_slice(&passable[y * width..(y + 1) * width]);
+            free[(y + 1) * pw + 1..(y + 1) * pw + 1 + width].copy_from_slice(&passable[y * width..(y + 1) * width]);
         }
         Self {
             width,

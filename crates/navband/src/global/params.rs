@@ -27,6 +27,9 @@ pub struct GlobalPlannerParams {
     pub orientation_mode: i64,
     /// Look-ahead for the direction of travel [poses].
     pub orientation_window_size: usize,
+    /// When the gradient traceback steps to the lowest neighbour instead (navband's own; see
+    /// [`super::GradientFallback`]): `landing` (default) or `neighbourhood` (global_planner).
+    pub gradient_fallback: super::GradientFallback,
     /// Treat the map's border cells as lethal; navband always does (only `true` is accepted).
     pub outline_map: bool,
 }
@@ -44,6 +47,7 @@ impl Default for GlobalPlannerParams {
             default_tolerance: 0.0,
             orientation_mode: 0,
             orientation_window_size: 1,
+            gradient_fallback: super::GradientFallback::Landing,
             outline_map: true,
         }
     }
@@ -64,29 +68,15 @@ pub struct ParamError {
 impl GlobalPlannerParams {
     /// Checks every value against its domain.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let err = |name, expected, found: String| {
-            Err(ParamError {
-                name,
-                expected,
-                found,
-            })
-        };
+        let err = |name, expected, found: String| Err(ParamError { name, expected, found });
         if !(1..=254).contains(&self.lethal_cost) {
             return err("lethal_cost", "1..=254", self.lethal_cost.to_string());
         }
         if self.neutral_cost == 0 || self.neutral_cost >= self.lethal_cost {
-            return err(
-                "neutral_cost",
-                "1..lethal_cost",
-                self.neutral_cost.to_string(),
-            );
+            return err("neutral_cost", "1..lethal_cost", self.neutral_cost.to_string());
         }
         if !(self.cost_factor.is_finite() && self.cost_factor >= 0.0) {
-            return err(
-                "cost_factor",
-                "a finite number >= 0",
-                self.cost_factor.to_string(),
-            );
+            return err("cost_factor", "a finite number >= 0", self.cost_factor.to_string());
         }
         if !(self.default_tolerance.is_finite() && self.default_tolerance >= 0.0) {
             return err(
@@ -99,11 +89,7 @@ impl GlobalPlannerParams {
             return err("outline_map", "true (navband always outlines the map)", "false".into());
         }
         if !(0..=6).contains(&self.orientation_mode) {
-            return err(
-                "orientation_mode",
-                "0..=6",
-                self.orientation_mode.to_string(),
-            );
+            return err("orientation_mode", "0..=6", self.orientation_mode.to_string());
         }
         Ok(())
     }
@@ -114,8 +100,7 @@ impl GlobalPlannerParams {
     /// and for unknown cells the capped formula when `allow_unknown`, else infinite.
     pub fn step_cost_table(&self) -> [f32; 256] {
         let lethal = self.lethal_cost as f64;
-        let formula =
-            |c: f64| (c * self.cost_factor + self.neutral_cost as f64).min(lethal - 1.0) as f32;
+        let formula = |c: f64| (c * self.cost_factor + self.neutral_cost as f64).min(lethal - 1.0) as f32;
         let mut t = [f32::INFINITY; 256];
         for (c, v) in t.iter_mut().enumerate() {
             let cf = c as f64;
@@ -203,13 +188,9 @@ impl GlobalPlannerParams {
             path: path.to_path_buf(),
             msg: e.to_string(),
         };
-        let namespaced = text
-            .lines()
-            .any(|l| l.trim_start().starts_with("GlobalPlanner:"));
+        let namespaced = text.lines().any(|l| l.trim_start().starts_with("GlobalPlanner:"));
         let p = if namespaced {
-            serde_saphyr::from_str::<Namespaced>(text)
-                .map_err(yaml_err)?
-                .inner
+            serde_saphyr::from_str::<Namespaced>(text).map_err(yaml_err)?.inner
         } else {
             serde_saphyr::from_str::<Self>(text).map_err(yaml_err)?
         };
@@ -235,11 +216,9 @@ mod yaml_tests {
         .unwrap();
         assert!(p.use_dijkstra);
         assert_eq!(p.neutral_cost, 66);
-        let e = GlobalPlannerParams::from_yaml(Path::new("gp.yaml"), "use_dijkstr: true\n")
-            .unwrap_err();
+        let e = GlobalPlannerParams::from_yaml(Path::new("gp.yaml"), "use_dijkstr: true\n").unwrap_err();
         assert!(e.to_string().contains("use_dijkstr"), "{e}");
-        let e =
-            GlobalPlannerParams::from_yaml(Path::new("gp.yaml"), "cost_factor: -1\n").unwrap_err();
+        let e = GlobalPlannerParams::from_yaml(Path::new("gp.yaml"), "cost_factor: -1\n").unwrap_err();
         assert!(e.to_string().contains("cost_factor"), "{e}");
     }
 }

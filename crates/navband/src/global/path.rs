@@ -42,18 +42,9 @@ impl OrientationMode {
 
 /// Sets headings on `points` (world [m]) from the start heading `start_yaw` and goal heading
 /// `goal_yaw` [rad]; `window` is the look-ahead in poses for the direction of travel.
-pub fn orient(
-    points: &[Vec2],
-    start_yaw: f64,
-    goal_yaw: f64,
-    mode: OrientationMode,
-    window: usize,
-) -> Vec<Pose2> {
+pub fn orient(points: &[Vec2], start_yaw: f64, goal_yaw: f64, mode: OrientationMode, window: usize) -> Vec<Pose2> {
     let n = points.len();
-    let mut poses: Vec<Pose2> = points
-        .iter()
-        .map(|p| Pose2::new(p.x, p.y, goal_yaw))
-        .collect();
+    let mut poses: Vec<Pose2> = points.iter().map(|p| Pose2::new(p.x, p.y, goal_yaw)).collect();
     if n == 0 {
         return poses;
     }
@@ -79,11 +70,7 @@ pub fn orient(
         (OrientationMode::Interpolate, _) => {
             let span = normalize_angle(goal_yaw - start_yaw);
             for (i, p) in poses.iter_mut().enumerate() {
-                let t = if n > 1 {
-                    i as f64 / (n - 1) as f64
-                } else {
-                    1.0
-                };
+                let t = if n > 1 { i as f64 / (n - 1) as f64 } else { 1.0 };
                 p.theta = normalize_angle(start_yaw + span * t);
             }
         }
@@ -188,11 +175,7 @@ mod tests {
 
     #[test]
     fn resample_keeps_spacing_and_endpoints() {
-        let pts = [
-            Vec2::new(0.0, 0.0),
-            Vec2::new(1.0, 0.0),
-            Vec2::new(1.0, 1.05),
-        ];
+        let pts = [Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.05)];
         let r = resample(&pts, 0.25);
         assert_eq!(r[0], pts[0]);
         assert_eq!(*r.last().unwrap(), pts[2]);
@@ -205,11 +188,7 @@ mod tests {
 
     #[test]
     fn smoothness_of_a_right_angle() {
-        let pts = [
-            Vec2::new(0.0, 0.0),
-            Vec2::new(1.0, 0.0),
-            Vec2::new(1.0, 1.0),
-        ];
+        let pts = [Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0)];
         let s = smoothness(&pts, 0.1);
         assert!((s.total_turn_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-6);
         assert_eq!(s.kinks, 1);
@@ -218,11 +197,7 @@ mod tests {
 
     #[test]
     fn forward_orientation_faces_travel() {
-        let pts = [
-            Vec2::new(0.0, 0.0),
-            Vec2::new(0.0, 1.0),
-            Vec2::new(1.0, 1.0),
-        ];
+        let pts = [Vec2::new(0.0, 0.0), Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0)];
         let p = orient(&pts, 0.0, 0.5, OrientationMode::Forward, 1);
         assert!((p[0].theta - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
         assert!((p[1].theta - 0.0).abs() < 1e-12);

@@ -26,7 +26,12 @@ impl PotentialCalculator {
                 // One bounds check for the 3-row window instead of four.
                 let win = &pot[n - width..=n + width];
                 // Closed neighbours are stored negated during an expansion.
-                let (d, l, r, u) = (win[0].abs(), win[width - 1].abs(), win[width + 1].abs(), win[2 * width].abs());
+                let (d, l, r, u) = (
+                    win[0].abs(),
+                    win[width - 1].abs(),
+                    win[width + 1].abs(),
+                    win[2 * width].abs(),
+                );
                 // Plain comparisons: potentials are never NaN, and f32::min's NaN handling costs.
                 quadratic(if l < r { l } else { r }, if u < d { u } else { d }, hf)
             }
@@ -37,11 +42,7 @@ impl PotentialCalculator {
 /// The quadratic update from the lowest horizontal (`tc`) and vertical (`ta`) neighbours.
 #[inline(always)]
 fn quadratic(tc: f32, ta: f32, hf: f32) -> f32 {
-    let (lo, dc) = if tc < ta {
-        (tc, ta - tc)
-    } else {
-        (ta, tc - ta)
-    };
+    let (lo, dc) = if tc < ta { (tc, ta - tc) } else { (ta, tc - ta) };
     if dc >= hf {
         lo + hf
     } else {

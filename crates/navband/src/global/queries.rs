@@ -7,9 +7,7 @@ use rand::{Rng, SeedableRng};
 /// `n` start/goal pairs of cell centres whose cost is below `max_cost`, drawn with a seeded
 /// ChaCha8 generator (same seed, same queries). Pairs are not checked for connectivity.
 pub fn random_queries(cm: &Costmap, n: usize, max_cost: u8, seed: u64) -> Vec<(Pose2, Pose2)> {
-    let free: Vec<usize> = (0..cm.cost.len())
-        .filter(|&i| cm.cost[i] < max_cost)
-        .collect();
+    let free: Vec<usize> = (0..cm.cost.len()).filter(|&i| cm.cost[i] < max_cost).collect();
     if free.is_empty() {
         return Vec::new();
     }
@@ -18,11 +16,7 @@ pub fn random_queries(cm: &Costmap, n: usize, max_cost: u8, seed: u64) -> Vec<(P
         let i = free[rng.random_range(0..free.len())];
         let (x, y) = cm.info.coords(i);
         let c = cm.info.cell_center(x, y);
-        Pose2::new(
-            c.x,
-            c.y,
-            rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
-        )
+        Pose2::new(c.x, c.y, rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))
     };
     (0..n).map(|_| (pick(&mut rng), pick(&mut rng))).collect()
 }

@@ -2,9 +2,9 @@
 //!
 //! Points are in continuous cell coordinates: (i, j) is the centre of cell (i, j).
 //! - [`gradient_path`]: half-cell steps along the bilinearly interpolated normalised negative
-//!   gradient; a step to the lowest of the 8 neighbours instead where any of the 3x3 cells
-//!   around the current cell is unreached (`POT_HIGH`, the paper's lines 4-5), where the
-//!   interpolated gradient vanishes (a saddle midway between two cells of a narrow passage),
+//!   gradient; a step to the lowest of the 8 neighbours instead at the border of the reached
+//!   region (`POT_HIGH`, the paper's lines 4-5; see [`GradientFallback`] for the two rules),
+//!   where the interpolated gradient vanishes (a saddle midway between two cells of a narrow passage),
 //!   and where four gradient steps in a row have not lowered the potential of the current cell
 //!   (an oscillation or a loop). A lowest-neighbour step strictly lowers the potential, so the
 //!   walk always ends; it fails only where no neighbour is lower.
@@ -13,6 +13,20 @@
 //! Neither caps the path length below `4 ×` the number of cells, which no simple path reaches.
 
 use super::potential::POT_HIGH;
+
+/// When the gradient traceback takes a lowest-neighbour step instead of a gradient step (besides
+/// a vanishing gradient and a stall, which always do).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GradientFallback {
+    /// Whenever any of the 3x3 cells around the current cell is unreached (global_planner's rule):
+    /// the path snaps to cell centres along every wall and near the goal.
+    Neighbourhood,
+    /// Only when the gradient step would land in an unreached cell; next to walls and unexpanded
+    /// cells the gradient uses one-sided differences, as it does everywhere else.
+    #[default]
+    Landing,
+}
 
 /// Why a traceback failed.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -119,6 +133,7 @@ pub fn gradient_path(
     start: (usize, usize),
     goal: (f64, f64),
     step: f64,
+    rule: GradientFallback,
 ) -> Result<Vec<(f64, f64)>, TracebackError> {
     let f = Field {
         pot,
@@ -133,7 +148,8 @@ pub fn gradient_path(
     let (sx, sy) = (start.0 as f64, start.1 as f64);
     let limit = 4 * width * height;
     let mut path: Vec<(f64, f64)> = Vec::new();
-    let mut best = f.at(cx, cy);
+    // The lowest cell potential met so far, where, and how long the path was then.
+    let mut best = (f.at(cx, cy), cx, cy, 0usize);
     let mut stall = 0;
     for _ in 0..limit {
         let (nx, ny) = (cx as f64 + dx, cy as f64 + dy);
@@ -143,21 +159,40 @@ pub fn gradient_path(
         }
         path.push((nx, ny));
         let here = f.at(cx, cy);
-        if here < best {
-            best = here;
+        if here < best.0 {
+            best = (here, cx, cy, path.len());
             stall = 0;
         } else {
             stall += 1;
         }
         let k = path.len();
         let oscillating = (k > 2 && path[k - 1] == path[k - 3]) || stall > 4;
-        let grad = if oscillating || f.any_unreached_around(cx, cy) {
+        let fallback = match rule {
+            GradientFallback::Neighbourhood => f.any_unreached_around(cx, cy),
+            GradientFallback::Landing => false,
+        };
+        let grad = if oscillating || fallback {
             None
         } else {
             interpolated_gradient(&f, cx, cy, dx, dy)
+                // A step must land in a reached cell, never in an obstacle or unexplored cell.
+                .filter(|&(gx, gy)| {
+                    f.at(
+                        (cx as f64 + dx + gx * step).round() as isize,
+                        (cy as f64 + dy + gy * step).round() as isize,
+                    ) < POT_HIGH
+                })
         };
         let Some((gx, gy)) = grad else {
-            let (bx, by) = f.lowest_neighbour(cx, cy).ok_or(TracebackError::Stuck(cx as usize, cy as usize))?;
+            // Step down from the best cell so far, dropping any wander above it: each such step
+            // lowers the best potential, so the walk terminates.
+            if here > best.0 {
+                path.truncate(best.3);
+                (cx, cy) = (best.1, best.2);
+            }
+            let (bx, by) = f
+                .lowest_neighbour(cx, cy)
+                .ok_or(TracebackError::Stuck(cx as usize, cy as usize))?;
             cx = bx;
             cy = by;
             dx = 0.0;
@@ -251,7 +286,7 @@ mod tests {
     fn gradient_descent_on_a_cone_is_a_straight_line() {
         let (w, h) = (40, 30);
         let pot = cone(w, h, (5.0, 5.0));
-        let p = gradient_path(&pot, w, h, (5, 5), (33.0, 24.0), 0.5).unwrap();
+        let p = gradient_path(&pot, w, h, (5, 5), (33.0, 24.0), 0.5, GradientFallback::Neighbourhood).unwrap();
         assert_eq!(*p.last().unwrap(), (5.0, 5.0));
         // Every point lies close to the line from goal to start.
         let (ux, uy) = (28.0 / 28.0f64.hypot(19.0), 19.0 / 28.0f64.hypot(19.0));
@@ -259,10 +294,7 @@ mod tests {
             let off = ((x - 5.0) * uy - (y - 5.0) * ux).abs();
             assert!(off < 0.6, "point ({x},{y}) is {off} cells off the line");
         }
-        let len: f64 = p
-            .windows(2)
-            .map(|s| (s[1].0 - s[0].0).hypot(s[1].1 - s[0].1))
-            .sum();
+        let len: f64 = p.windows(2).map(|s| (s[1].0 - s[0].0).hypot(s[1].1 - s[0].1)).sum();
         assert!(len < 28.0f64.hypot(19.0) * 1.02);
     }
 
@@ -273,13 +305,10 @@ mod tests {
         let p = grid_path(&pot, w, h, (1, 1), (8, 8)).unwrap();
         assert_eq!(p.len(), 8);
         let flat = vec![1.0f32; w * h];
-        assert_eq!(
-            grid_path(&flat, w, h, (1, 1), (8, 8)),
-            Err(TracebackError::Stuck(8, 8))
-        );
+        assert_eq!(grid_path(&flat, w, h, (1, 1), (8, 8)), Err(TracebackError::Stuck(8, 8)));
         let high = vec![POT_HIGH; w * h];
         assert_eq!(
-            gradient_path(&high, w, h, (1, 1), (8.0, 8.0), 0.5),
+            gradient_path(&high, w, h, (1, 1), (8.0, 8.0), 0.5, GradientFallback::Landing),
             Err(TracebackError::GoalUnreached)
         );
     }

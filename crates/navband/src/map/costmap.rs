@@ -63,11 +63,7 @@ impl CostmapParams {
             found: found.to_string(),
         };
         if !(self.robot_radius.is_finite() && self.robot_radius >= 0.0) {
-            return Err(bad(
-                "robot_radius",
-                "a finite number >= 0 [m]",
-                self.robot_radius,
-            ));
+            return Err(bad("robot_radius", "a finite number >= 0 [m]", self.robot_radius));
         }
         if !(self.inflation_radius.is_finite() && self.inflation_radius >= 0.0) {
             return Err(bad(
@@ -135,10 +131,7 @@ impl Costmap {
                 }
             })
             .collect();
-        Self {
-            info: grid.info,
-            cost,
-        }
+        Self { info: grid.info, cost }
     }
 
     /// Static layer plus inflation layer.
@@ -229,9 +222,7 @@ mod tests {
                 for sy in 0..h {
                     for sx in 0..w {
                         if g.get(sx, sy) == 100 {
-                            let d = ((x as f64 - sx as f64).powi(2)
-                                + (y as f64 - sy as f64).powi(2))
-                            .sqrt();
+                            let d = ((x as f64 - sx as f64).powi(2) + (y as f64 - sy as f64).powi(2)).sqrt();
                             best = best.min(d * 0.05);
                         }
                     }
@@ -263,10 +254,7 @@ mod tests {
         let p = CostmapParams::default();
         assert_eq!(inflation_cost(0.0, &p), 254);
         assert_eq!(inflation_cost(0.46, &p), 253);
-        assert_eq!(
-            inflation_cost(0.5, &p),
-            (252.0 * (-10.0f64 * 0.04).exp()) as u8
-        );
+        assert_eq!(inflation_cost(0.5, &p), (252.0 * (-10.0f64 * 0.04).exp()) as u8);
     }
 
     #[test]

@@ -66,10 +66,7 @@ impl DistanceField {
         let j1 = (j0 + 1).min(h - 1);
         let at = |i: usize, j: usize| self.dist[j * w + i] as f64;
         let (d00, d10, d01, d11) = (at(i0, j0), at(i1, j0), at(i0, j1), at(i1, j1));
-        let d = d00 * (1.0 - fx) * (1.0 - fy)
-            + d10 * fx * (1.0 - fy)
-            + d01 * (1.0 - fx) * fy
-            + d11 * fx * fy;
+        let d = d00 * (1.0 - fx) * (1.0 - fy) + d10 * fx * (1.0 - fy) + d01 * (1.0 - fx) * fy + d11 * fx * fy;
         // Outside the grid the border value holds, so the gradient along a clamped axis is zero.
         let gu = if u <= 0.0 || u >= (w - 1) as f64 {
             0.0
@@ -131,10 +128,7 @@ mod tests {
                 for sy in 0..h {
                     for sx in 0..w {
                         if mask[sy * w + sx] != mask[y * w + x] {
-                            best = best.min(
-                                ((x as f64 - sx as f64).powi(2) + (y as f64 - sy as f64).powi(2))
-                                    .sqrt(),
-                            );
+                            best = best.min(((x as f64 - sx as f64).powi(2) + (y as f64 - sy as f64).powi(2)).sqrt());
                         }
                     }
                 }
@@ -157,10 +151,8 @@ mod tests {
         for _ in 0..300 {
             let p = Vec2::new(rng.random_range(-0.9..1.9), rng.random_range(-0.4..2.4));
             let (_, g) = f.query(p);
-            let gx = (f.distance(p + Vec2::new(eps, 0.0)) - f.distance(p - Vec2::new(eps, 0.0)))
-                / (2.0 * eps);
-            let gy = (f.distance(p + Vec2::new(0.0, eps)) - f.distance(p - Vec2::new(0.0, eps)))
-                / (2.0 * eps);
+            let gx = (f.distance(p + Vec2::new(eps, 0.0)) - f.distance(p - Vec2::new(eps, 0.0))) / (2.0 * eps);
+            let gy = (f.distance(p + Vec2::new(0.0, eps)) - f.distance(p - Vec2::new(0.0, eps))) / (2.0 * eps);
             // A point on a cell-centre line has a one-sided kink; skip those rare samples.
             let (u, v) = f.info.world_to_map_f(p);
             let near_kink = |t: f64| ((t - 0.5) - (t - 0.5).round()).abs() < 1e-4;

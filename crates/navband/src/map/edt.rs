@@ -4,15 +4,8 @@
 /// Squared Euclidean distance [cells²] from each cell centre to the nearest source cell centre;
 /// `f64::INFINITY` everywhere when there is no source. `sources` is row-major `width` x `height`.
 pub fn squared_edt(width: usize, height: usize, sources: &[bool]) -> Vec<f64> {
-    assert_eq!(
-        sources.len(),
-        width * height,
-        "source mask has the wrong size"
-    );
-    let mut d: Vec<f64> = sources
-        .iter()
-        .map(|&s| if s { 0.0 } else { f64::INFINITY })
-        .collect();
+    assert_eq!(sources.len(), width * height, "source mask has the wrong size");
+    let mut d: Vec<f64> = sources.iter().map(|&s| if s { 0.0 } else { f64::INFINITY }).collect();
     let n = width.max(height);
     let mut f = vec![0.0; n];
     let mut out = vec![0.0; n];
@@ -53,8 +46,7 @@ fn transform_1d(f: &[f64], out: &mut [f64], v: &mut [usize], z: &mut [f64]) {
                 break;
             }
             let p = v[k as usize];
-            let s =
-                ((f[q] + (q * q) as f64) - (f[p] + (p * p) as f64)) / (2.0 * (q as f64 - p as f64));
+            let s = ((f[q] + (q * q) as f64) - (f[p] + (p * p) as f64)) / (2.0 * (q as f64 - p as f64));
             if s <= z[k as usize] {
                 k -= 1;
                 continue;
@@ -89,12 +81,7 @@ mod tests {
     #[test]
     fn matches_brute_force_on_random_masks() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-        for &(w, h, p) in &[
-            (17usize, 13usize, 0.05),
-            (30, 4, 0.2),
-            (9, 25, 0.01),
-            (5, 5, 0.0),
-        ] {
+        for &(w, h, p) in &[(17usize, 13usize, 0.05), (30, 4, 0.2), (9, 25, 0.01), (5, 5, 0.0)] {
             let mask: Vec<bool> = (0..w * h).map(|_| rng.random_bool(p)).collect();
             let d = squared_edt(w, h, &mask);
             for y in 0..h {

@@ -94,8 +94,8 @@ pub fn potential_rgb(cm: &Costmap, potential: &[f32], pot_high: f32) -> Rgb {
             if p < pot_high {
                 let k = 3 * ((h - 1 - row) * w + x);
                 let c = heat((p / max) as f64);
-                for j in 0..3 {
-                    img.data[k + j] = (0.7 * c[j] as f64 + 0.3 * img.data[k + j] as f64) as u8;
+                for (d, &cj) in img.data[k..k + 3].iter_mut().zip(&c) {
+                    *d = (0.7 * cj as f64 + 0.3 * *d as f64) as u8;
                 }
             }
         }

@@ -55,11 +55,7 @@ pub fn parse_map(path: &Path, text: &str) -> Result<MovingAiMap, MapError> {
     let (mut width, mut height) = (None, None);
     loop {
         let Some((n, line)) = lines.next() else {
-            return Err(err(
-                path,
-                text.lines().count(),
-                "file ends before the `map` line",
-            ));
+            return Err(err(path, text.lines().count(), "file ends before the `map` line"));
         };
         let mut parts = line.split_whitespace();
         match (parts.next(), parts.next()) {
@@ -107,13 +103,7 @@ pub fn parse_map(path: &Path, text: &str) -> Result<MovingAiMap, MapError> {
             passable.push(match ch {
                 b'.' | b'G' | b'S' => true,
                 b'@' | b'T' | b'O' | b'W' => false,
-                c => {
-                    return Err(err(
-                        path,
-                        n + 1,
-                        format!("cell {x}: unknown terrain `{}`", c as char),
-                    ))
-                }
+                c => return Err(err(path, n + 1, format!("cell {x}: unknown terrain `{}`", c as char))),
             });
         }
     }
@@ -139,11 +129,7 @@ pub fn parse_scen(path: &Path, text: &str) -> Result<Vec<Query>, MapError> {
             continue;
         }
         if f.len() != 9 {
-            return Err(err(
-                path,
-                n + 1,
-                format!("expected 9 fields, found {}", f.len()),
-            ));
+            return Err(err(path, n + 1, format!("expected 9 fields, found {}", f.len())));
         }
         let num = |i: usize, what: &str| -> Result<usize, MapError> {
             f[i].parse().map_err(|_| {
@@ -165,10 +151,7 @@ pub fn parse_scen(path: &Path, text: &str) -> Result<Vec<Query>, MapError> {
                     format!("optimal length: expected a number, found `{}`", f[8]),
                 )
             })?;
-        let name = Path::new(f[1])
-            .file_name()
-            .map(PathBuf::from)
-            .unwrap_or_default();
+        let name = Path::new(f[1]).file_name().map(PathBuf::from).unwrap_or_default();
         out.push(Query {
             bucket: num(0, "bucket")? as u32,
             map: dir.join(name),
@@ -236,8 +219,7 @@ mod tests {
         let p = Path::new("t.map");
         let e = parse_map(p, "type octile\nheight 2\nwidth 3\nmap\n.@.\nTx.\n").unwrap_err();
         assert!(e.to_string().contains("t.map:6"), "{e}");
-        let e =
-            parse_scen(Path::new("t.scen"), "version 1\n0\tt.map\t3\t2\t0\t0\t2\n").unwrap_err();
+        let e = parse_scen(Path::new("t.scen"), "version 1\n0\tt.map\t3\t2\t0\t0\t2\n").unwrap_err();
         assert!(e.to_string().contains("t.scen:2"), "{e}");
     }
 

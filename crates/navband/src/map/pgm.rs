@@ -65,9 +65,7 @@ pub fn parse_pgm(bytes: &[u8]) -> Result<GrayImage, String> {
     let height = c.number("height")? as usize;
     let maxval = c.number("maxval")?;
     if width == 0 || height == 0 {
-        return Err(format!(
-            "bad PGM size {width}x{height}: both must be positive"
-        ));
+        return Err(format!("bad PGM size {width}x{height}: both must be positive"));
     }
     if !(1..=65535).contains(&maxval) {
         return Err(format!("bad PGM maxval {maxval}: expected 1..=65535"));
@@ -142,16 +140,10 @@ mod tests {
 
     #[test]
     fn truncated_and_malformed_files_are_errors() {
-        assert!(parse_pgm(b"P5 4 4 255\n\x00\x00")
-            .unwrap_err()
-            .contains("truncated"));
+        assert!(parse_pgm(b"P5 4 4 255\n\x00\x00").unwrap_err().contains("truncated"));
         assert!(parse_pgm(b"P2 2 2").unwrap_err().contains("maxval"));
-        assert!(parse_pgm(b"P6 1 1 255\n\x00")
-            .unwrap_err()
-            .contains("P2 or P5"));
-        assert!(parse_pgm(b"P2 1 1 3\n9\n")
-            .unwrap_err()
-            .contains("above maxval"));
+        assert!(parse_pgm(b"P6 1 1 255\n\x00").unwrap_err().contains("P2 or P5"));
+        assert!(parse_pgm(b"P2 1 1 3\n9\n").unwrap_err().contains("above maxval"));
         assert!(parse_pgm(b"P2 0 1 3\n").unwrap_err().contains("positive"));
     }
 }

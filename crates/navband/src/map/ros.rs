@@ -118,17 +118,9 @@ pub fn parse_ros_yaml(path: &Path, text: &str) -> Result<RosMapMeta, MapError> {
         IntOrBool::Int(1) | IntOrBool::Bool(true) => true,
         IntOrBool::Int(n) => return Err(field_err(path, "negate", "0 or 1", n)),
     };
-    let occupied_thresh = required(
-        path,
-        raw.occupied_thresh,
-        "occupied_thresh",
-        "a number in [0, 1]",
-    )?;
+    let occupied_thresh = required(path, raw.occupied_thresh, "occupied_thresh", "a number in [0, 1]")?;
     let free_thresh = required(path, raw.free_thresh, "free_thresh", "a number in [0, 1]")?;
-    for (name, v) in [
-        ("occupied_thresh", occupied_thresh),
-        ("free_thresh", free_thresh),
-    ] {
+    for (name, v) in [("occupied_thresh", occupied_thresh), ("free_thresh", free_thresh)] {
         if !(0.0..=1.0).contains(&v) {
             return Err(field_err(path, name, "a number in [0, 1]", v));
         }
@@ -235,8 +227,7 @@ pub fn image_to_grid(img: &GrayImage, meta: &RosMapMeta) -> OccupancyGrid {
                 } else if meta.mode == MapMode::Trinary || img.alpha[k] < 1.0 {
                     -1
                 } else {
-                    let ratio =
-                        (occ - meta.free_thresh) / (meta.occupied_thresh - meta.free_thresh);
+                    let ratio = (occ - meta.free_thresh) / (meta.occupied_thresh - meta.free_thresh);
                     (1.0 + 98.0 * ratio) as i8
                 }
             };

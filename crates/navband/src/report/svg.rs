@@ -203,11 +203,7 @@ pub fn comparison_svg(
             cm,
             potential,
             pot_high,
-            (
-                "a) gradient descent on the potential",
-                "gradient path",
-                "#d7191c",
-            ),
+            ("a) gradient descent on the potential", "gradient path", "#d7191c"),
             &gp,
             vec![note(&c.gradient_smoothness)],
             ends,

@@ -46,7 +46,7 @@ pub fn costmap_params() -> CostmapParams {
 }
 
 fn occupied(x: f64, y: f64) -> bool {
-    let wall = x < WALL || x > WIDTH_M - WALL || y < WALL || y > HEIGHT_M - WALL;
+    let wall = !(WALL..=WIDTH_M - WALL).contains(&x) || !(WALL..=HEIGHT_M - WALL).contains(&y);
     if wall {
         return !(x < WALL && y > ENTRANCE.0 && y < ENTRANCE.1);
     }

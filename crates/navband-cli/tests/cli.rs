@@ -1,0 +1,259 @@
+//! The `navband` binary's contract: JSON shapes, exit codes (0 ok, 1 no plan, 2 bad input) and
+//! error messages that name the file or argument.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn navband(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_navband"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run navband")
+}
+
+fn parking() -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios/maps/parking.yaml")
+        .display()
+        .to_string()
+}
+
+fn shared(sub: &str) -> Option<PathBuf> {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data")
+        .join(sub);
+    p.exists().then_some(p).or_else(|| {
+        eprintln!("skipped: shared data {sub} not found");
+        None
+    })
+}
+
+fn json(o: &Output) -> Value {
+    serde_json::from_slice(&o.stdout)
+        .unwrap_or_else(|e| panic!("stdout is not JSON ({e}): {}", String::from_utf8_lossy(&o.stdout)))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("navband-cli-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn plan_prints_the_documented_json() {
+    let svg = tmp("plan").join("p.svg");
+    let o = navband(&[
+        "plan",
+        "--map",
+        &parking(),
+        "--start",
+        "2,8,0",
+        "--goal",
+        "24.25,17.6,-1.57",
+        "--json",
+        "--svg",
+        svg.to_str().unwrap(),
+        "--compare",
+        "--robot-radius",
+        "0.9",
+        "--inflation-radius",
+        "2.0",
+        "--cost-scaling-factor",
+        "2.5",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    assert_eq!(v["status"], "ok");
+    let path = v["path"].as_array().unwrap();
+    assert!(path.len() > 20);
+    assert_eq!(path[0].as_array().unwrap().len(), 3);
+    assert_eq!(path[0][0], 2.0);
+    let last = path.last().unwrap();
+    assert_eq!((last[0].as_f64(), last[1].as_f64()), (Some(24.25), Some(17.6)));
+    assert!(v["length_m"].as_f64().unwrap() > 30.0);
+    assert!(v["expanded_cells"].as_u64().unwrap() > 100);
+    assert!(v["plan_ms"].as_f64().unwrap() >= 0.0);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.contains("grid path") && text.contains("gradient path"));
+}
+
+#[test]
+fn blocked_and_unreachable_requests_exit_1_with_status() {
+    let m = parking();
+    // (0.1, 0.1) is in the wall; (9.25, 13.0) is inside a parked car.
+    for (start, goal, status) in [
+        ("0.1,0.1", "24.25,17.6", "start_blocked"),
+        ("2,8", "9.25,13.0", "goal_blocked"),
+    ] {
+        let o = navband(&["plan", "--map", &m, "--start", start, "--goal", goal, "--json"]);
+        assert_eq!(o.status.code(), Some(1), "{start} -> {goal}");
+        assert_eq!(json(&o)["status"], status);
+    }
+}
+
+#[test]
+fn no_path_exits_1() {
+    let d = tmp("nopath");
+    // A 12x8 map split by a wall at column 6.
+    let mut pgm = b"P2\n12 8\n255\n".to_vec();
+    for _y in 0..8 {
+        for x in 0..12 {
+            pgm.extend_from_slice(if x == 6 { b"0 " } else { b"254 " });
+        }
+        pgm.push(b'\n');
+    }
+    std::fs::write(d.join("w.pgm"), &pgm).unwrap();
+    std::fs::write(
+        d.join("w.yaml"),
+        "image: w.pgm\nresolution: 1.0\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
+    )
+    .unwrap();
+    let m = d.join("w.yaml");
+    let o = navband(&[
+        "plan",
+        "--map",
+        m.to_str().unwrap(),
+        "--start",
+        "2.5,3.5",
+        "--goal",
+        "9.5,3.5",
+        "--json",
+        "--robot-radius",
+        "0",
+        "--inflation-radius",
+        "0",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(json(&o)["status"], "no_path");
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_problem() {
+    let m = parking();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec![
+                "plan".into(),
+                "--map".into(),
+                "nope.yaml".into(),
+                "--start".into(),
+                "0,0".into(),
+                "--goal".into(),
+                "1,1".into(),
+            ],
+            "nope.yaml",
+        ),
+        (
+            vec![
+                "plan".into(),
+                "--map".into(),
+                m.clone(),
+                "--start".into(),
+                "-5,2".into(),
+                "--goal".into(),
+                "2,8".into(),
+            ],
+            "outside the map",
+        ),
+        (
+            vec![
+                "plan".into(),
+                "--map".into(),
+                m.clone(),
+                "--start".into(),
+                "2,x".into(),
+                "--goal".into(),
+                "2,8".into(),
+            ],
+            "--start",
+        ),
+        (
+            vec![
+                "plan".into(),
+                "--map".into(),
+                m.clone(),
+                "--start".into(),
+                "2,8".into(),
+                "--goal".into(),
+                "3,8".into(),
+                "--robot-radius".into(),
+                "-1".into(),
+            ],
+            "robot_radius",
+        ),
+        (vec!["movingai".into(), "missing.map.scen".into()], "missing.map.scen"),
+    ];
+    for (args, needle) in cases {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = navband(&a);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: stderr `{err}` lacks `{needle}`");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
+
+#[test]
+fn params_file_with_unknown_key_is_rejected() {
+    let d = tmp("params");
+    let f = d.join("gp.yaml");
+    std::fs::write(&f, "GlobalPlanner:\n  use_dijkstra: true\n  neutral_cst: 3\n").unwrap();
+    let o = navband(&[
+        "plan",
+        "--map",
+        &parking(),
+        "--start",
+        "2,8",
+        "--goal",
+        "3,8",
+        "--params",
+        f.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("neutral_cst"));
+}
+
+#[test]
+fn movingai_scores_a_benchmark() {
+    let Some(dir) = shared("movingai") else { return };
+    let scen = dir.join("arena.map.scen");
+    let o = navband(&["movingai", scen.to_str().unwrap(), "--limit", "50", "--json"]);
+    assert_eq!(o.status.code(), Some(0));
+    let v = json(&o);
+    assert_eq!(v["queries"], 50);
+    assert_eq!(v["optimal"], 50);
+    for k in ["solved", "max_abs_error", "median_us", "expansions_per_s"] {
+        assert!(v.get(k).is_some(), "missing {k}");
+    }
+    // Benchmark cell coordinates on a MovingAI map: the octile length is the published optimum.
+    let m = dir.join("arena.map");
+    let o = navband(&[
+        "plan",
+        "--map",
+        m.to_str().unwrap(),
+        "--start",
+        "1,11",
+        "--goal",
+        "1,12",
+        "--path",
+        "octile",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    let v = json(&o);
+    assert_eq!(v["length_m"], 1.0);
+    assert_eq!(v["path"][0][0], 1.0);
+    assert_eq!(v["path"][0][1], 11.0);
+}
+
+#[test]
+fn main_job_writes_the_figure() {
+    let d = tmp("demo");
+    let o = navband(&["demo", "--out", d.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("gradient") && out.contains("grid"));
+    assert!(d.join("fig1-parking.svg").exists());
+}
