@@ -1,4 +1,5 @@
 //! The main job: the paper's Fig. 1 on the built-in parking lot — gradient path vs grid path —
+//! and its three Kalman filter experiments (scenarios/kf-*.toml, built in),
 //! written to `navband-out/`.
 
 use crate::cli_map::write_out;
@@ -8,6 +9,8 @@ use navband::global::{GlobalPlanner, GlobalPlannerParams, POT_HIGH};
 use navband::map::Costmap;
 use navband::report::svg::comparison_svg;
 use navband::scenario::parking;
+use navband::track::experiment::{self, figure, FilterKind};
+use navband::track::Formulation;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -51,5 +54,28 @@ pub fn run(a: Args) -> Outcome {
     }
     println!("expanded cells: {}", c.gradient.expanded_cells);
     println!("figure: {}", file.display());
+    println!();
+    println!("the paper's Kalman filter experiments (constant-acceleration filter, standard equations)");
+    println!(
+        "{:<18} {:>16} {:>14} {:>16} {:>18}",
+        "experiment", "measured_pos_m", "pos_m", "vel_mps", "acc_mps2"
+    );
+    for e in experiment::builtin() {
+        let name = &e.name;
+        let r = experiment::run(&e, FilterKind::Ca(Formulation::Standard));
+        let fig = a.out.join(format!("{name}.svg"));
+        write_out(&fig, figure(&e.name, "constant-acceleration (standard)", &r).as_bytes())?;
+        let m = &r.rmse;
+        let pair = |v: [f64; 2]| format!("{:.3}/{:.3}", v[0], v[1]);
+        println!(
+            "{:<18} {:>16} {:>14} {:>16} {:>18}",
+            name,
+            pair(m.measured_pos),
+            pair(m.pos),
+            pair(m.vel),
+            pair(m.acc)
+        );
+    }
+    println!("(x/y per column; figures: {}/kf-*.svg)", a.out.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -7,6 +7,7 @@ mod cmd_demo;
 mod cmd_maps;
 mod cmd_movingai;
 mod cmd_plan;
+mod cmd_track;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -28,6 +29,8 @@ enum Command {
     Movingai(cmd_movingai::Args),
     /// Build the costmap of a map and write it as PNG or PGM.
     Costmap(cmd_costmap::Args),
+    /// Run one of the paper's Kalman filter experiments (scenarios/kf-*.toml).
+    Track(cmd_track::Args),
     /// Write a built-in map as ROS map_server YAML + PGM.
     Maps(cmd_maps::Args),
     /// The main job (also what runs with no subcommand): the paper's Fig. 1 on the built-in parking lot.
@@ -44,6 +47,7 @@ fn main() -> ExitCode {
         Some(Command::Movingai(a)) => cmd_movingai::run(a),
         Some(Command::Costmap(a)) => cmd_costmap::run(a),
         Some(Command::Maps(a)) => cmd_maps::run(a),
+        Some(Command::Track(a)) => cmd_track::run(a),
         Some(Command::Demo(a)) => cmd_demo::run(a),
         None => cmd_demo::run(cmd_demo::Args::default()),
     };

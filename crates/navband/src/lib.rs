@@ -7,6 +7,7 @@
 //! - [`global`]: the potential-field global planner of the paper (A*/Dijkstra expansion,
 //!   simple/quadratic potentials, gradient and grid tracebacks) and an exact octile A*.
 //! - [`scenario`]: built-in maps and scenarios.
+//! - [`track`]: Kalman filters for obstacle motion and the paper's filter experiments.
 //! - [`report`]: SVG and PNG figures.
 //!
 //! All units are SI: metres, seconds, radians.
@@ -20,3 +21,4 @@ pub mod global;
 pub mod map;
 pub mod report;
 pub mod scenario;
+pub mod track;

@@ -1,3 +1,4 @@
 //! Figures: SVG drawings of maps, potentials and paths.
 
 pub mod svg;
+pub mod timeseries;
