@@ -50,7 +50,8 @@ fn raster_uri(panel: &Panel) -> String {
     format!("data:image/png;base64,{b64}")
 }
 
-fn text(x: f64, y: f64, size: f64, s: &str) -> Text {
+/// A sans-serif text element at (x, y) [px].
+pub(crate) fn text(x: f64, y: f64, size: f64, s: &str) -> Text {
     Text::new(s)
         .set("x", x)
         .set("y", y)

@@ -1,7 +1,8 @@
 //! Time-series figures: a grid of panels, each with lines (and optional dots) over a shared time
 //! axis — the paper's Fig. 3 d-f for the filter experiments.
 
-use svg::node::element::{Circle, Group, Line, Polyline, Rectangle, Text};
+use super::svg::text;
+use svg::node::element::{Circle, Group, Line, Polyline, Rectangle};
 use svg::Document;
 
 /// One series in a panel.
@@ -31,14 +32,6 @@ const H: f64 = 200.0;
 const ML: f64 = 52.0;
 const MT: f64 = 26.0;
 const MB: f64 = 26.0;
-
-fn text(x: f64, y: f64, size: f64, s: &str) -> Text {
-    Text::new(s)
-        .set("x", x)
-        .set("y", y)
-        .set("font-family", "sans-serif")
-        .set("font-size", size)
-}
 
 fn panel(p: &TimePanel, t: &[f64], x0: f64, y0: f64) -> Group {
     let mut g = Group::new().set("transform", format!("translate({x0},{y0})"));
