@@ -3,7 +3,8 @@
 use crate::cli_map::write_out;
 use crate::Outcome;
 use clap::ValueEnum;
-use navband::track::experiment::{self, figure, Experiment, FilterKind};
+use navband::report::filter_plot::figure;
+use navband::track::experiment::{self, Experiment, FilterKind};
 use navband::track::Formulation;
 use std::path::PathBuf;
 use std::process::ExitCode;

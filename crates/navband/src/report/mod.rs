@@ -1,4 +1,5 @@
-//! Figures: SVG drawings of maps, potentials and paths.
+//! Figures: SVG drawings of maps, potentials and paths, and time series of filter experiments.
 
+pub mod filter_plot;
 pub mod svg;
 pub mod timeseries;

@@ -3,5 +3,6 @@
 
 pub mod experiment;
 pub mod kalman;
+pub mod truth;
 
 pub use kalman::{AxisFilter, CaFilter, CvFilter, Formulation, Rejection};
