@@ -4,10 +4,12 @@
 //! - [`geom`]: points, poses and angles.
 //! - [`map`]: occupancy grids, map loaders (ROS map_server, MovingAI, PNG), costmaps with
 //!   inflation, the exact Euclidean distance field.
+//! - [`obstacle`]: obstacle motion models and extraction from costmaps.
 //! - [`global`]: the potential-field global planner of the paper (A*/Dijkstra expansion,
 //!   simple/quadratic potentials, gradient and grid tracebacks) and an exact octile A*.
 //! - [`scenario`]: built-in maps and scenarios.
-//! - [`track`]: Kalman filters for obstacle motion and the paper's filter experiments.
+//! - [`track`]: Kalman filters, the multi-object tracker, simulated sensors, costmap perception
+//!   and the paper's filter experiments.
 //! - [`report`]: SVG and PNG figures.
 //!
 //! All units are SI: metres, seconds, radians.
@@ -19,6 +21,7 @@ pub mod fsio;
 pub mod geom;
 pub mod global;
 pub mod map;
+pub mod obstacle;
 pub mod report;
 pub mod scenario;
 pub mod track;

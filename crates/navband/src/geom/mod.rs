@@ -1,9 +1,9 @@
 //! Geometry primitives: 2-D vectors, poses and angle arithmetic.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// A 2-D vector or point [m].
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Vec2 {
     /// x coordinate [m].
     pub x: f64,
@@ -58,7 +58,7 @@ impl std::ops::Mul<f64> for Vec2 {
 }
 
 /// A planar pose: position [m] and heading `theta` [rad].
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Pose2 {
     /// x position [m].
     pub x: f64,

@@ -139,13 +139,7 @@ impl<const N: usize> AxisFilter<N> {
         match self.formulation {
             Formulation::Standard => {
                 self.predict(dt);
-                let y = z - (h * self.x)[0];
-                let s = (h * self.p * h.transpose())[0] + self.r;
-                self.gate_check(y, s)?;
-                let k = self.p * h.transpose() / s;
-                self.x += k * y;
-                let ikh = SMatrix::<f64, N, N>::identity() - k * h;
-                self.p = ikh * self.p * ikh.transpose() + k * k.transpose() * self.r;
+                self.update(z)?;
             }
             Formulation::Augmented => {
                 let h_aug = h * f;
@@ -181,6 +175,28 @@ impl<const N: usize> AxisFilter<N> {
             }
         }
         Ok(())
+    }
+
+    /// The standard measurement update with position `z` [m] at the filter's current time
+    /// (Joseph form); used by [`Self::step`] for the standard formulation and by the tracker.
+    pub fn update(&mut self, z: f64) -> Result<(), Rejection> {
+        if !z.is_finite() {
+            return Err(Rejection::NotFinite);
+        }
+        let h = Self::h();
+        let y = z - (h * self.x)[0];
+        let s = self.innovation_variance();
+        self.gate_check(y, s)?;
+        let k = self.p * h.transpose() / s;
+        self.x += k * y;
+        let ikh = SMatrix::<f64, N, N>::identity() - k * h;
+        self.p = ikh * self.p * ikh.transpose() + k * k.transpose() * self.r;
+        Ok(())
+    }
+
+    /// Variance of the next position measurement's innovation, H P Hᵀ + r [m²].
+    pub fn innovation_variance(&self) -> f64 {
+        self.p[(0, 0)] + self.r
     }
 
     fn gate_check(&self, y: f64, s: f64) -> Result<(), Rejection> {

@@ -1,0 +1,7 @@
+//! Obstacles: how they move (motion models with `position_at(t)`), and their extraction from a
+//! costmap as clusters, polygons and circles.
+
+pub mod extract;
+mod motion;
+
+pub use motion::ObstacleMotion;
