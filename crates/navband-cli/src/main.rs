@@ -6,6 +6,7 @@ mod cmd_costmap;
 mod cmd_demo;
 mod cmd_maps;
 mod cmd_movingai;
+mod cmd_optimize;
 mod cmd_plan;
 mod cmd_track;
 
@@ -25,6 +26,8 @@ struct Cli {
 enum Command {
     /// Plan a global path on a map (ROS map_server YAML, MovingAI .map, PGM or PNG).
     Plan(cmd_plan::Args),
+    /// Optimise a Timed Elastic Band for a scenario, warm-started over several cycles.
+    Optimize(cmd_optimize::Args),
     /// Run a MovingAI .map.scen file with the exact octile A* and score it against the optima.
     Movingai(cmd_movingai::Args),
     /// Build the costmap of a map and write it as PNG or PGM.
@@ -45,6 +48,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Plan(a)) => cmd_plan::run(a),
         Some(Command::Movingai(a)) => cmd_movingai::run(a),
+        Some(Command::Optimize(a)) => cmd_optimize::run(a),
         Some(Command::Costmap(a)) => cmd_costmap::run(a),
         Some(Command::Maps(a)) => cmd_maps::run(a),
         Some(Command::Track(a)) => cmd_track::run(a),

@@ -257,3 +257,59 @@ fn main_job_writes_the_figure() {
     assert!(out.contains("gradient") && out.contains("grid"));
     assert!(d.join("fig1-parking.svg").exists());
 }
+
+#[test]
+fn optimize_prints_the_documented_json() {
+    let sc = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/test-optim.toml");
+    let svg = tmp("optimize").join("band.svg");
+    let o = navband(&[
+        "optimize",
+        sc.to_str().unwrap(),
+        "--cycles",
+        "3",
+        "--json",
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    assert_eq!(v["status"], "ok");
+    for k in [
+        "poses",
+        "duration_s",
+        "min_clearance_m",
+        "max_speed_mps",
+        "max_abs_omega",
+        "max_abs_acc",
+        "limit_violation",
+    ] {
+        assert!(v[k].is_number(), "{k}");
+    }
+    for k in ["median", "p90", "max"] {
+        assert!(v["cycle_ms"][k].is_number(), "cycle_ms.{k}");
+    }
+    let traj = v["trajectory"].as_array().unwrap();
+    assert_eq!(traj.len() as u64, v["poses"].as_u64().unwrap());
+    assert_eq!(traj[0].as_array().unwrap().len(), 4);
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+    // A teb parameter file: unknown keys are reported, bad values are errors naming the key.
+    let d = tmp("tebparams");
+    let f = d.join("teb.yaml");
+    std::fs::write(&f, "TebLocalPlannerROS:\n  max_vel_x: 0.5\n  odom_topic: odom\n").unwrap();
+    let o = navband(&[
+        "optimize",
+        sc.to_str().unwrap(),
+        "--cycles",
+        "1",
+        "--json",
+        "--params",
+        f.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    assert_eq!(json(&o)["unknown_params"][0], "odom_topic");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("odom_topic"));
+    std::fs::write(&f, "TebLocalPlannerROS:\n  max_vel_x: -0.5\n").unwrap();
+    let o = navband(&["optimize", sc.to_str().unwrap(), "--params", f.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("max_vel_x"));
+}

@@ -5,9 +5,11 @@
 //! - [`map`]: occupancy grids, map loaders (ROS map_server, MovingAI, PNG), costmaps with
 //!   inflation, the exact Euclidean distance field.
 //! - [`obstacle`]: obstacle motion models and extraction from costmaps.
+//! - [`vehicle`]: kinematics and footprints.
 //! - [`global`]: the potential-field global planner of the paper (A*/Dijkstra expansion,
 //!   simple/quadratic potentials, gradient and grid tracebacks) and an exact octile A*.
-//! - [`scenario`]: built-in maps and scenarios.
+//! - [`teb`]: the Timed Elastic Band local planner.
+//! - [`scenario`]: scenario files and built-in maps.
 //! - [`track`]: Kalman filters, the multi-object tracker, simulated sensors, costmap perception
 //!   and the paper's filter experiments.
 //! - [`report`]: SVG and PNG figures.
@@ -24,4 +26,6 @@ pub mod map;
 pub mod obstacle;
 pub mod report;
 pub mod scenario;
+pub mod teb;
 pub mod track;
+pub mod vehicle;

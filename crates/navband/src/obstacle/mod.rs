@@ -3,5 +3,7 @@
 
 pub mod extract;
 mod motion;
+pub mod shape;
 
 pub use motion::ObstacleMotion;
+pub use shape::Shape;

@@ -1,3 +1,4 @@
-//! Built-in maps and scenarios.
+//! Scenario files and the built-in maps.
 
+pub mod file;
 pub mod parking;

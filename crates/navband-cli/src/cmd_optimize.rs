@@ -1,0 +1,115 @@
+//! `navband optimize`: warm-started TEB planning from a scenario's fixed start, as
+//! teb_local_planner's test_optim_node does.
+
+use crate::cli_map::write_out;
+use crate::Outcome;
+use anyhow::Context;
+use navband::report::band_svg::band_svg;
+use navband::scenario::file::Scenario;
+use navband::teb::{Request, TebPlanner};
+use serde_json::json;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Arguments of `navband optimize`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Scenario file (TOML), e.g. scenarios/test-optim.toml.
+    scenario: PathBuf,
+    /// Planning cycles, each warm-started from the previous band.
+    #[arg(long, default_value_t = 10)]
+    cycles: usize,
+    /// teb_local_planner parameter YAML applied over the scenario's parameters.
+    #[arg(long)]
+    params: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+    /// Draw the band as arrows and the obstacles with their safety circles into this SVG file.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+}
+
+/// Runs the subcommand; exit code 1 when the final plan is not feasible.
+pub fn run(a: Args) -> Outcome {
+    let sc = Scenario::load(&a.scenario)?;
+    let mut params = sc.planner.clone();
+    let mut unknown = Vec::new();
+    if let Some(f) = &a.params {
+        let text = std::fs::read_to_string(f).with_context(|| format!("cannot read {}", f.display()))?;
+        unknown = params.merge_yaml(&f.display().to_string(), &text)?;
+        for k in &unknown {
+            eprintln!("navband: {}: parameter `{k}` is not used by navband", f.display());
+        }
+    }
+    anyhow::ensure!(a.cycles >= 1, "--cycles: expected at least 1");
+    let mut planner = TebPlanner::new(params)?;
+    let obstacles = sc.frozen_obstacles();
+    let req = Request {
+        start: sc.start_pose(),
+        goal: sc.goal_pose(),
+        start_vel: (sc.start_velocity[0], sc.start_velocity[1]),
+        obstacles: &obstacles,
+        kinematics: sc.vehicle.kinematics,
+        footprint: sc.vehicle.footprint,
+        initial_path: None,
+    };
+    let mut ms = Vec::with_capacity(a.cycles);
+    let mut plan = None;
+    for _ in 0..a.cycles {
+        let t0 = Instant::now();
+        let p = planner.plan(&req);
+        ms.push(t0.elapsed().as_secs_f64() * 1e3);
+        plan = Some(p);
+    }
+    let plan = plan.unwrap_or_else(|| unreachable!("at least one cycle"));
+    ms.sort_by(f64::total_cmp);
+    let q = |p: f64| ms[((ms.len() - 1) as f64 * p).round() as usize];
+    if let Some(f) = &a.svg {
+        write_out(
+            f,
+            band_svg(&sc.name, &plan.band, &obstacles, planner.params.min_obstacle_dist).as_bytes(),
+        )?;
+    }
+    let fig = plan.figures;
+    let reason = match &plan.status {
+        navband::teb::Status::Infeasible(r) => Some(r.clone()),
+        navband::teb::Status::Ok => None,
+    };
+    if a.json {
+        let out = json!({
+            "status": plan.status.as_str(),
+            "reason": reason,
+            "poses": plan.band.len(),
+            "duration_s": plan.band.duration(),
+            "cycle_ms": {"median": q(0.5), "p90": q(0.9), "max": ms[ms.len() - 1]},
+            "min_clearance_m": fig.min_clearance_m,
+            "max_speed_mps": fig.max_speed_mps,
+            "max_abs_omega": fig.max_abs_omega,
+            "max_abs_acc": fig.max_abs_acc,
+            "limit_violation": fig.limit_violation,
+            "unknown_params": unknown,
+            "trajectory": plan.trajectory(),
+        });
+        println!("{out}");
+    } else {
+        println!(
+            "{}: {} ({}), {} poses, {:.2} s, clearance {:.3} m, max speed {:.3} m/s, limit violation {:.4}, cycle median {:.2} ms",
+            sc.name,
+            plan.status.as_str(),
+            reason.as_deref().unwrap_or("limits and clearance hold"),
+            plan.band.len(),
+            plan.band.duration(),
+            fig.min_clearance_m,
+            fig.max_speed_mps,
+            fig.limit_violation,
+            q(0.5)
+        );
+    }
+    Ok(if plan.status == navband::teb::Status::Ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

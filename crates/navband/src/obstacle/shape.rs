@@ -1,0 +1,132 @@
+//! Obstacle shapes and their distance kernels: the distance [m] from a point to the shape and
+//! its gradient with respect to the point (a pure function of shape and point).
+
+use crate::geom::Vec2;
+use serde::{Deserialize, Serialize};
+
+/// An obstacle's shape, in world coordinates at the obstacle's reference position.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Shape {
+    /// A point.
+    Point,
+    /// A circle of `radius` [m].
+    Circle {
+        /// Radius [m].
+        radius: f64,
+    },
+    /// A segment from `a` to `b`, relative to the reference position [m].
+    Segment {
+        /// First end [m].
+        a: Vec2,
+        /// Second end [m].
+        b: Vec2,
+    },
+    /// A convex or simple polygon, vertices relative to the reference position [m].
+    Polygon {
+        /// Vertices [m].
+        vertices: Vec<Vec2>,
+    },
+}
+
+/// Distance from `p` to segment [a, b] and its gradient with respect to `p`.
+fn segment(p: Vec2, a: Vec2, b: Vec2) -> (f64, Vec2) {
+    let ab = b - a;
+    let l2 = ab.dot(ab);
+    let t = if l2 > 0.0 {
+        ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let q = a + ab * t;
+    let d = p - q;
+    let n = d.norm();
+    if n > 1e-12 {
+        (n, d * (1.0 / n))
+    } else {
+        (0.0, Vec2::default())
+    }
+}
+
+fn inside_polygon(p: Vec2, v: &[Vec2]) -> bool {
+    let mut inside = false;
+    let mut j = v.len() - 1;
+    for i in 0..v.len() {
+        let (a, b) = (v[i], v[j]);
+        if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
+}
+
+impl Shape {
+    /// Distance [m] from `p` to the shape placed at `at` (0 inside), and d(distance)/dp.
+    pub fn distance(&self, at: Vec2, p: Vec2) -> (f64, Vec2) {
+        match self {
+            Self::Point => segment(p, at, at),
+            Self::Circle { radius } => {
+                let (d, g) = segment(p, at, at);
+                if d > *radius {
+                    (d - radius, g)
+                } else {
+                    (0.0, Vec2::default())
+                }
+            }
+            Self::Segment { a, b } => segment(p, at + *a, at + *b),
+            Self::Polygon { vertices } => {
+                if vertices.is_empty() {
+                    return segment(p, at, at);
+                }
+                let w: Vec<Vec2> = vertices.iter().map(|&v| at + v).collect();
+                if w.len() >= 3 && inside_polygon(p, &w) {
+                    return (0.0, Vec2::default());
+                }
+                let mut best = (f64::INFINITY, Vec2::default());
+                for i in 0..w.len() {
+                    let s = segment(p, w[i], w[(i + 1) % w.len()]);
+                    if s.0 < best.0 {
+                        best = s;
+                    }
+                }
+                best
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn distances_and_gradients() {
+        let at = Vec2::new(1.0, 1.0);
+        let shapes = [
+            Shape::Point,
+            Shape::Circle { radius: 0.3 },
+            Shape::Segment {
+                a: Vec2::new(-1.0, 0.0),
+                b: Vec2::new(1.0, 0.5),
+            },
+            Shape::Polygon {
+                vertices: vec![Vec2::new(-0.5, -0.5), Vec2::new(0.5, -0.5), Vec2::new(0.0, 0.6)],
+            },
+        ];
+        let eps = 1e-7;
+        for s in &shapes {
+            for p in [Vec2::new(3.0, 2.0), Vec2::new(-1.0, 0.3), Vec2::new(1.2, -2.0)] {
+                let (d, g) = s.distance(at, p);
+                let dx = (s.distance(at, p + Vec2::new(eps, 0.0)).0 - s.distance(at, p - Vec2::new(eps, 0.0)).0)
+                    / (2.0 * eps);
+                let dy = (s.distance(at, p + Vec2::new(0.0, eps)).0 - s.distance(at, p - Vec2::new(0.0, eps)).0)
+                    / (2.0 * eps);
+                assert!(d > 0.0);
+                assert!((g.x - dx).abs() < 1e-6 && (g.y - dy).abs() < 1e-6, "{s:?} {p:?}");
+            }
+        }
+        assert_eq!(shapes[3].distance(at, at).0, 0.0);
+        assert!((shapes[1].distance(at, Vec2::new(2.0, 1.0)).0 - 0.7).abs() < 1e-12);
+    }
+}

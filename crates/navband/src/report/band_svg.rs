@@ -1,0 +1,108 @@
+//! The band as the paper's Fig. 5 draws it: an arrow per pose, obstacles as dots with their
+//! safety circles (radius min_obstacle_dist), on a metric grid.
+
+use super::svg::text;
+use crate::teb::{Band, TebObstacle};
+use svg::node::element::{Circle, Line, Polygon, Rectangle};
+use svg::Document;
+
+/// An SVG of `band` and `obstacles` titled `title`.
+pub fn band_svg(title: &str, band: &Band, obstacles: &[TebObstacle], safety: f64) -> String {
+    let pts = band
+        .poses
+        .iter()
+        .map(|p| p.pos())
+        .chain(obstacles.iter().map(|o| o.position));
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for p in pts {
+        x0 = x0.min(p.x);
+        y0 = y0.min(p.y);
+        x1 = x1.max(p.x);
+        y1 = y1.max(p.y);
+    }
+    let m = safety + 0.5;
+    let (x0, y0, x1, y1) = (x0 - m, y0 - m, x1 + m, y1 + m);
+    let scale = 800.0 / (x1 - x0).max(1e-6);
+    let (w, h) = (800.0, (y1 - y0) * scale + 40.0);
+    let tx = |x: f64| (x - x0) * scale;
+    let ty = |y: f64| 40.0 + (y1 - y) * scale;
+    let mut doc = Document::new()
+        .set("viewBox", (0.0, 0.0, w, h))
+        .set("width", w)
+        .set("height", h)
+        .set("style", "background:white");
+    doc = doc.add(Rectangle::new().set("width", w).set("height", h).set("fill", "white"));
+    doc = doc.add(
+        text(
+            8.0,
+            22.0,
+            15.0,
+            &format!("{title}: {} poses, {:.2} s", band.len(), band.duration()),
+        )
+        .set("font-weight", "bold"),
+    );
+    for gx in (x0.ceil() as i64)..=(x1.floor() as i64) {
+        doc = doc.add(
+            Line::new()
+                .set("x1", tx(gx as f64))
+                .set("x2", tx(gx as f64))
+                .set("y1", ty(y1))
+                .set("y2", ty(y0))
+                .set("stroke", "#eee"),
+        );
+    }
+    for gy in (y0.ceil() as i64)..=(y1.floor() as i64) {
+        doc = doc.add(
+            Line::new()
+                .set("x1", 0)
+                .set("x2", w)
+                .set("y1", ty(gy as f64))
+                .set("y2", ty(gy as f64))
+                .set("stroke", "#eee"),
+        );
+    }
+    for o in obstacles {
+        let (cx, cy) = (tx(o.position.x), ty(o.position.y));
+        doc = doc.add(
+            Circle::new()
+                .set("cx", cx)
+                .set("cy", cy)
+                .set("r", safety * scale)
+                .set("fill", "#2b83ba")
+                .set("fill-opacity", 0.12)
+                .set("stroke", "#2b83ba"),
+        );
+        doc = doc.add(
+            Circle::new()
+                .set("cx", cx)
+                .set("cy", cy)
+                .set("r", 3.5)
+                .set("fill", "#2b83ba"),
+        );
+    }
+    let len = 0.18 * scale;
+    for p in &band.poses {
+        let (cx, cy) = (tx(p.x), ty(p.y));
+        let (c, s) = (p.theta.cos(), -p.theta.sin());
+        let (hx, hy) = (cx + c * len, cy + s * len);
+        doc = doc.add(
+            Line::new()
+                .set("x1", cx)
+                .set("y1", cy)
+                .set("x2", hx)
+                .set("y2", hy)
+                .set("stroke", "#d7191c")
+                .set("stroke-width", 1.6),
+        );
+        let (bx, by) = (hx - c * 6.0, hy - s * 6.0);
+        let head = format!(
+            "{hx:.1},{hy:.1} {:.1},{:.1} {:.1},{:.1}",
+            bx - s * 3.5,
+            by + c * 3.5,
+            bx + s * 3.5,
+            by - c * 3.5
+        );
+        doc = doc.add(Polygon::new().set("points", head).set("fill", "#d7191c"));
+    }
+    doc.to_string()
+}

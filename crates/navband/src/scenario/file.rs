@@ -1,0 +1,210 @@
+//! Scenario files (TOML, documented in docs/scenario.md): start, goal, vehicle, obstacles with
+//! their motion, an optional ROS map, and planner parameters under teb_local_planner's names.
+
+use crate::geom::{Pose2, Vec2};
+use crate::obstacle::{ObstacleMotion, Shape};
+use crate::teb::{TebObstacle, TebParams};
+use crate::vehicle::{Footprint, Kinematics};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// One obstacle of a scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleSpec {
+    /// Shape; a point when absent.
+    #[serde(default = "point")]
+    pub shape: Shape,
+    /// Position at t = 0 [m].
+    pub position: [f64; 2],
+    /// Velocity at t = 0 [m/s]; static when absent.
+    #[serde(default)]
+    pub velocity: Option<[f64; 2]>,
+    /// Constant acceleration [m/s²].
+    #[serde(default)]
+    pub acceleration: Option<[f64; 2]>,
+}
+
+fn point() -> Shape {
+    Shape::Point
+}
+
+/// The vehicle of a scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct VehicleSpec {
+    /// Kinematics.
+    pub kinematics: Kinematics,
+    /// Footprint.
+    pub footprint: Footprint,
+}
+
+/// A scenario file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name used in reports.
+    pub name: String,
+    /// One sentence for people.
+    #[serde(default)]
+    pub description: String,
+    /// Start pose [x m, y m, θ rad].
+    pub start: [f64; 3],
+    /// Goal pose [x m, y m, θ rad].
+    pub goal: [f64; 3],
+    /// Velocity at the start [v m/s, ω rad/s].
+    #[serde(default)]
+    pub start_velocity: [f64; 2],
+    /// The vehicle.
+    #[serde(default)]
+    pub vehicle: VehicleSpec,
+    /// Obstacles.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleSpec>,
+    /// A ROS map_server YAML for walls, relative to the scenario file.
+    #[serde(default)]
+    pub map: Option<PathBuf>,
+    /// Planner parameters (teb_local_planner names).
+    #[serde(default)]
+    pub planner: TebParams,
+}
+
+/// Why a scenario file is unusable.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// Malformed TOML, an unknown field or a value of the wrong type.
+    #[error("{path}: {msg}")]
+    Toml {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message (names the field, line and column).
+        msg: String,
+    },
+    /// A value outside its domain.
+    #[error("{path}: field `{field}`: expected {expected}")]
+    Field {
+        /// The file.
+        path: PathBuf,
+        /// The field.
+        field: String,
+        /// Its domain.
+        expected: String,
+    },
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(path, &text)
+    }
+
+    /// Parses and validates scenario text; `path` names it in errors.
+    pub fn parse(path: &Path, text: &str) -> Result<Self, ScenarioError> {
+        let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Toml {
+            path: path.to_path_buf(),
+            msg: e.to_string(),
+        })?;
+        let bad = |field: &str, expected: &str| ScenarioError::Field {
+            path: path.to_path_buf(),
+            field: field.into(),
+            expected: expected.into(),
+        };
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !finite(&s.start) || !finite(&s.goal) || !finite(&s.start_velocity) {
+            return Err(bad("start", "finite numbers in start, goal and start_velocity"));
+        }
+        for (i, o) in s.obstacles.iter().enumerate() {
+            let ok = finite(&o.position)
+                && o.velocity.is_none_or(|v| finite(&v))
+                && o.acceleration.is_none_or(|v| finite(&v));
+            if !ok {
+                return Err(bad(
+                    &format!("obstacles[{i}]"),
+                    "finite position, velocity and acceleration",
+                ));
+            }
+            if let Shape::Circle { radius } = o.shape {
+                if !(radius.is_finite() && radius >= 0.0) {
+                    return Err(bad(&format!("obstacles[{i}].shape.radius"), "a finite number >= 0 [m]"));
+                }
+            }
+        }
+        if let Footprint::Circular { radius } = s.vehicle.footprint {
+            if !(radius.is_finite() && radius >= 0.0) {
+                return Err(bad("vehicle.footprint.radius", "a finite number >= 0 [m]"));
+            }
+        }
+        if let Kinematics::CarLike {
+            min_turning_radius,
+            wheelbase,
+        } = s.vehicle.kinematics
+        {
+            if !(min_turning_radius.is_finite() && min_turning_radius > 0.0 && wheelbase.is_finite()) {
+                return Err(bad(
+                    "vehicle.kinematics",
+                    "min_turning_radius > 0 and a finite wheelbase [m]",
+                ));
+            }
+        }
+        s.planner
+            .validate(&path.display().to_string())
+            .map_err(|e| ScenarioError::Field {
+                path: path.to_path_buf(),
+                field: "planner".into(),
+                expected: e.to_string(),
+            })?;
+        Ok(s)
+    }
+
+    /// Start pose.
+    pub fn start_pose(&self) -> Pose2 {
+        Pose2::new(self.start[0], self.start[1], self.start[2])
+    }
+    /// Goal pose.
+    pub fn goal_pose(&self) -> Pose2 {
+        Pose2::new(self.goal[0], self.goal[1], self.goal[2])
+    }
+    /// Each obstacle's motion model.
+    pub fn motions(&self) -> Vec<ObstacleMotion> {
+        self.obstacles
+            .iter()
+            .map(|o| {
+                let position = Vec2::new(o.position[0], o.position[1]);
+                let v = o.velocity.map(|v| Vec2::new(v[0], v[1]));
+                let a = o.acceleration.map(|a| Vec2::new(a[0], a[1]));
+                match (v, a) {
+                    (_, Some(acceleration)) => ObstacleMotion::ConstantAcceleration {
+                        position,
+                        velocity: v.unwrap_or_default(),
+                        acceleration,
+                    },
+                    (Some(velocity), None) => ObstacleMotion::ConstantVelocity { position, velocity },
+                    (None, None) => ObstacleMotion::Static { position },
+                }
+            })
+            .collect()
+    }
+    /// The obstacles frozen at their t = 0 positions (moving obstacles are predicted in the
+    /// optimiser by the homotopy/dynamic issue; here they are static).
+    pub fn frozen_obstacles(&self) -> Vec<TebObstacle> {
+        self.obstacles
+            .iter()
+            .map(|o| TebObstacle {
+                shape: o.shape.clone(),
+                position: Vec2::new(o.position[0], o.position[1]),
+            })
+            .collect()
+    }
+}

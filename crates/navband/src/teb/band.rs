@@ -1,0 +1,174 @@
+//! The band: poses (x, y, θ) and the time intervals ΔT_k between them, its initialisation and
+//! its resize — with the paper's trajectory density, which sets a shorter reference interval
+//! where the band bends.
+
+use crate::geom::{normalize_angle, Pose2, Vec2};
+
+/// Poses and time intervals: `dts[k]` [s] is the time from `poses[k]` to `poses[k + 1]`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Band {
+    /// Poses [m, m, rad]; the first and the last are fixed during optimisation.
+    pub poses: Vec<Pose2>,
+    /// Time intervals [s], one fewer than poses.
+    pub dts: Vec<f64>,
+}
+
+impl Band {
+    /// A straight band from `start` to `goal`, poses every `step` [m] heading along the line
+    /// (the ends keep their headings), each interval `dt` [s]; at least `min_samples` poses.
+    pub fn straight(start: Pose2, goal: Pose2, step: f64, dt: f64, min_samples: usize) -> Self {
+        Self::through(&[start.pos(), goal.pos()], start, goal, step, dt, min_samples)
+    }
+
+    /// A band along the polyline `path` [m] (first point = start, last = goal), resampled every
+    /// `step` [m], with intervals `dt` [s].
+    pub fn through(path: &[Vec2], start: Pose2, goal: Pose2, step: f64, dt: f64, min_samples: usize) -> Self {
+        let total = crate::global::path::length(path);
+        let n_seg = ((total / step.max(1e-6)).ceil() as usize).max(min_samples.max(2) - 1);
+        let spacing = total / n_seg as f64;
+        let mut pts = crate::global::path::resample(path, spacing.max(1e-9));
+        if pts.len() < 2 {
+            pts = vec![start.pos(), goal.pos()];
+        }
+        while pts.len() < min_samples.max(2) {
+            // Degenerate (start == goal): repeat the goal.
+            pts.push(goal.pos());
+        }
+        let n = pts.len();
+        let mut poses: Vec<Pose2> = (0..n)
+            .map(|i| {
+                let d = if i + 1 < n {
+                    pts[i + 1] - pts[i]
+                } else {
+                    pts[i] - pts[i - 1]
+                };
+                let th = if d.norm() > 1e-9 { d.angle() } else { goal.theta };
+                Pose2::new(pts[i].x, pts[i].y, th)
+            })
+            .collect();
+        poses[0] = start;
+        poses[n - 1] = goal;
+        Self {
+            dts: vec![dt; n - 1],
+            poses,
+        }
+    }
+
+    /// Number of poses.
+    pub fn len(&self) -> usize {
+        self.poses.len()
+    }
+
+    /// True when the band has no poses.
+    pub fn is_empty(&self) -> bool {
+        self.poses.is_empty()
+    }
+
+    /// Total duration [s].
+    pub fn duration(&self) -> f64 {
+        self.dts.iter().sum()
+    }
+
+    /// Curvature of interval k, |Δθ_k| / ‖d_k‖ [1/m] (‖d_k‖ floored at 1 mm): the paper's
+    /// 1/ρ_k of eq. 3.
+    pub fn curvature(&self, k: usize) -> f64 {
+        let (a, b) = (self.poses[k], self.poses[k + 1]);
+        let d = a.pos().dist(b.pos()).max(1e-3);
+        normalize_angle(b.theta - a.theta).abs() / d
+    }
+
+    /// The density weight of interval k: 1 + gain · curvature (the paper's eq. 4 with a unit
+    /// base so that straight intervals keep a time cost), or 1 without density.
+    pub fn density_weight(&self, k: usize, density: bool, gain: f64) -> f64 {
+        if density {
+            1.0 + gain * self.curvature(k)
+        } else {
+            1.0
+        }
+    }
+
+    /// One resize pass: an interval longer than its reference + hysteresis is split, one shorter
+    /// than its reference − hysteresis is merged with the next when the merged interval stays
+    /// within both references + hysteresis; the reference of interval k is
+    /// `dt_ref / density_weight(k)`, so bends keep short intervals. Returns whether it changed.
+    pub fn resize(&mut self, dt_ref: f64, hysteresis: f64, min: usize, max: usize, density: bool, gain: f64) -> bool {
+        let mut changed = false;
+        let mut k = 0;
+        while k < self.dts.len() {
+            let reference = dt_ref / self.density_weight(k, density, gain);
+            let dt = self.dts[k];
+            if dt > reference + hysteresis && self.poses.len() < max {
+                let (a, b) = (self.poses[k], self.poses[k + 1]);
+                let mid = Pose2::new(
+                    0.5 * (a.x + b.x),
+                    0.5 * (a.y + b.y),
+                    normalize_angle(a.theta + 0.5 * normalize_angle(b.theta - a.theta)),
+                );
+                self.poses.insert(k + 1, mid);
+                self.dts[k] = 0.5 * dt;
+                self.dts.insert(k + 1, 0.5 * dt);
+                changed = true;
+                k += 2;
+            } else if dt < reference - hysteresis
+                && self.poses.len() > min
+                && k + 1 < self.dts.len()
+                && dt + self.dts[k + 1]
+                    <= reference.min(dt_ref / self.density_weight(k + 1, density, gain)) + hysteresis
+            {
+                self.poses.remove(k + 1);
+                let next = self.dts.remove(k + 1);
+                self.dts[k] = dt + next;
+                changed = true;
+                k += 1;
+            } else {
+                k += 1;
+            }
+        }
+        changed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn straight_band_spacing_and_ends() {
+        let b = Band::straight(Pose2::new(-4.0, 0.0, 0.3), Pose2::new(4.0, 0.0, -0.2), 0.12, 0.3, 3);
+        assert_eq!(b.poses.len(), 68);
+        assert_eq!(b.poses[0].theta, 0.3);
+        assert_eq!(b.poses[67].theta, -0.2);
+        assert!((b.duration() - 67.0 * 0.3).abs() < 1e-9);
+    }
+
+    #[test]
+    fn resize_splits_long_and_merges_short_intervals_with_density_in_bends() {
+        let mut b = Band::straight(Pose2::new(0.0, 0.0, 0.0), Pose2::new(4.0, 0.0, 0.0), 1.0, 1.0, 3);
+        assert!(b.resize(0.3, 0.1, 3, 100, false, 1.0));
+        assert!(b.dts.iter().all(|&d| d <= 0.5 + 1e-12));
+        let mut c = b.clone();
+        c.dts.iter_mut().for_each(|d| *d = 0.05);
+        c.resize(0.3, 0.1, 3, 100, false, 1.0);
+        assert!(c.len() < b.len());
+        // A bend: the density reference is shorter there, so it keeps more poses.
+        let mut bend = Band::through(
+            &[Vec2::new(0.0, 0.0), Vec2::new(2.0, 0.0), Vec2::new(2.0, 2.0)],
+            Pose2::new(0.0, 0.0, 0.0),
+            Pose2::new(2.0, 2.0, 1.57),
+            0.1,
+            0.3,
+            3,
+        );
+        bend.dts.iter_mut().for_each(|d| *d = 0.15);
+        let mut plain = bend.clone();
+        bend.resize(0.3, 0.1, 3, 500, true, 2.0);
+        plain.resize(0.3, 0.1, 3, 500, false, 2.0);
+        let near = |b: &Band| {
+            b.poses
+                .iter()
+                .filter(|q| q.pos().dist(Vec2::new(2.0, 0.0)) < 0.35)
+                .count()
+        };
+        assert!(near(&bend) > near(&plain), "{} vs {}", near(&bend), near(&plain));
+    }
+}

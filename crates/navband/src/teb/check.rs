@@ -1,0 +1,152 @@
+//! What a returned band is checked against: velocities, accelerations and turning radius from
+//! its poses and intervals, the dense clearance along the interpolated trajectory (samples at
+//! most 5 cm apart, footprint included), and a time-scaling pass that makes the limits hold.
+
+use super::band::Band;
+use super::optimizer::TebObstacle;
+use super::params::TebParams;
+use super::terms::obstacle::clearance;
+use super::terms::velocity::{speed, turn_rate};
+use crate::geom::normalize_angle;
+use serde::Serialize;
+
+/// Figures of a band.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Figures {
+    /// Largest |speed| [m/s].
+    pub max_speed_mps: f64,
+    /// Largest |turn rate| [rad/s].
+    pub max_abs_omega: f64,
+    /// Largest |translational acceleration| [m/s²], start and goal included.
+    pub max_abs_acc: f64,
+    /// Largest |angular acceleration| [rad/s²].
+    pub max_abs_alpha: f64,
+    /// Largest relative excess over any limit (0 when none).
+    pub limit_violation: f64,
+    /// Smallest footprint clearance along the interpolated trajectory [m].
+    pub min_clearance_m: f64,
+}
+
+fn speeds(b: &Band) -> Vec<(f64, f64)> {
+    (0..b.dts.len())
+        .map(|k| {
+            let (a, c) = (b.poses[k], b.poses[k + 1]);
+            let (v, _) = speed(&[a.x, a.y, a.theta, c.x, c.y, c.theta, b.dts[k]]);
+            let (w, _) = turn_rate(a.theta, c.theta, b.dts[k]);
+            (v, w)
+        })
+        .collect()
+}
+
+/// Accelerations (linear, angular) at each junction, with the start (from `v0`) and the goal
+/// (to rest unless `free_goal_vel`).
+fn accelerations(b: &Band, v0: (f64, f64), free_goal_vel: bool) -> Vec<(f64, f64)> {
+    let vw = speeds(b);
+    let mut out = Vec::with_capacity(vw.len() + 1);
+    out.push(((vw[0].0 - v0.0) / b.dts[0], (vw[0].1 - v0.1) / b.dts[0]));
+    for k in 0..vw.len().saturating_sub(1) {
+        let s = 0.5 * (b.dts[k] + b.dts[k + 1]);
+        out.push(((vw[k + 1].0 - vw[k].0) / s, (vw[k + 1].1 - vw[k].1) / s));
+    }
+    if !free_goal_vel {
+        let k = vw.len() - 1;
+        out.push((-vw[k].0 / b.dts[k], -vw[k].1 / b.dts[k]));
+    }
+    out
+}
+
+/// Dense clearance [m] of the band from the obstacles, footprint `radius` [m], sampling each
+/// interval at most `step` [m] apart.
+pub fn dense_clearance(b: &Band, obstacles: &[TebObstacle], radius: f64, step: f64) -> f64 {
+    let mut best = f64::INFINITY;
+    for k in 0..b.dts.len() {
+        let (a, c) = (b.poses[k].pos(), b.poses[k + 1].pos());
+        let m = ((a.dist(c) / step).ceil() as usize).max(1);
+        for i in 0..=m {
+            let q = a + (c - a) * (i as f64 / m as f64);
+            for o in obstacles {
+                best = best.min(clearance(&o.shape, o.position, q, radius).0);
+            }
+        }
+    }
+    best
+}
+
+/// The figures of `b`.
+pub fn figures(b: &Band, p: &TebParams, v0: (f64, f64), obstacles: &[TebObstacle], radius: f64) -> Figures {
+    let vw = speeds(b);
+    let acc = accelerations(b, v0, p.free_goal_vel);
+    let max_speed = vw.iter().map(|v| v.0.abs()).fold(0.0, f64::max);
+    let max_fwd = vw.iter().map(|v| v.0).fold(0.0, f64::max);
+    let max_back = vw.iter().map(|v| -v.0).fold(0.0, f64::max);
+    let max_w = vw.iter().map(|v| v.1.abs()).fold(0.0, f64::max);
+    let max_a = acc.iter().map(|a| a.0.abs()).fold(0.0, f64::max);
+    let max_al = acc.iter().map(|a| a.1.abs()).fold(0.0, f64::max);
+    let excess = |v: f64, lim: f64| if lim > 0.0 { (v / lim - 1.0).max(0.0) } else { 0.0 };
+    let mut viol = excess(max_fwd, p.max_vel_x)
+        .max(if p.max_vel_x_backwards > 0.0 {
+            excess(max_back, p.max_vel_x_backwards)
+        } else {
+            0.0
+        })
+        .max(excess(max_w, p.max_vel_theta))
+        .max(excess(max_a, p.acc_lim_x))
+        .max(excess(max_al, p.acc_lim_theta));
+    if p.min_turning_radius > 0.0 {
+        for k in 0..b.dts.len() {
+            let (a, c) = (b.poses[k], b.poses[k + 1]);
+            let dth = normalize_angle(c.theta - a.theta).abs();
+            if dth > 1e-9 {
+                viol = viol.max(excess(p.min_turning_radius, a.pos().dist(c.pos()) / dth));
+            }
+        }
+    }
+    Figures {
+        max_speed_mps: max_speed,
+        max_abs_omega: max_w,
+        max_abs_acc: max_a,
+        max_abs_alpha: max_al,
+        limit_violation: viol,
+        min_clearance_m: dense_clearance(b, obstacles, radius, 0.05),
+    }
+}
+
+/// Stretches intervals until the velocity and acceleration limits hold (to 0.5%), keeping the
+/// path: only time changes. At most `rounds` passes; returns the remaining violation.
+pub fn time_scale(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) -> f64 {
+    let tight = 0.995;
+    for _ in 0..rounds {
+        let mut changed = false;
+        for k in 0..b.dts.len() {
+            let (a, c) = (b.poses[k], b.poses[k + 1]);
+            let dist = a.pos().dist(c.pos());
+            let dth = normalize_angle(c.theta - a.theta).abs();
+            let (v, _) = speed(&[a.x, a.y, a.theta, c.x, c.y, c.theta, b.dts[k]]);
+            let vmax = if v < 0.0 { p.max_vel_x_backwards } else { p.max_vel_x };
+            let need = (dist / (tight * vmax)).max(dth / (tight * p.max_vel_theta));
+            if b.dts[k] < need {
+                b.dts[k] = need;
+                changed = true;
+            }
+        }
+        let acc = accelerations(b, v0, p.free_goal_vel);
+        let n = b.dts.len();
+        for (j, &(a, al)) in acc.iter().enumerate() {
+            let r = (a.abs() / (tight * p.acc_lim_x)).max(al.abs() / (tight * p.acc_lim_theta));
+            if r > 1.0 {
+                // Junction j joins intervals j-1 and j (start: 0; goal: n-1).
+                let f = r.sqrt().min(1.5);
+                let lo = j.saturating_sub(1);
+                let hi = j.min(n - 1);
+                for dt in &mut b.dts[lo..=hi] {
+                    *dt *= f;
+                }
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    figures(b, p, v0, &[], 0.0).limit_violation
+}

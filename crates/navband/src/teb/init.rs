@@ -1,0 +1,91 @@
+//! Initial paths that go around obstacles instead of through them: a straight band through a
+//! point obstacle is symmetric, its clearance gradient has no sideways component, and the
+//! optimiser would leave the poses straddling the obstacle (teb_local_planner's failure on the
+//! paper's static scenario). Each blocking obstacle gets a waypoint beside it, on the side the
+//! line already passes, until the polyline is clear.
+
+use super::optimizer::TebObstacle;
+use super::terms::obstacle::clearance;
+use crate::geom::Vec2;
+use crate::obstacle::Shape;
+
+/// Extent of a shape about its position [m], for placing a waypoint beside it.
+fn extent(s: &Shape) -> f64 {
+    match s {
+        Shape::Point => 0.0,
+        Shape::Circle { radius } => *radius,
+        Shape::Segment { a, b } => a.norm().max(b.norm()),
+        Shape::Polygon { vertices } => vertices.iter().map(|v| v.norm()).fold(0.0, f64::max),
+    }
+}
+
+/// The smallest clearance of the polyline, sampled every 5 cm, with the obstacle and segment.
+fn worst(path: &[Vec2], obstacles: &[TebObstacle], radius: f64) -> Option<(f64, usize, usize)> {
+    let mut best: Option<(f64, usize, usize)> = None;
+    for s in 0..path.len() - 1 {
+        let (a, b) = (path[s], path[s + 1]);
+        let m = ((a.dist(b) / 0.05).ceil() as usize).max(1);
+        for i in 0..=m {
+            let q = a + (b - a) * (i as f64 / m as f64);
+            for (j, o) in obstacles.iter().enumerate() {
+                let c = clearance(&o.shape, o.position, q, radius).0;
+                if best.is_none_or(|(bc, _, _)| c < bc) {
+                    best = Some((c, j, s));
+                }
+            }
+        }
+    }
+    best
+}
+
+/// A polyline from `start` to `goal` [m] keeping at least `clear` [m] from every obstacle where
+/// a few waypoints can achieve it (at most 8); the straight line when it is already clear.
+pub fn detour(start: Vec2, goal: Vec2, obstacles: &[TebObstacle], radius: f64, clear: f64) -> Vec<Vec2> {
+    let mut path = vec![start, goal];
+    for _ in 0..8 {
+        let Some((c, j, s)) = worst(&path, obstacles, radius) else {
+            break;
+        };
+        if c >= clear {
+            break;
+        }
+        let (a, b) = (path[s], path[s + 1]);
+        let d = b - a;
+        let len = d.norm();
+        if len < 1e-9 {
+            break;
+        }
+        let u = d * (1.0 / len);
+        let nrm = Vec2::new(-u.y, u.x);
+        let o = obstacles[j].position;
+        let lateral = (o - a).dot(nrm);
+        // Pass on the side the segment already is; exactly on the line, pass left.
+        let side = if lateral > 1e-9 { -1.0 } else { 1.0 };
+        let along = (o - a).dot(u).clamp(0.0, len);
+        let offset = 1.3 * (clear + radius + extent(&obstacles[j].shape));
+        // The point beside the obstacle, `offset` from it across the segment.
+        let w = a + u * along + nrm * (lateral + side * offset);
+        path.insert(s + 1, w);
+    }
+    path
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn goes_around_an_obstacle_on_the_line() {
+        let obs = [TebObstacle {
+            shape: Shape::Point,
+            position: Vec2::new(-2.0, 0.0),
+        }];
+        let p = detour(Vec2::new(-4.0, 0.0), Vec2::new(4.0, 0.0), &obs, 0.0, 0.6);
+        assert!(p.len() >= 3);
+        let (c, _, _) = worst(&p, &obs, 0.0).unwrap();
+        assert!(c >= 0.6, "{c}");
+        // Already clear: unchanged.
+        let q = detour(Vec2::new(-4.0, 2.0), Vec2::new(4.0, 2.0), &obs, 0.0, 0.6);
+        assert_eq!(q.len(), 2);
+    }
+}

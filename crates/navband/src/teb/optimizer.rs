@@ -1,0 +1,377 @@
+//! The band's optimisation: teb's outer loop (resize, re-linearise, raise the obstacle weight)
+//! around Levenberg-Marquardt inner iterations on the banded Gauss-Newton system. Buffers live in
+//! [`Workspace`] and are reused across calls.
+
+use super::band::Band;
+use super::params::TebParams;
+use super::solver::BandMatrix;
+use super::terms::{self, pdt, px, Sink};
+use crate::geom::{normalize_angle, Vec2};
+use crate::obstacle::Shape;
+
+/// An obstacle as the optimiser sees it: a shape at a position (static in this layer).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TebObstacle {
+    /// Shape about `position`.
+    pub shape: Shape,
+    /// Reference position [m].
+    pub position: Vec2,
+}
+
+/// What the optimisation needs besides the band.
+#[derive(Debug, Clone, Copy)]
+pub struct Context<'a> {
+    /// Parameters.
+    pub params: &'a TebParams,
+    /// Obstacles.
+    pub obstacles: &'a [TebObstacle],
+    /// Footprint radius [m].
+    pub radius: f64,
+    /// Velocity at the start: forward speed [m/s] and turn rate [rad/s].
+    pub start_vel: (f64, f64),
+    /// Minimum turning radius [m] (0: differential drive).
+    pub r_min: f64,
+}
+
+/// Reusable buffers.
+#[derive(Debug, Default)]
+pub struct Workspace {
+    h: BandMatrix,
+    hf: BandMatrix,
+    diag: Vec<f64>,
+    g: Vec<f64>,
+    delta: Vec<f64>,
+    trial: Band,
+    weights: Vec<f64>,
+}
+
+/// Statistics of one optimisation.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct OptStats {
+    /// Final cost Σ r².
+    pub cost: f64,
+    /// Accepted LM steps.
+    pub accepted: usize,
+    /// Linear solves.
+    pub solves: usize,
+}
+
+/// Evaluates the cost of `band`; with `lin`, also fills the gradient and the normal matrix.
+#[allow(clippy::needless_range_loop)] // k indexes poses, intervals and weights together
+fn evaluate(
+    band: &Band,
+    ctx: &Context,
+    weights: &[f64],
+    w_obst: f64,
+    lin: Option<(&mut BandMatrix, &mut [f64])>,
+) -> f64 {
+    let p = ctx.params;
+    let eps = p.penalty_epsilon;
+    let mut sink = Sink { cost: 0.0, lin };
+    let n = band.len();
+    let pose = |k: usize| band.poses[k];
+    for k in 0..n - 1 {
+        let (a, b, dt) = (pose(k), pose(k + 1), band.dts[k]);
+        let z7 = [a.x, a.y, a.theta, b.x, b.y, b.theta, dt];
+        let i7 = [
+            px(k),
+            px(k) + 1,
+            px(k) + 2,
+            px(k + 1),
+            px(k + 1) + 1,
+            px(k + 1) + 2,
+            pdt(k),
+        ];
+        terms::velocity::add(
+            &mut sink,
+            &z7,
+            i7,
+            p.max_vel_x,
+            p.max_vel_x_backwards,
+            p.max_vel_theta,
+            eps,
+            p.weight_max_vel_x,
+            p.weight_max_vel_theta,
+        );
+        let z6 = [a.x, a.y, a.theta, b.x, b.y, b.theta];
+        let i6 = [i7[0], i7[1], i7[2], i7[3], i7[4], i7[5]];
+        terms::kinematics::add(
+            &mut sink,
+            &z6,
+            i6,
+            ctx.r_min,
+            p.weight_kinematics_nh,
+            p.weight_kinematics_forward_drive,
+            p.weight_kinematics_turning_radius,
+        );
+        terms::time_optimal::add(&mut sink, dt, pdt(k), p.weight_optimaltime, weights[k]);
+        if k == 0 {
+            terms::acceleration::add_boundary(
+                &mut sink,
+                &z7,
+                i7,
+                ctx.start_vel.0,
+                ctx.start_vel.1,
+                true,
+                p.acc_lim_x,
+                p.acc_lim_theta,
+                eps,
+                p.weight_acc_lim_x,
+                p.weight_acc_lim_theta,
+            );
+        }
+        if k == n - 2 && !p.free_goal_vel {
+            terms::acceleration::add_boundary(
+                &mut sink,
+                &z7,
+                i7,
+                0.0,
+                0.0,
+                false,
+                p.acc_lim_x,
+                p.acc_lim_theta,
+                eps,
+                p.weight_acc_lim_x,
+                p.weight_acc_lim_theta,
+            );
+        }
+        if k + 2 < n {
+            let c = pose(k + 2);
+            let z11 = [
+                a.x,
+                a.y,
+                a.theta,
+                dt,
+                b.x,
+                b.y,
+                b.theta,
+                band.dts[k + 1],
+                c.x,
+                c.y,
+                c.theta,
+            ];
+            let b0 = px(k);
+            let i11 = [
+                b0,
+                b0 + 1,
+                b0 + 2,
+                b0 + 3,
+                b0 + 4,
+                b0 + 5,
+                b0 + 6,
+                b0 + 7,
+                b0 + 8,
+                b0 + 9,
+                b0 + 10,
+            ];
+            terms::acceleration::add(
+                &mut sink,
+                &z11,
+                i11,
+                p.acc_lim_x,
+                p.acc_lim_theta,
+                eps,
+                p.weight_acc_lim_x,
+                p.weight_acc_lim_theta,
+            );
+        }
+    }
+    let cutoff = p.obstacle_association_cutoff_factor * p.min_obstacle_dist;
+    for k in 1..n - 1 {
+        let q = pose(k).pos();
+        for o in ctx.obstacles {
+            let (c, _) = terms::obstacle::clearance(&o.shape, o.position, q, ctx.radius);
+            if c > cutoff {
+                continue;
+            }
+            terms::obstacle::add(
+                &mut sink,
+                &o.shape,
+                o.position,
+                q,
+                [px(k), px(k) + 1],
+                ctx.radius,
+                p.min_obstacle_dist,
+                p.inflation_dist,
+                eps,
+                w_obst,
+                p.weight_inflation,
+            );
+        }
+    }
+    sink.cost
+}
+
+/// Runs teb's outer loop on `band` in place.
+pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats {
+    let p = ctx.params;
+    let mut stats = OptStats::default();
+    let mut w_obst = p.weight_obstacle;
+    let mut converged = false;
+    for _outer in 0..p.no_outer_iterations {
+        let resized = p.teb_autosize
+            && band.resize(
+                p.dt_ref,
+                p.dt_hysteresis,
+                p.min_samples,
+                p.max_samples,
+                p.trajectory_density,
+                p.trajectory_density_gain,
+            );
+        // A warm band that neither changed size nor moved in the last inner loop is done.
+        if converged && !resized {
+            break;
+        }
+        converged = false;
+        let n = band.len();
+        ws.weights.clear();
+        ws.weights
+            .extend((0..n - 1).map(|k| band.density_weight(k, p.trajectory_density, p.trajectory_density_gain)));
+        let dim = 4 * n - 1;
+        let mut lambda = 1e-4;
+        for _inner in 0..p.no_inner_iterations {
+            ws.h.reset(dim);
+            ws.g.clear();
+            ws.g.resize(dim, 0.0);
+            let cost = evaluate(band, ctx, &ws.weights, w_obst, Some((&mut ws.h, &mut ws.g)));
+            stats.cost = cost;
+            for fixed in [0, 1, 2, px(n - 1), px(n - 1) + 1, px(n - 1) + 2] {
+                ws.h.fix(fixed);
+                ws.g[fixed] = 0.0;
+            }
+            ws.diag.clear();
+            ws.diag.extend((0..dim).map(|i| ws.h.get(i, i)));
+            let mut improved = false;
+            for _try in 0..6 {
+                ws.h.damp(&ws.diag, lambda);
+                ws.hf.copy_from(&ws.h);
+                stats.solves += 1;
+                if !ws.hf.cholesky() {
+                    lambda *= 10.0;
+                    continue;
+                }
+                ws.delta.clear();
+                ws.delta.extend(ws.g.iter().map(|v| -v));
+                ws.hf.solve(&mut ws.delta);
+                ws.trial.clone_from(band);
+                for k in 0..n {
+                    let q = &mut ws.trial.poses[k];
+                    q.x += ws.delta[px(k)];
+                    q.y += ws.delta[px(k) + 1];
+                    q.theta = normalize_angle(q.theta + ws.delta[px(k) + 2]);
+                    if k + 1 < n {
+                        ws.trial.dts[k] = (ws.trial.dts[k] + ws.delta[pdt(k)]).max(1e-3);
+                    }
+                }
+                let c = evaluate(&ws.trial, ctx, &ws.weights, w_obst, None);
+                if c < cost {
+                    std::mem::swap(band, &mut ws.trial);
+                    stats.cost = c;
+                    stats.accepted += 1;
+                    lambda = (lambda * 0.3).max(1e-9);
+                    improved = true;
+                    // Relative decrease below 1e-6: converged at this weight.
+                    converged = cost - c <= 1e-6 * cost.max(1e-12);
+                    break;
+                }
+                lambda *= 5.0;
+            }
+            if !improved {
+                converged = true;
+                break;
+            }
+            if converged {
+                break;
+            }
+        }
+        if !converged {
+            w_obst *= p.weight_adapt_factor;
+        }
+    }
+    stats
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::Pose2;
+    use rand::{Rng, SeedableRng};
+
+    #[allow(clippy::needless_range_loop)]
+    /// The assembled gradient 2 Jᵀr equals the finite-difference gradient of the cost, and JᵀJ is
+    /// symmetric positive semi-definite: every term's Jacobian is wired to the right variables.
+    #[test]
+    fn assembled_gradient_matches_finite_differences() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(31);
+        let mut band = Band::straight(Pose2::new(-1.0, 0.0, 0.2), Pose2::new(1.5, 0.3, -0.1), 0.2, 0.3, 3);
+        for q in band.poses.iter_mut().skip(1).rev().skip(1) {
+            q.x += rng.random_range(-0.05..0.05);
+            q.y += rng.random_range(-0.05..0.05);
+            q.theta += rng.random_range(-0.3..0.3);
+        }
+        for dt in &mut band.dts {
+            *dt = rng.random_range(0.2..0.5);
+        }
+        let params = TebParams {
+            max_vel_x: 0.3,
+            ..TebParams::default()
+        };
+        let obstacles = [TebObstacle {
+            shape: Shape::Circle { radius: 0.1 },
+            position: Vec2::new(0.2, 0.45),
+        }];
+        let ctx = Context {
+            params: &params,
+            obstacles: &obstacles,
+            radius: 0.1,
+            start_vel: (0.1, 0.0),
+            r_min: 0.0,
+        };
+        let weights: Vec<f64> = (0..band.dts.len()).map(|k| band.density_weight(k, true, 1.0)).collect();
+        let n = band.len();
+        let dim = 4 * n - 1;
+        let mut h = BandMatrix::default();
+        h.reset(dim);
+        let mut g = vec![0.0; dim];
+        evaluate(&band, &ctx, &weights, 50.0, Some((&mut h, &mut g)));
+        let get = |b: &Band, i: usize| {
+            if i % 4 == 3 {
+                b.dts[i / 4]
+            } else {
+                [b.poses[i / 4].x, b.poses[i / 4].y, b.poses[i / 4].theta][i % 4]
+            }
+        };
+        let set = |b: &mut Band, i: usize, v: f64| {
+            if i % 4 == 3 {
+                b.dts[i / 4] = v;
+            } else {
+                let q = &mut b.poses[i / 4];
+                match i % 4 {
+                    0 => q.x = v,
+                    1 => q.y = v,
+                    _ => q.theta = v,
+                }
+            }
+        };
+        let eps = 1e-6;
+        for i in 0..dim {
+            let x = get(&band, i);
+            let mut b1 = band.clone();
+            set(&mut b1, i, x + eps);
+            let mut b2 = band.clone();
+            set(&mut b2, i, x - eps);
+            let num =
+                (evaluate(&b1, &ctx, &weights, 50.0, None) - evaluate(&b2, &ctx, &weights, 50.0, None)) / (2.0 * eps);
+            assert!(
+                (2.0 * g[i] - num).abs() <= 1e-4 * (1.0 + num.abs()),
+                "variable {i}: 2Jᵀr {} vs numeric {num}",
+                2.0 * g[i]
+            );
+        }
+        let mut f = h.clone();
+        for i in 0..dim {
+            f.add(i, i, 1e-9);
+        }
+        assert!(f.cholesky(), "JᵀJ + εI is positive definite");
+    }
+}

@@ -1,0 +1,287 @@
+//! Timed Elastic Band parameters: teb_local_planner's names and its `.cfg` defaults, plus
+//! navband's own (trajectory density). A teb ROS parameter YAML (`TebLocalPlannerROS:`
+//! namespace or top level) loads as is; keys navband does not use are reported, not dropped.
+
+use serde::{Deserialize, Serialize};
+
+/// TEB parameters. Units: m, s, rad.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TebParams {
+    /// Reference time between poses [s].
+    pub dt_ref: f64,
+    /// Hysteresis of the resize around dt_ref [s].
+    pub dt_hysteresis: f64,
+    /// Fewest poses.
+    pub min_samples: usize,
+    /// Most poses.
+    pub max_samples: usize,
+    /// Whether the band is resized between outer iterations.
+    pub teb_autosize: bool,
+    /// Maximum forward speed [m/s].
+    pub max_vel_x: f64,
+    /// Maximum backward speed [m/s].
+    pub max_vel_x_backwards: f64,
+    /// Maximum turn rate [rad/s].
+    pub max_vel_theta: f64,
+    /// Maximum translational acceleration [m/s²].
+    pub acc_lim_x: f64,
+    /// Maximum angular acceleration [rad/s²].
+    pub acc_lim_theta: f64,
+    /// Minimum turning radius of a car-like robot [m] (0: differential drive).
+    pub min_turning_radius: f64,
+    /// Axle distance of a car-like robot [m].
+    pub wheelbase: f64,
+    /// Allow a non-zero speed at the goal.
+    pub free_goal_vel: bool,
+    /// Distance to the goal accepted as arrived [m].
+    pub xy_goal_tolerance: f64,
+    /// Heading error accepted as arrived [rad].
+    pub yaw_goal_tolerance: f64,
+    /// Minimum clearance from obstacles [m].
+    pub min_obstacle_dist: f64,
+    /// Clearance below which a small inflation penalty applies [m].
+    pub inflation_dist: f64,
+    /// As inflation_dist, for moving obstacles [m].
+    pub dynamic_obstacle_inflation_dist: f64,
+    /// Obstacles within this multiple of min_obstacle_dist of a pose always act on it.
+    pub obstacle_association_force_inclusion_factor: f64,
+    /// Obstacles beyond this multiple of min_obstacle_dist of a pose never act on it.
+    pub obstacle_association_cutoff_factor: f64,
+    /// Solver iterations per outer iteration.
+    pub no_inner_iterations: usize,
+    /// Outer iterations (resize, re-linearise, adapt weights).
+    pub no_outer_iterations: usize,
+    /// Safety margin inside the soft limits.
+    pub penalty_epsilon: f64,
+    /// Weight of the forward-speed limit.
+    pub weight_max_vel_x: f64,
+    /// Weight of the turn-rate limit.
+    pub weight_max_vel_theta: f64,
+    /// Weight of the translational acceleration limit.
+    pub weight_acc_lim_x: f64,
+    /// Weight of the angular acceleration limit.
+    pub weight_acc_lim_theta: f64,
+    /// Weight of the non-holonomic constraint.
+    pub weight_kinematics_nh: f64,
+    /// Weight of the forward-drive preference.
+    pub weight_kinematics_forward_drive: f64,
+    /// Weight of the turning radius limit.
+    pub weight_kinematics_turning_radius: f64,
+    /// Weight of the time-optimal objective.
+    pub weight_optimaltime: f64,
+    /// Weight of the shortest-path objective.
+    pub weight_shortest_path: f64,
+    /// Weight of the minimum clearance.
+    pub weight_obstacle: f64,
+    /// Weight of the inflation penalty.
+    pub weight_inflation: f64,
+    /// Weight of the clearance from moving obstacles.
+    pub weight_dynamic_obstacle: f64,
+    /// Weight of the inflation penalty of moving obstacles.
+    pub weight_dynamic_obstacle_inflation: f64,
+    /// Weight of the via-points.
+    pub weight_viapoint: f64,
+    /// Factor applied to weight_obstacle at each outer iteration.
+    pub weight_adapt_factor: f64,
+    /// navband: the paper's trajectory density (eq. 2-4); false is the plain eq. 1.
+    pub trajectory_density: bool,
+    /// navband: curvature gain of the density weight w_k = 1 + gain · |Δβ_k| / ‖d_k‖ [m].
+    pub trajectory_density_gain: f64,
+}
+
+impl Default for TebParams {
+    fn default() -> Self {
+        Self {
+            dt_ref: 0.3,
+            dt_hysteresis: 0.1,
+            min_samples: 3,
+            max_samples: 500,
+            teb_autosize: true,
+            max_vel_x: 0.4,
+            max_vel_x_backwards: 0.2,
+            max_vel_theta: 0.3,
+            acc_lim_x: 0.5,
+            acc_lim_theta: 0.5,
+            min_turning_radius: 0.0,
+            wheelbase: 1.0,
+            free_goal_vel: false,
+            xy_goal_tolerance: 0.2,
+            yaw_goal_tolerance: 0.1,
+            min_obstacle_dist: 0.5,
+            inflation_dist: 0.6,
+            dynamic_obstacle_inflation_dist: 0.6,
+            obstacle_association_force_inclusion_factor: 1.5,
+            obstacle_association_cutoff_factor: 5.0,
+            no_inner_iterations: 5,
+            no_outer_iterations: 4,
+            penalty_epsilon: 0.1,
+            weight_max_vel_x: 2.0,
+            weight_max_vel_theta: 1.0,
+            weight_acc_lim_x: 1.0,
+            weight_acc_lim_theta: 1.0,
+            weight_kinematics_nh: 1000.0,
+            weight_kinematics_forward_drive: 1.0,
+            weight_kinematics_turning_radius: 1.0,
+            weight_optimaltime: 1.0,
+            weight_shortest_path: 0.0,
+            weight_obstacle: 50.0,
+            weight_inflation: 0.1,
+            weight_dynamic_obstacle: 50.0,
+            weight_dynamic_obstacle_inflation: 0.1,
+            weight_viapoint: 1.0,
+            weight_adapt_factor: 2.0,
+            trajectory_density: true,
+            trajectory_density_gain: 1.0,
+        }
+    }
+}
+
+/// A parameter problem, naming the parameter.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TebParamError {
+    /// A value outside its domain.
+    #[error("{source_name}: parameter `{name}`: expected {expected}, found {found}")]
+    Invalid {
+        /// Where the parameters came from.
+        source_name: String,
+        /// The parameter.
+        name: &'static str,
+        /// Its domain.
+        expected: &'static str,
+        /// The value.
+        found: String,
+    },
+    /// The YAML could not be read.
+    #[error("{source_name}: {msg}")]
+    Yaml {
+        /// Where the parameters came from.
+        source_name: String,
+        /// The parser's message.
+        msg: String,
+    },
+}
+
+impl TebParams {
+    /// Checks every value; `source_name` names the origin in errors.
+    pub fn validate(&self, source_name: &str) -> Result<(), TebParamError> {
+        let bad = |name, expected, found: f64| {
+            Err(TebParamError::Invalid {
+                source_name: source_name.into(),
+                name,
+                expected,
+                found: found.to_string(),
+            })
+        };
+        let pos = |v: f64| v.is_finite() && v > 0.0;
+        let nonneg = |v: f64| v.is_finite() && v >= 0.0;
+        for (name, v) in [
+            ("dt_ref", self.dt_ref),
+            ("max_vel_x", self.max_vel_x),
+            ("max_vel_theta", self.max_vel_theta),
+            ("acc_lim_x", self.acc_lim_x),
+            ("acc_lim_theta", self.acc_lim_theta),
+        ] {
+            if !pos(v) {
+                return bad(name, "a positive number", v);
+            }
+        }
+        for (name, v) in [
+            ("dt_hysteresis", self.dt_hysteresis),
+            ("max_vel_x_backwards", self.max_vel_x_backwards),
+            ("min_turning_radius", self.min_turning_radius),
+            ("min_obstacle_dist", self.min_obstacle_dist),
+            ("inflation_dist", self.inflation_dist),
+            ("penalty_epsilon", self.penalty_epsilon),
+            ("trajectory_density_gain", self.trajectory_density_gain),
+            ("weight_optimaltime", self.weight_optimaltime),
+            ("weight_obstacle", self.weight_obstacle),
+        ] {
+            if !nonneg(v) {
+                return bad(name, "a finite number >= 0", v);
+            }
+        }
+        if self.dt_hysteresis >= self.dt_ref {
+            return bad("dt_hysteresis", "less than dt_ref", self.dt_hysteresis);
+        }
+        if self.min_samples < 2 || self.max_samples < self.min_samples {
+            return bad(
+                "min_samples",
+                "at least 2 and at most max_samples",
+                self.min_samples as f64,
+            );
+        }
+        if self.no_inner_iterations == 0 || self.no_outer_iterations == 0 {
+            return bad("no_inner_iterations", "at least 1 (and no_outer_iterations too)", 0.0);
+        }
+        if self.penalty_epsilon * 2.0 >= self.max_vel_x.min(self.max_vel_theta) {
+            return bad(
+                "penalty_epsilon",
+                "below half of max_vel_x and max_vel_theta",
+                self.penalty_epsilon,
+            );
+        }
+        Ok(())
+    }
+
+    /// Reads teb parameters from a ROS parameter YAML (under `TebLocalPlannerROS:` or at the top
+    /// level) over `self`; returns the keys that navband does not use.
+    pub fn merge_yaml(&mut self, source_name: &str, text: &str) -> Result<Vec<String>, TebParamError> {
+        let yaml_err = |msg: String| TebParamError::Yaml {
+            source_name: source_name.into(),
+            msg,
+        };
+        let doc: serde_json::Value = serde_saphyr::from_str(text).map_err(|e| yaml_err(e.to_string()))?;
+        let map = match doc.get("TebLocalPlannerROS") {
+            Some(inner) => inner.clone(),
+            None => doc,
+        };
+        let serde_json::Value::Object(map) = map else {
+            return Err(yaml_err("expected a mapping of parameter names to values".into()));
+        };
+        let mut current = serde_json::to_value(&*self).map_err(|e| yaml_err(e.to_string()))?;
+        let known = current
+            .as_object()
+            .map(|o| o.keys().cloned().collect::<Vec<_>>())
+            .unwrap_or_default();
+        let mut unknown = Vec::new();
+        for (k, v) in map {
+            if known.contains(&k) {
+                current[&k] = v;
+            } else {
+                unknown.push(k);
+            }
+        }
+        *self = serde_json::from_value(current).map_err(|e| yaml_err(format!("bad parameter value: {e}")))?;
+        self.validate(source_name)?;
+        unknown.sort();
+        Ok(unknown)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ros_yaml_loads_and_reports_unknown_keys() {
+        let mut p = TebParams::default();
+        let unknown = p
+            .merge_yaml(
+                "teb.yaml",
+                "TebLocalPlannerROS:\n  max_vel_x: 0.6\n  odom_topic: odom\n  dt_ref: 0.25\n  enable_homotopy_class_planning: true\n",
+            )
+            .unwrap();
+        assert_eq!(p.max_vel_x, 0.6);
+        assert_eq!(p.dt_ref, 0.25);
+        assert_eq!(unknown, vec!["enable_homotopy_class_planning", "odom_topic"]);
+        let e = TebParams::default()
+            .merge_yaml("teb.yaml", "max_vel_x: -1\n")
+            .unwrap_err();
+        assert!(e.to_string().contains("max_vel_x"), "{e}");
+        let e = TebParams::default()
+            .merge_yaml("teb.yaml", "max_vel_x: fast\n")
+            .unwrap_err();
+        assert!(e.to_string().contains("teb.yaml"), "{e}");
+    }
+}

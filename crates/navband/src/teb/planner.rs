@@ -1,0 +1,179 @@
+//! The TEB planner: initialises (or warm-starts) the band, optimises it, makes the limits hold
+//! by time scaling, checks the dense clearance, and reports a status — never a silent bad band.
+
+use super::band::Band;
+use super::check::{dense_clearance, figures, time_scale, Figures};
+use super::init::detour;
+use super::optimizer::{optimize, Context, OptStats, TebObstacle, Workspace};
+use super::params::TebParams;
+use crate::geom::{Pose2, Vec2};
+use crate::vehicle::{Footprint, Kinematics};
+
+/// A planning request.
+#[derive(Debug, Clone)]
+pub struct Request<'a> {
+    /// Start pose [m, rad].
+    pub start: Pose2,
+    /// Goal pose [m, rad].
+    pub goal: Pose2,
+    /// Velocity at the start: forward speed [m/s], turn rate [rad/s].
+    pub start_vel: (f64, f64),
+    /// Obstacles.
+    pub obstacles: &'a [TebObstacle],
+    /// The vehicle's kinematics.
+    pub kinematics: Kinematics,
+    /// The vehicle's footprint.
+    pub footprint: Footprint,
+    /// An initial path (e.g. the global plan) [m], or None for a straight line.
+    pub initial_path: Option<&'a [Vec2]>,
+}
+
+/// Outcome of a plan.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Status {
+    /// Limits hold within 1% and the clearance is at least min_obstacle_dist (less 1%).
+    Ok,
+    /// A band was found but it violates something, said here.
+    Infeasible(String),
+}
+
+impl Status {
+    /// `ok` or `infeasible`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Self::Ok => "ok",
+            Self::Infeasible(_) => "infeasible",
+        }
+    }
+}
+
+/// A plan: the band, its figures and its status.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// Outcome.
+    pub status: Status,
+    /// The optimised band.
+    pub band: Band,
+    /// Its figures.
+    pub figures: Figures,
+    /// Solver statistics.
+    pub stats: OptStats,
+}
+
+impl Plan {
+    /// The velocity command from the band's first interval: forward speed v [m/s] and turn rate
+    /// ω [rad/s]; for a car-like robot also the steering angle atan(wheelbase / R) [rad].
+    pub fn command(&self, kinematics: Kinematics) -> (f64, f64, Option<f64>) {
+        let b = &self.band;
+        let (a, c) = (b.poses[0], b.poses[1]);
+        let (v, _) = super::terms::velocity::speed(&[a.x, a.y, a.theta, c.x, c.y, c.theta, b.dts[0]]);
+        let (w, _) = super::terms::velocity::turn_rate(a.theta, c.theta, b.dts[0]);
+        let steer = match kinematics {
+            Kinematics::CarLike { wheelbase, .. } => Some(if v.abs() < 1e-9 {
+                0.0
+            } else {
+                (wheelbase * w / v).atan()
+            }),
+            Kinematics::DiffDrive => None,
+        };
+        (v, w, steer)
+    }
+
+    /// The trajectory as (t [s], x [m], y [m], θ [rad]) per pose.
+    pub fn trajectory(&self) -> Vec<[f64; 4]> {
+        let mut t = 0.0;
+        let mut out = Vec::with_capacity(self.band.len());
+        for (k, p) in self.band.poses.iter().enumerate() {
+            out.push([t, p.x, p.y, p.theta]);
+            if k < self.band.dts.len() {
+                t += self.band.dts[k];
+            }
+        }
+        out
+    }
+}
+
+/// The planner with its warm-start band and buffers.
+#[derive(Debug, Default)]
+pub struct TebPlanner {
+    /// Parameters in force.
+    pub params: TebParams,
+    band: Option<Band>,
+    ws: Workspace,
+}
+
+impl TebPlanner {
+    /// A planner with validated parameters.
+    pub fn new(params: TebParams) -> Result<Self, super::params::TebParamError> {
+        params.validate("parameters")?;
+        Ok(Self {
+            params,
+            band: None,
+            ws: Workspace::default(),
+        })
+    }
+
+    /// Forgets the warm-start band.
+    pub fn reset(&mut self) {
+        self.band = None;
+    }
+
+    /// Plans for `req`, warm-starting from the previous band when the goal is unchanged.
+    pub fn plan(&mut self, req: &Request) -> Plan {
+        let p = &self.params;
+        let r_min = match req.kinematics {
+            Kinematics::CarLike { min_turning_radius, .. } => min_turning_radius.max(p.min_turning_radius),
+            Kinematics::DiffDrive => p.min_turning_radius,
+        };
+        let step = p.dt_ref * p.max_vel_x;
+        let radius = req.footprint.radius();
+        let clear = p.inflation_dist.max(p.min_obstacle_dist) + p.penalty_epsilon;
+        let warm = self.band.take().filter(|b| {
+            b.poses.last().is_some_and(|g| g.pos().dist(req.goal.pos()) < 1e-9)
+                && dense_clearance(b, req.obstacles, radius, 0.05) >= 0.99 * p.min_obstacle_dist
+        });
+        let mut band = match warm {
+            Some(mut b) => {
+                b.poses[0] = req.start;
+                let last = b.len() - 1;
+                b.poses[last] = req.goal;
+                b
+            }
+            None => {
+                let path: Vec<Vec2> = match req.initial_path {
+                    Some(path) if path.len() >= 2 => path.to_vec(),
+                    _ => detour(req.start.pos(), req.goal.pos(), req.obstacles, radius, clear),
+                };
+                Band::through(&path, req.start, req.goal, step, p.dt_ref, p.min_samples)
+            }
+        };
+        let ctx = Context {
+            params: p,
+            obstacles: req.obstacles,
+            radius,
+            start_vel: req.start_vel,
+            r_min,
+        };
+        let stats = optimize(&mut band, &ctx, &mut self.ws);
+        self.band = Some(band.clone());
+        let mut out = band;
+        time_scale(&mut out, p, req.start_vel, 100);
+        let figures = figures(&out, p, req.start_vel, req.obstacles, ctx.radius);
+        let status = if figures.limit_violation > 0.01 {
+            Status::Infeasible(format!("limits exceeded by {:.1}%", 100.0 * figures.limit_violation))
+        } else if figures.min_clearance_m < 0.99 * p.min_obstacle_dist {
+            Status::Infeasible(format!(
+                "clearance {:.3} m below min_obstacle_dist {:.3} m",
+                figures.min_clearance_m, p.min_obstacle_dist
+            ))
+        } else {
+            Status::Ok
+        };
+        Plan {
+            status,
+            band: out,
+            figures,
+            stats,
+        }
+    }
+}

@@ -1,0 +1,111 @@
+//! Acceleration limits (teb's EdgeAcceleration, -Start, -Goal): between intervals k and k+1,
+//! a = 2 (v_{k+1} − v_k) / (ΔT_k + ΔT_{k+1}) and α likewise from the turn rates; at the start
+//! a = (v_0 − v_start) / ΔT_0; at the goal a = (v_goal − v_last) / ΔT_last with v_goal = 0
+//! unless free_goal_vel. Residuals √w · pen(a; ±acc_lim), margin penalty_epsilon.
+
+use super::velocity::{speed, turn_rate};
+use super::Sink;
+use crate::teb::penalty::interval;
+
+/// Acceleration [m/s²] over two intervals and its partials over
+/// (x0, y0, θ0, ΔT0, x1, y1, θ1, ΔT1, x2, y2, θ2) — the variable order of the band.
+pub fn linear(z: &[f64; 11]) -> (f64, [f64; 11]) {
+    let a7 = [z[0], z[1], z[2], z[4], z[5], z[6], z[3]];
+    let b7 = [z[4], z[5], z[6], z[8], z[9], z[10], z[7]];
+    let (v1, d1) = speed(&a7);
+    let (v2, d2) = speed(&b7);
+    let sum = z[3] + z[7];
+    let a = 2.0 * (v2 - v1) / sum;
+    let k = 2.0 / sum;
+    let mut j = [0.0; 11];
+    // v1 over (x0 y0 θ0 x1 y1 θ1 ΔT0) -> indices 0 1 2 4 5 6 3.
+    for (i, &m) in [0usize, 1, 2, 4, 5, 6, 3].iter().enumerate() {
+        j[m] -= k * d1[i];
+    }
+    for (i, &m) in [4usize, 5, 6, 8, 9, 10, 7].iter().enumerate() {
+        j[m] += k * d2[i];
+    }
+    j[3] -= a / sum;
+    j[7] -= a / sum;
+    (a, j)
+}
+
+/// Angular acceleration [rad/s²] and its partials over (θ0, ΔT0, θ1, ΔT1, θ2).
+pub fn angular(z: &[f64; 5]) -> (f64, [f64; 5]) {
+    let (w1, d1) = turn_rate(z[0], z[2], z[1]);
+    let (w2, d2) = turn_rate(z[2], z[4], z[3]);
+    let sum = z[1] + z[3];
+    let a = 2.0 * (w2 - w1) / sum;
+    let k = 2.0 / sum;
+    let j = [
+        -k * d1[0],
+        -k * d1[2] - a / sum,
+        -k * d1[1] + k * d2[0],
+        k * d2[2] - a / sum,
+        k * d2[1],
+    ];
+    (a, j)
+}
+
+/// Adds the interior acceleration residuals for variables `z` at `idx` (the 11 of `linear`).
+#[allow(clippy::too_many_arguments)]
+pub fn add(sink: &mut Sink, z: &[f64; 11], idx: [usize; 11], acc: f64, acc_th: f64, eps: f64, w_a: f64, w_th: f64) {
+    let (a, j) = linear(z);
+    let (p, dp) = interval(a, -acc, acc, eps);
+    let s = w_a.sqrt();
+    sink.add(s * p, idx, j.map(|d| s * dp * d));
+    let (al, ja) = angular(&[z[2], z[3], z[6], z[7], z[10]]);
+    let (p, dp) = interval(al, -acc_th, acc_th, eps);
+    let s = w_th.sqrt();
+    sink.add(s * p, [idx[2], idx[3], idx[6], idx[7], idx[10]], ja.map(|d| s * dp * d));
+}
+
+/// Adds a boundary acceleration residual: the interval `z` (x0 y0 θ0 x1 y1 θ1 ΔT) against a
+/// fixed velocity `v_fixed` [m/s] and turn rate `w_fixed` [rad/s]; `at_start` orders the
+/// difference (start: interval − fixed; goal: fixed − interval).
+#[allow(clippy::too_many_arguments)]
+pub fn add_boundary(
+    sink: &mut Sink,
+    z: &[f64; 7],
+    idx: [usize; 7],
+    v_fixed: f64,
+    w_fixed: f64,
+    at_start: bool,
+    acc: f64,
+    acc_th: f64,
+    eps: f64,
+    w_a: f64,
+    w_th: f64,
+) {
+    let sgn = if at_start { 1.0 } else { -1.0 };
+    let (v, dv) = speed(z);
+    let dt = z[6];
+    let a = sgn * (v - v_fixed) / dt;
+    let mut j = dv.map(|d| sgn * d / dt);
+    j[6] -= a / dt;
+    let (p, dp) = interval(a, -acc, acc, eps);
+    let s = w_a.sqrt();
+    sink.add(s * p, idx, j.map(|d| s * dp * d));
+    let (w, dw) = turn_rate(z[2], z[5], dt);
+    let al = sgn * (w - w_fixed) / dt;
+    let ja = [sgn * dw[0] / dt, sgn * dw[1] / dt, sgn * dw[2] / dt - al / dt];
+    let (p, dp) = interval(al, -acc_th, acc_th, eps);
+    let s = w_th.sqrt();
+    sink.add(s * p, [idx[2], idx[5], idx[6]], ja.map(|d| s * dp * d));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::fd::check;
+    use super::*;
+
+    #[test]
+    fn jacobians_match_finite_differences() {
+        let z = [0.0, 0.0, 0.1, 0.4, 0.2, 0.05, 0.3, 0.25, 0.45, 0.1, 0.55];
+        let (_, j) = linear(&z);
+        check(|q| linear(q).0, z, j, "linear acceleration");
+        let za = [0.1, 0.4, 0.3, 0.25, -0.2];
+        let (_, ja) = angular(&za);
+        check(|q| angular(q).0, za, ja, "angular acceleration");
+    }
+}

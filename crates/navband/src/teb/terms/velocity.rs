@@ -1,0 +1,76 @@
+//! Velocity limits of interval k (teb's EdgeVelocity):
+//! v = sign(d·h_k) ‖d‖ / ΔT, ω = wrap(θ_{k+1} − θ_k) / ΔT, with d = p_{k+1} − p_k and h_k the
+//! heading of pose k; residuals √w_v · pen(v; −max_vel_x_backwards, max_vel_x) and
+//! √w_ω · pen(ω; ±max_vel_theta), pen the interval penalty with margin penalty_epsilon.
+
+use super::Sink;
+use crate::geom::normalize_angle;
+use crate::teb::penalty::interval;
+
+/// Signed speed [m/s] of an interval and its partials over (x0, y0, θ0, x1, y1, θ1, ΔT).
+pub fn speed(z: &[f64; 7]) -> (f64, [f64; 7]) {
+    let [x0, y0, t0, x1, y1, _t1, dt] = *z;
+    let (dx, dy) = (x1 - x0, y1 - y0);
+    let dist = dx.hypot(dy);
+    if dist < 1e-9 {
+        return (0.0, [0.0; 7]);
+    }
+    let proj = dx * t0.cos() + dy * t0.sin();
+    let s = if proj < 0.0 { -1.0 } else { 1.0 };
+    let v = s * dist / dt;
+    let (ux, uy) = (s * dx / (dist * dt), s * dy / (dist * dt));
+    (v, [-ux, -uy, 0.0, ux, uy, 0.0, -v / dt])
+}
+
+/// Turn rate [rad/s] of an interval and its partials over (θ0, θ1, ΔT).
+pub fn turn_rate(t0: f64, t1: f64, dt: f64) -> (f64, [f64; 3]) {
+    let w = normalize_angle(t1 - t0) / dt;
+    (w, [-1.0 / dt, 1.0 / dt, -w / dt])
+}
+
+/// Adds the velocity residuals of the interval with variables `z` at indices `idx`.
+#[allow(clippy::too_many_arguments)]
+pub fn add(
+    sink: &mut Sink,
+    z: &[f64; 7],
+    idx: [usize; 7],
+    max_fwd: f64,
+    max_back: f64,
+    max_w: f64,
+    eps: f64,
+    w_v: f64,
+    w_w: f64,
+) {
+    let (v, dv) = speed(z);
+    let (pv, dp) = interval(v, -max_back, max_fwd, eps);
+    let s = w_v.sqrt();
+    sink.add(s * pv, idx, dv.map(|d| s * dp * d));
+    let (w, dw) = turn_rate(z[2], z[5], z[6]);
+    let (pw, dpw) = interval(w, -max_w, max_w, eps);
+    let s = w_w.sqrt();
+    sink.add(s * pw, [idx[2], idx[5], idx[6]], dw.map(|d| s * dpw * d));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::fd::check;
+    use super::*;
+
+    #[test]
+    fn jacobians_match_finite_differences() {
+        for z in [
+            [0.0, 0.0, 0.1, 0.3, 0.1, 0.2, 0.5],
+            [1.0, 2.0, 3.0, 0.5, 1.6, -2.9, 0.2],
+        ] {
+            let (_, j) = speed(&z);
+            check(|q| speed(q).0, z, j, "speed");
+            let (_, jw) = turn_rate(z[2], z[5], z[6]);
+            check(
+                |q: &[f64; 3]| turn_rate(q[0], q[1], q[2]).0,
+                [z[2], z[5], z[6]],
+                jw,
+                "turn rate",
+            );
+        }
+    }
+}

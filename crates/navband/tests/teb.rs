@@ -1,0 +1,118 @@
+//! The Timed Elastic Band on the shipped scenarios: the returned trajectory meets every limit
+//! within 1% and keeps min_obstacle_dist along the densely interpolated path; warm starts repeat;
+//! bad scenario files name the field.
+
+use navband::scenario::file::Scenario;
+use navband::teb::check::dense_clearance;
+use navband::teb::{Request, Status, TebPlanner};
+use std::path::Path;
+
+fn scenario(name: &str) -> Scenario {
+    Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name)).unwrap()
+}
+
+fn plan(sc: &Scenario, cycles: usize) -> navband::teb::Plan {
+    let mut planner = TebPlanner::new(sc.planner.clone()).unwrap();
+    let obstacles = sc.frozen_obstacles();
+    let req = Request {
+        start: sc.start_pose(),
+        goal: sc.goal_pose(),
+        start_vel: (sc.start_velocity[0], sc.start_velocity[1]),
+        obstacles: &obstacles,
+        kinematics: sc.vehicle.kinematics,
+        footprint: sc.vehicle.footprint,
+        initial_path: None,
+    };
+    let mut last = None;
+    for _ in 0..cycles {
+        last = Some(planner.plan(&req));
+    }
+    last.unwrap()
+}
+
+#[test]
+fn limits_and_clearance_hold_on_every_scenario() {
+    for name in [
+        "test-optim.toml",
+        "paper-static.toml",
+        "paper-constant-velocity.toml",
+        "paper-constant-acceleration.toml",
+        "paper-all.toml",
+    ] {
+        let sc = scenario(name);
+        let p = plan(&sc, 5);
+        assert_eq!(p.status, Status::Ok, "{name}");
+        let f = p.figures;
+        let lim = &sc.planner;
+        // Re-check from the returned poses and intervals, not from the planner's own figures.
+        let b = &p.band;
+        let mut prev_v = sc.start_velocity[0];
+        for k in 0..b.dts.len() {
+            let (a, c) = (b.poses[k], b.poses[k + 1]);
+            let v = a.pos().dist(c.pos()) / b.dts[k];
+            let w = navband::geom::normalize_angle(c.theta - a.theta).abs() / b.dts[k];
+            assert!(v <= lim.max_vel_x * 1.01, "{name}: speed {v} at interval {k}");
+            assert!(w <= lim.max_vel_theta * 1.01, "{name}: turn rate {w} at interval {k}");
+            let dt = if k == 0 {
+                b.dts[0]
+            } else {
+                0.5 * (b.dts[k - 1] + b.dts[k])
+            };
+            assert!(
+                ((v - prev_v) / dt).abs() <= lim.acc_lim_x * 1.01,
+                "{name}: acceleration at {k}"
+            );
+            prev_v = v;
+        }
+        assert!(
+            (prev_v / b.dts[b.dts.len() - 1]).abs() <= lim.acc_lim_x * 1.01,
+            "{name}: stop at the goal"
+        );
+        assert!(f.limit_violation <= 0.01, "{name}: {}", f.limit_violation);
+        let c = dense_clearance(b, &sc.frozen_obstacles(), sc.vehicle.footprint.radius(), 0.01);
+        assert!(c >= 0.99 * lim.min_obstacle_dist, "{name}: clearance {c}");
+        assert_eq!(b.poses[0], sc.start_pose());
+        assert_eq!(*b.poses.last().unwrap(), sc.goal_pose());
+    }
+}
+
+#[test]
+fn no_jump_across_the_static_obstacle() {
+    // teb's single band keeps every pose 0.55 m away yet jumps across (-2, 0); navband's does not.
+    let p = plan(&scenario("paper-static.toml"), 1);
+    for k in 0..p.band.dts.len() {
+        let (a, c) = (p.band.poses[k].pos(), p.band.poses[k + 1].pos());
+        if (a.x + 2.0) * (c.x + 2.0) <= 0.0 {
+            let y = a.y + (c.y - a.y) * (-2.0 - a.x) / (c.x - a.x);
+            assert!(y.abs() >= 0.5, "the band crosses x = -2 at y = {y}");
+        }
+    }
+}
+
+#[test]
+fn warm_started_cycles_repeat_exactly() {
+    let sc = scenario("test-optim.toml");
+    let a = plan(&sc, 3);
+    let b = plan(&sc, 3);
+    assert_eq!(a.band, b.band);
+}
+
+#[test]
+fn bad_scenarios_name_the_field() {
+    let base = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-static.toml"))
+        .unwrap();
+    for (from, to, needle) in [
+        ("start = [-4.0, 0.0, 0.0]", "start = [-4.0, 0.0]", "start"),
+        ("start = [-4.0, 0.0, 0.0]", "start = [-4.0, nan, 0.0]", "start"),
+        ("position = [-2.0, 0.0]", "position = [-2.0, 0.0]\nspeed = 3", "speed"),
+        (
+            "goal = [4.0, 0.0, 0.0]",
+            "goal = [4.0, 0.0, 0.0]\n[planner]\nmax_vel_x = -0.4",
+            "max_vel_x",
+        ),
+    ] {
+        let text = base.replace(from, to);
+        let e = Scenario::parse(Path::new("bad.toml"), &text).unwrap_err().to_string();
+        assert!(e.contains("bad.toml") && e.contains(needle), "{e}");
+    }
+}
