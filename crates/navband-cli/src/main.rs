@@ -4,6 +4,7 @@
 mod cli_map;
 mod cmd_costmap;
 mod cmd_demo;
+mod cmd_density;
 mod cmd_maps;
 mod cmd_movingai;
 mod cmd_optimize;
@@ -28,6 +29,8 @@ enum Command {
     Plan(cmd_plan::Args),
     /// Optimise a Timed Elastic Band for a scenario, warm-started over several cycles.
     Optimize(cmd_optimize::Args),
+    /// The paper's trajectory density measured: a scenario planned with and without it.
+    Density(cmd_density::Args),
     /// Run a MovingAI .map.scen file with the exact octile A* and score it against the optima.
     Movingai(cmd_movingai::Args),
     /// Build the costmap of a map and write it as PNG or PGM.
@@ -49,6 +52,7 @@ fn main() -> ExitCode {
         Some(Command::Plan(a)) => cmd_plan::run(a),
         Some(Command::Movingai(a)) => cmd_movingai::run(a),
         Some(Command::Optimize(a)) => cmd_optimize::run(a),
+        Some(Command::Density(a)) => cmd_density::run(a),
         Some(Command::Costmap(a)) => cmd_costmap::run(a),
         Some(Command::Maps(a)) => cmd_maps::run(a),
         Some(Command::Track(a)) => cmd_track::run(a),

@@ -1,0 +1,72 @@
+//! `navband density`: the paper's trajectory density measured — the same scenario planned with
+//! and without it.
+
+use crate::Outcome;
+use navband::scenario::file::Scenario;
+use navband::teb::check::{density_stats, BEND_CURVATURE};
+use navband::teb::{Request, TebPlanner};
+use serde_json::json;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `navband density`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Scenario file (TOML), e.g. scenarios/paper-fig2.toml.
+    scenario: PathBuf,
+    /// Warm-started cycles per run.
+    #[arg(long, default_value_t = 10)]
+    cycles: usize,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs the subcommand.
+pub fn run(a: Args) -> Outcome {
+    let sc = Scenario::load(&a.scenario)?;
+    let obstacles = sc.frozen_obstacles();
+    let req = Request {
+        start: sc.start_pose(),
+        goal: sc.goal_pose(),
+        start_vel: (sc.start_velocity[0], sc.start_velocity[1]),
+        obstacles: &obstacles,
+        kinematics: sc.vehicle.kinematics,
+        footprint: sc.vehicle.footprint,
+        initial_path: None,
+    };
+    let mut rows = Vec::new();
+    for density in [false, true] {
+        let mut params = sc.planner.clone();
+        params.trajectory_density = density;
+        let mut planner = TebPlanner::new(params)?;
+        let mut plan = planner.plan(&req);
+        for _ in 1..a.cycles.max(1) {
+            plan = planner.plan(&req);
+        }
+        rows.push((density, plan.status.as_str(), density_stats(&plan.band)));
+    }
+    if a.json {
+        let v: Vec<_> = rows
+            .iter()
+            .map(|(d, st, s)| json!({"trajectory_density": d, "status": st, "stats": s}))
+            .collect();
+        println!("{}", json!({"scenario": sc.name, "bend_curvature": BEND_CURVATURE, "runs": v}));
+    } else {
+        println!("{}: bends are intervals of curvature above {BEND_CURVATURE} 1/m", sc.name);
+        println!("{:<8} {:>10} {:>6} {:>11} {:>13} {:>15} {:>17}", "density", "status", "poses", "duration_s", "bend_length_m", "bend_poses_per_m", "straight_poses_per_m");
+        for (d, st, s) in &rows {
+            println!(
+                "{:<8} {:>10} {:>6} {:>11.2} {:>13.2} {:>15.2} {:>17.2}",
+                if *d { "on" } else { "off" },
+                st,
+                s.poses,
+                s.duration_s,
+                s.bend_length_m,
+                s.bend_poses_per_m,
+                s.straight_poses_per_m
+            );
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
