@@ -9,6 +9,7 @@ mod cmd_maps;
 mod cmd_movingai;
 mod cmd_optimize;
 mod cmd_plan;
+mod cmd_schema;
 mod cmd_track;
 
 use clap::{Parser, Subcommand};
@@ -37,6 +38,8 @@ enum Command {
     Costmap(cmd_costmap::Args),
     /// Run one of the paper's Kalman filter experiments (scenarios/kf-*.toml).
     Track(cmd_track::Args),
+    /// Write the JSON Schema of scenario files.
+    Schema(cmd_schema::Args),
     /// Write a built-in map as ROS map_server YAML + PGM.
     Maps(cmd_maps::Args),
     /// The main job (also what runs with no subcommand): the paper's Fig. 1 on the built-in parking lot.
@@ -55,6 +58,7 @@ fn main() -> ExitCode {
         Some(Command::Density(a)) => cmd_density::run(a),
         Some(Command::Costmap(a)) => cmd_costmap::run(a),
         Some(Command::Maps(a)) => cmd_maps::run(a),
+        Some(Command::Schema(a)) => cmd_schema::run(a),
         Some(Command::Track(a)) => cmd_track::run(a),
         Some(Command::Demo(a)) => cmd_demo::run(a),
         None => cmd_demo::run(cmd_demo::Args::default()),

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 /// A 2-D vector or point [m].
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Vec2 {
     /// x coordinate [m].
     pub x: f64,

@@ -5,7 +5,7 @@ use crate::geom::Vec2;
 use serde::{Deserialize, Serialize};
 
 /// An obstacle's shape, in world coordinates at the obstacle's reference position.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Shape {
     /// A point.

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// One obstacle of a scenario.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ObstacleSpec {
     /// Shape; a point when absent.
@@ -30,7 +30,7 @@ fn point() -> Shape {
 }
 
 /// The vehicle of a scenario.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct VehicleSpec {
     /// Kinematics.
@@ -40,7 +40,7 @@ pub struct VehicleSpec {
 }
 
 /// A scenario file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// Name used in reports.
@@ -98,6 +98,12 @@ pub enum ScenarioError {
         /// Its domain.
         expected: String,
     },
+}
+
+/// The JSON Schema of scenario files, generated from the types (docs/scenario.schema.json).
+pub fn json_schema() -> String {
+    let schema = schemars::schema_for!(Scenario);
+    serde_json::to_string_pretty(&schema).unwrap_or_default() + "\n"
 }
 
 impl Scenario {
@@ -206,5 +212,16 @@ impl Scenario {
                 position: Vec2::new(o.position[0], o.position[1]),
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_shipped_schema_is_the_generated_one() {
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scenario.schema.json");
+        let shipped = std::fs::read_to_string(p).expect("docs/scenario.schema.json");
+        assert_eq!(shipped, super::json_schema(), "regenerate with `navband schema`");
+        assert!(shipped.contains("\"min_obstacle_dist\"") && shipped.contains("\"obstacles\""));
     }
 }

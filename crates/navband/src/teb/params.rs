@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 /// TEB parameters. Units: m, s, rad.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(default)]
 pub struct TebParams {
     /// Reference time between poses [s].

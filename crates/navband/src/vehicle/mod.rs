@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 /// How the vehicle can move.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Kinematics {
     /// Differential drive: turns on the spot, no sideways motion.
@@ -20,7 +20,7 @@ pub enum Kinematics {
 }
 
 /// The vehicle's outline for clearance: a point or a circle about the pose.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Footprint {
     /// The pose itself.
