@@ -26,6 +26,7 @@ pub struct Args {
 pub fn run(a: Args) -> Outcome {
     let sc = Scenario::load(&a.scenario)?;
     let obstacles = sc.frozen_obstacles();
+    let field = sc.distance_field(&a.scenario)?;
     let req = Request {
         start: sc.start_pose(),
         goal: sc.goal_pose(),
@@ -34,6 +35,7 @@ pub fn run(a: Args) -> Outcome {
         kinematics: sc.vehicle.kinematics,
         footprint: sc.vehicle.footprint,
         initial_path: None,
+        field: field.as_ref(),
     };
     let mut rows = Vec::new();
     for density in [false, true] {

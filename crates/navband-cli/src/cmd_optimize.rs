@@ -46,6 +46,7 @@ pub fn run(a: Args) -> Outcome {
     anyhow::ensure!(a.cycles >= 1, "--cycles: expected at least 1");
     let mut planner = TebPlanner::new(params)?;
     let obstacles = sc.frozen_obstacles();
+    let field = sc.distance_field(&a.scenario)?;
     let req = Request {
         start: sc.start_pose(),
         goal: sc.goal_pose(),
@@ -54,6 +55,7 @@ pub fn run(a: Args) -> Outcome {
         kinematics: sc.vehicle.kinematics,
         footprint: sc.vehicle.footprint,
         initial_path: None,
+        field: field.as_ref(),
     };
     let mut ms = Vec::with_capacity(a.cycles);
     let mut plan = None;

@@ -22,6 +22,7 @@ fn plan(sc: &Scenario, cycles: usize) -> navband::teb::Plan {
         kinematics: sc.vehicle.kinematics,
         footprint: sc.vehicle.footprint,
         initial_path: None,
+        field: None,
     };
     let mut last = None;
     for _ in 0..cycles {
@@ -115,4 +116,55 @@ fn bad_scenarios_name_the_field() {
         let e = Scenario::parse(Path::new("bad.toml"), &text).unwrap_err().to_string();
         assert!(e.contains("bad.toml") && e.contains(needle), "{e}");
     }
+}
+
+#[test]
+fn walls_of_a_map_are_kept_at_min_obstacle_dist() {
+    // A 10 m x 4 m map at 0.05 m, origin (-5, -2); a wall block below the axis, 0.3 m from it.
+    let d = std::env::temp_dir().join(format!("navband-teb-map-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let (w, h) = (200usize, 80usize);
+    let mut pgm = format!("P5\n{w} {h}\n255\n").into_bytes();
+    for row in 0..h {
+        let y = -2.0 + (h - 1 - row) as f64 * 0.05 + 0.025;
+        for col in 0..w {
+            let x = -5.0 + col as f64 * 0.05 + 0.025;
+            let wall = (-1.0..=1.0).contains(&x) && (-1.0..=-0.3).contains(&y);
+            pgm.push(if wall { 0 } else { 254 });
+        }
+    }
+    std::fs::write(d.join("m.pgm"), pgm).unwrap();
+    std::fs::write(d.join("m.yaml"), "image: m.pgm\nresolution: 0.05\norigin: [-5.0, -2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n").unwrap();
+    let text = "name = \"wall\"\nstart = [-4.0, 0.0, 0.0]\ngoal = [4.0, 0.0, 0.0]\nmap = \"m.yaml\"\n";
+    let path = d.join("s.toml");
+    std::fs::write(&path, text).unwrap();
+    let sc = Scenario::load(&path).unwrap();
+    let field = sc.distance_field(&path).unwrap().unwrap();
+    let mut planner = TebPlanner::new(sc.planner.clone()).unwrap();
+    let req = Request {
+        start: sc.start_pose(),
+        goal: sc.goal_pose(),
+        start_vel: (0.0, 0.0),
+        obstacles: &[],
+        kinematics: sc.vehicle.kinematics,
+        footprint: sc.vehicle.footprint,
+        initial_path: None,
+        field: Some(&field),
+    };
+    let mut p = planner.plan(&req);
+    for _ in 0..4 {
+        p = planner.plan(&req);
+    }
+    assert_eq!(p.status, Status::Ok, "{:?}", p.status);
+    let c = navband::teb::check::dense_clearance_with(&p.band, &[], Some(&field), 0.0, 0.01);
+    assert!(c >= 0.49, "wall clearance {c}");
+    assert!(
+        p.band.poses.iter().any(|q| q.y > 0.15),
+        "the band moved away from the wall"
+    );
+    // A scenario whose map is missing names the field.
+    std::fs::write(&path, text.replace("m.yaml", "nope.yaml")).unwrap();
+    let sc = Scenario::load(&path).unwrap();
+    let e = sc.distance_field(&path).unwrap_err().to_string();
+    assert!(e.contains("`map`") && e.contains("nope.yaml"), "{e}");
 }

@@ -88,6 +88,14 @@ pub enum ScenarioError {
         /// The parser's message (names the field, line and column).
         msg: String,
     },
+    /// The scenario's map could not be loaded.
+    #[error("{path}: field `map`: {source}")]
+    Map {
+        /// The scenario file.
+        path: PathBuf,
+        /// Why the map failed.
+        source: crate::map::MapError,
+    },
     /// A value outside its domain.
     #[error("{path}: field `{field}`: expected {expected}")]
     Field {
@@ -172,6 +180,19 @@ impl Scenario {
                 expected: e.to_string(),
             })?;
         Ok(s)
+    }
+
+    /// The walls of the scenario's map as a signed distance field (lethal and unknown cells are
+    /// walls), or None without a map; `path` is the scenario file, which `map` is relative to.
+    pub fn distance_field(&self, path: &Path) -> Result<Option<crate::map::DistanceField>, ScenarioError> {
+        let Some(m) = &self.map else { return Ok(None) };
+        let file = path.parent().unwrap_or(Path::new(".")).join(m);
+        let grid = crate::map::load_map(&file).map_err(|source| ScenarioError::Map {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let cm = crate::map::Costmap::from_occupancy_static(&grid, &crate::map::CostmapParams::default());
+        Ok(Some(crate::map::DistanceField::from_costmap(&cm, true)))
     }
 
     /// Start pose.

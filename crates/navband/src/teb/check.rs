@@ -55,6 +55,28 @@ fn accelerations(b: &Band, v0: (f64, f64), free_goal_vel: bool) -> Vec<(f64, f64
     out
 }
 
+/// Dense clearance [m] of the band from the obstacles and the walls of `field`, footprint
+/// `radius` [m], sampling each interval at most `step` [m] apart.
+pub fn dense_clearance_with(
+    b: &Band,
+    obstacles: &[TebObstacle],
+    field: Option<&crate::map::DistanceField>,
+    radius: f64,
+    step: f64,
+) -> f64 {
+    let mut best = dense_clearance(b, obstacles, radius, step);
+    if let Some(f) = field {
+        for k in 0..b.dts.len() {
+            let (a, c) = (b.poses[k].pos(), b.poses[k + 1].pos());
+            let m = ((a.dist(c) / step).ceil() as usize).max(1);
+            for i in 0..=m {
+                best = best.min(f.distance(a + (c - a) * (i as f64 / m as f64)) - radius);
+            }
+        }
+    }
+    best
+}
+
 /// Dense clearance [m] of the band from the obstacles, footprint `radius` [m], sampling each
 /// interval at most `step` [m] apart.
 pub fn dense_clearance(b: &Band, obstacles: &[TebObstacle], radius: f64, step: f64) -> f64 {
@@ -72,8 +94,15 @@ pub fn dense_clearance(b: &Band, obstacles: &[TebObstacle], radius: f64, step: f
     best
 }
 
-/// The figures of `b`.
-pub fn figures(b: &Band, p: &TebParams, v0: (f64, f64), obstacles: &[TebObstacle], radius: f64) -> Figures {
+/// The figures of `b`, clearance including the walls of `field`.
+pub fn figures(
+    b: &Band,
+    p: &TebParams,
+    v0: (f64, f64),
+    obstacles: &[TebObstacle],
+    field: Option<&crate::map::DistanceField>,
+    radius: f64,
+) -> Figures {
     let vw = speeds(b);
     let acc = accelerations(b, v0, p.free_goal_vel);
     let max_speed = vw.iter().map(|v| v.0.abs()).fold(0.0, f64::max);
@@ -107,7 +136,7 @@ pub fn figures(b: &Band, p: &TebParams, v0: (f64, f64), obstacles: &[TebObstacle
         max_abs_acc: max_a,
         max_abs_alpha: max_al,
         limit_violation: viol,
-        min_clearance_m: dense_clearance(b, obstacles, radius, 0.05),
+        min_clearance_m: dense_clearance_with(b, obstacles, field, radius, 0.05),
     }
 }
 
@@ -148,7 +177,7 @@ pub fn time_scale(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) ->
             break;
         }
     }
-    figures(b, p, v0, &[], 0.0).limit_violation
+    figures(b, p, v0, &[], None, 0.0).limit_violation
 }
 
 /// How a band's poses are distributed: the paper's trajectory density, measured.

@@ -70,6 +70,28 @@ pub fn detour(start: Vec2, goal: Vec2, obstacles: &[TebObstacle], radius: f64, c
     path
 }
 
+/// Moves the interior poses of `band` out along the wall field's gradient until each keeps
+/// `clear` [m] (a few projection rounds), so that a cold band starts clear of the map's walls.
+pub fn push_out(band: &mut super::Band, field: &crate::map::DistanceField, radius: f64, clear: f64) {
+    let n = band.len();
+    for _ in 0..5 {
+        let mut moved = false;
+        for q in band.poses.iter_mut().take(n - 1).skip(1) {
+            let (d, g) = field.query(q.pos());
+            let c = d - radius;
+            if c < clear && g.norm() > 1e-9 {
+                let step = g * ((clear - c) / g.norm().powi(2));
+                q.x += step.x;
+                q.y += step.y;
+                moved = true;
+            }
+        }
+        if !moved {
+            break;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

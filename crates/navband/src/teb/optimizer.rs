@@ -31,6 +31,8 @@ pub struct Context<'a> {
     pub start_vel: (f64, f64),
     /// Minimum turning radius [m] (0: differential drive).
     pub r_min: f64,
+    /// The walls of a map as a signed distance field, if any.
+    pub field: Option<&'a crate::map::DistanceField>,
 }
 
 /// Reusable buffers.
@@ -198,6 +200,21 @@ fn evaluate(
                 p.weight_inflation,
             );
         }
+        if let Some(f) = ctx.field {
+            let (mind, infl) = (p.min_obstacle_dist, p.inflation_dist);
+            terms::costmap::add(
+                &mut sink,
+                f,
+                q,
+                [px(k), px(k) + 1],
+                ctx.radius,
+                mind,
+                infl,
+                eps,
+                w_obst,
+                p.weight_inflation,
+            );
+        }
     }
     sink.cost
 }
@@ -326,6 +343,7 @@ mod tests {
             radius: 0.1,
             start_vel: (0.1, 0.0),
             r_min: 0.0,
+            field: None,
         };
         let weights: Vec<f64> = (0..band.dts.len()).map(|k| band.density_weight(k, true, 1.0)).collect();
         let n = band.len();

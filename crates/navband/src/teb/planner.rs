@@ -2,8 +2,8 @@
 //! by time scaling, checks the dense clearance, and reports a status — never a silent bad band.
 
 use super::band::Band;
-use super::check::{dense_clearance, figures, time_scale, Figures};
-use super::init::detour;
+use super::check::{dense_clearance_with, figures, time_scale, Figures};
+use super::init::{detour, push_out};
 use super::optimizer::{optimize, Context, OptStats, TebObstacle, Workspace};
 use super::params::TebParams;
 use crate::geom::{Pose2, Vec2};
@@ -26,6 +26,8 @@ pub struct Request<'a> {
     pub footprint: Footprint,
     /// An initial path (e.g. the global plan) [m], or None for a straight line.
     pub initial_path: Option<&'a [Vec2]>,
+    /// The walls of a map as a signed distance field, or None.
+    pub field: Option<&'a crate::map::DistanceField>,
 }
 
 /// Outcome of a plan.
@@ -130,7 +132,7 @@ impl TebPlanner {
         let clear = p.inflation_dist.max(p.min_obstacle_dist) + p.penalty_epsilon;
         let warm = self.band.take().filter(|b| {
             b.poses.last().is_some_and(|g| g.pos().dist(req.goal.pos()) < 1e-9)
-                && dense_clearance(b, req.obstacles, radius, 0.05) >= 0.99 * p.min_obstacle_dist
+                && dense_clearance_with(b, req.obstacles, req.field, radius, 0.05) >= 0.99 * p.min_obstacle_dist
         });
         let mut band = match warm {
             Some(mut b) => {
@@ -144,7 +146,11 @@ impl TebPlanner {
                     Some(path) if path.len() >= 2 => path.to_vec(),
                     _ => detour(req.start.pos(), req.goal.pos(), req.obstacles, radius, clear),
                 };
-                Band::through(&path, req.start, req.goal, step, p.dt_ref, p.min_samples)
+                let mut b = Band::through(&path, req.start, req.goal, step, p.dt_ref, p.min_samples);
+                if let Some(f) = req.field {
+                    push_out(&mut b, f, radius, clear);
+                }
+                b
             }
         };
         let ctx = Context {
@@ -153,12 +159,13 @@ impl TebPlanner {
             radius,
             start_vel: req.start_vel,
             r_min,
+            field: req.field,
         };
         let stats = optimize(&mut band, &ctx, &mut self.ws);
         self.band = Some(band.clone());
         let mut out = band;
         time_scale(&mut out, p, req.start_vel, 100);
-        let figures = figures(&out, p, req.start_vel, req.obstacles, ctx.radius);
+        let figures = figures(&out, p, req.start_vel, req.obstacles, req.field, ctx.radius);
         let status = if figures.limit_violation > 0.01 {
             Status::Infeasible(format!("limits exceeded by {:.1}%", 100.0 * figures.limit_violation))
         } else if figures.min_clearance_m < 0.99 * p.min_obstacle_dist {

@@ -4,6 +4,7 @@
 //! interval k is ΔT_k at 4k+3.
 
 pub mod acceleration;
+pub mod costmap;
 pub mod kinematics;
 pub mod obstacle;
 pub mod time_optimal;
