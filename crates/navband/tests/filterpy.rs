@@ -8,50 +8,12 @@
 use nalgebra::{SMatrix, SVector};
 use navband::track::{AxisFilter, Formulation};
 use rand::{Rng, SeedableRng};
-use serde_json::{json, Value};
-use std::io::Write;
-use std::path::PathBuf;
-use std::process::{Command, Stdio};
+use serde_json::json;
 
-fn python() -> Option<PathBuf> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let p = std::env::var_os("NAVBAND_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join(".venv/bin/python"));
-    if p.exists() {
-        return Some(p);
-    }
-    if std::env::var("CI").is_ok_and(|v| v == "true") {
-        panic!("CI must provide the Python venv with filterpy at {}", p.display());
-    }
-    eprintln!(
-        "skipped: no Python with filterpy at {} (run .ci/run or set NAVBAND_PYTHON)",
-        p.display()
-    );
-    None
-}
-
-fn reference(py: &PathBuf, req: &Value) -> Value {
-    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/reference/kf_filterpy.py");
-    let mut child = Command::new(py)
-        .arg(script)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .expect("start python");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(req.to_string().as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert!(out.status.success(), "filterpy script failed");
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+mod common;
 
 fn compare<const N: usize>(seed: u64) {
-    let Some(py) = python() else { return };
+    let Some(py) = common::python() else { return };
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let n = 400;
     // Variable time steps and a manoeuvring truth with large noise.
@@ -71,7 +33,7 @@ fn compare<const N: usize>(seed: u64) {
         "dim": N, "x0": x0.as_slice(), "sigma_a": sigma_a, "r": r, "dt": dt, "z": z,
         "P0": (0..N).map(|i| (0..N).map(|j| p0[(i, j)]).collect::<Vec<_>>()).collect::<Vec<_>>(),
     });
-    let want = reference(&py, &req);
+    let want = common::run_reference(&py, "kf_filterpy.py", &req.to_string());
     let mut f = AxisFilter::<N>::new(x0, p0, sigma_a, r, Formulation::Standard);
     for k in 0..n {
         f.step(dt[k], z[k]).unwrap();

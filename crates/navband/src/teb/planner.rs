@@ -2,7 +2,7 @@
 //! by time scaling, checks the dense clearance, and reports a status — never a silent bad band.
 
 use super::band::Band;
-use super::check::{dense_clearance_with, figures, time_scale, Figures};
+use super::check::{dense_clearance_with, figures, retime_fast, time_scale, Figures};
 use super::init::{detour, push_out};
 use super::optimizer::{optimize, Context, OptStats, TebObstacle, Workspace};
 use super::params::TebParams;
@@ -120,6 +120,24 @@ impl TebPlanner {
         self.band = None;
     }
 
+    /// The cold-start band for `req`: the initial path (or a polyline around blocking obstacles)
+    /// resampled every dt_ref · max_vel_x, then pushed clear of the map's walls.
+    pub fn initial_band(&self, req: &Request) -> Band {
+        let p = &self.params;
+        let step = p.dt_ref * p.max_vel_x;
+        let radius = req.footprint.radius();
+        let clear = p.inflation_dist.max(p.min_obstacle_dist) + p.penalty_epsilon;
+        let path: Vec<Vec2> = match req.initial_path {
+            Some(path) if path.len() >= 2 => path.to_vec(),
+            _ => detour(req.start.pos(), req.goal.pos(), req.obstacles, radius, clear),
+        };
+        let mut b = Band::through(&path, req.start, req.goal, step, p.dt_ref, p.min_samples);
+        if let Some(f) = req.field {
+            push_out(&mut b, f, radius, clear);
+        }
+        b
+    }
+
     /// Plans for `req`, warm-starting from the previous band when the goal is unchanged.
     pub fn plan(&mut self, req: &Request) -> Plan {
         let p = &self.params;
@@ -127,9 +145,7 @@ impl TebPlanner {
             Kinematics::CarLike { min_turning_radius, .. } => min_turning_radius.max(p.min_turning_radius),
             Kinematics::DiffDrive => p.min_turning_radius,
         };
-        let step = p.dt_ref * p.max_vel_x;
         let radius = req.footprint.radius();
-        let clear = p.inflation_dist.max(p.min_obstacle_dist) + p.penalty_epsilon;
         let warm = self.band.take().filter(|b| {
             b.poses.last().is_some_and(|g| g.pos().dist(req.goal.pos()) < 1e-9)
                 && dense_clearance_with(b, req.obstacles, req.field, radius, 0.05) >= 0.99 * p.min_obstacle_dist
@@ -141,17 +157,7 @@ impl TebPlanner {
                 b.poses[last] = req.goal;
                 b
             }
-            None => {
-                let path: Vec<Vec2> = match req.initial_path {
-                    Some(path) if path.len() >= 2 => path.to_vec(),
-                    _ => detour(req.start.pos(), req.goal.pos(), req.obstacles, radius, clear),
-                };
-                let mut b = Band::through(&path, req.start, req.goal, step, p.dt_ref, p.min_samples);
-                if let Some(f) = req.field {
-                    push_out(&mut b, f, radius, clear);
-                }
-                b
-            }
+            None => self.initial_band(req),
         };
         let ctx = Context {
             params: p,
@@ -165,6 +171,11 @@ impl TebPlanner {
         self.band = Some(band.clone());
         let mut out = band;
         time_scale(&mut out, p, req.start_vel, 100);
+        // The same path retimed from its velocity limits down is often faster; keep it if so.
+        let mut fast = out.clone();
+        if retime_fast(&mut fast, p, req.start_vel, 400) <= 0.005 && fast.duration() < out.duration() {
+            out = fast;
+        }
         let figures = figures(&out, p, req.start_vel, req.obstacles, req.field, ctx.radius);
         let status = if figures.limit_violation > 0.01 {
             Status::Infeasible(format!("limits exceeded by {:.1}%", 100.0 * figures.limit_violation))
