@@ -162,7 +162,8 @@ pub fn time_scale(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) ->
         let n = b.dts.len();
         for (j, &(a, al)) in acc.iter().enumerate() {
             let r = (a.abs() / (tight * p.acc_lim_x)).max(al.abs() / (tight * p.acc_lim_theta));
-            if r > 1.0 {
+            // Rounding leaves r a few ulps above 1 at a junction already at the tight bound.
+            if r > 1.0 + 1e-9 {
                 // Junction j joins intervals j-1 and j (start: 0; goal: n-1).
                 let f = r.sqrt().min(1.5);
                 let lo = j.saturating_sub(1);
@@ -222,19 +223,4 @@ pub fn density_stats(b: &Band) -> DensityStats {
         bend_poses_per_m: per(bn, bl),
         straight_poses_per_m: per(sn, sl),
     }
-}
-
-/// Retimes `b` for speed along its fixed path: every interval first at the largest speed its
-/// velocity and turn-rate limits allow, then stretched by [`time_scale`] until the acceleration
-/// limits hold. Returns the remaining violation.
-pub fn retime_fast(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) -> f64 {
-    for k in 0..b.dts.len() {
-        let (a, c) = (b.poses[k], b.poses[k + 1]);
-        let dist = a.pos().dist(c.pos());
-        let dth = normalize_angle(c.theta - a.theta).abs();
-        let (v, _) = speed(&[a.x, a.y, a.theta, c.x, c.y, c.theta, b.dts[k]]);
-        let vmax = if v < 0.0 { p.max_vel_x_backwards } else { p.max_vel_x };
-        b.dts[k] = (dist / (0.995 * vmax)).max(dth / (0.995 * p.max_vel_theta)).max(1e-3);
-    }
-    time_scale(b, p, v0, rounds)
 }

@@ -287,8 +287,8 @@ pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats 
                     stats.accepted += 1;
                     lambda = (lambda * 0.3).max(1e-9);
                     improved = true;
-                    // Relative decrease below 1e-6: converged at this weight.
-                    converged = cost - c <= 1e-6 * cost.max(1e-12);
+                    // Relative decrease below 1e-4: converged at this weight.
+                    converged = cost - c <= 1e-4 * cost.max(1e-12);
                     break;
                 }
                 lambda *= 5.0;

@@ -2,7 +2,7 @@
 //! by time scaling, checks the dense clearance, and reports a status — never a silent bad band.
 
 use super::band::Band;
-use super::check::{dense_clearance_with, figures, retime_fast, time_scale, Figures};
+use super::check::{dense_clearance_with, figures, time_scale, Figures};
 use super::init::{detour, push_out};
 use super::optimizer::{optimize, Context, OptStats, TebObstacle, Workspace};
 use super::params::TebParams;
@@ -171,11 +171,6 @@ impl TebPlanner {
         self.band = Some(band.clone());
         let mut out = band;
         time_scale(&mut out, p, req.start_vel, 100);
-        // The same path retimed from its velocity limits down is often faster; keep it if so.
-        let mut fast = out.clone();
-        if retime_fast(&mut fast, p, req.start_vel, 400) <= 0.005 && fast.duration() < out.duration() {
-            out = fast;
-        }
         let figures = figures(&out, p, req.start_vel, req.obstacles, req.field, ctx.radius);
         let status = if figures.limit_violation > 0.01 {
             Status::Infeasible(format!("limits exceeded by {:.1}%", 100.0 * figures.limit_violation))
