@@ -39,6 +39,8 @@ fn limits_and_clearance_hold_on_every_scenario() {
         "paper-constant-velocity.toml",
         "paper-constant-acceleration.toml",
         "paper-all.toml",
+        "paper-fig2.toml",
+        "car-like.toml",
     ] {
         let sc = scenario(name);
         let p = plan(&sc, 5);
@@ -167,4 +169,24 @@ fn walls_of_a_map_are_kept_at_min_obstacle_dist() {
     let sc = Scenario::load(&path).unwrap();
     let e = sc.distance_field(&path).unwrap_err().to_string();
     assert!(e.contains("`map`") && e.contains("nope.yaml"), "{e}");
+}
+
+#[test]
+fn car_like_turning_radius_holds_and_steering_follows() {
+    let sc = scenario("car-like.toml");
+    let p = plan(&sc, 5);
+    assert_eq!(p.status, Status::Ok, "{:?}", p.status);
+    let b = &p.band;
+    for k in 0..b.dts.len() {
+        let (a, c) = (b.poses[k], b.poses[k + 1]);
+        let dth = navband::geom::normalize_angle(c.theta - a.theta).abs();
+        if dth > 1e-9 {
+            let r = a.pos().dist(c.pos()) / dth;
+            assert!(r >= 1.5 * 0.99, "interval {k}: radius {r}");
+        }
+    }
+    let (v, w, steer) = p.command(sc.vehicle.kinematics);
+    let steer = steer.expect("a car-like robot gets a steering angle");
+    assert!((steer - (1.0 * w / v).atan()).abs() < 1e-12);
+    assert!(steer.abs() <= (1.0f64 / 1.5).atan() * 1.01);
 }

@@ -64,7 +64,7 @@ fn evaluate(
     band: &Band,
     ctx: &Context,
     weights: &[f64],
-    w_obst: f64,
+    (w_obst, w_turn): (f64, f64),
     lin: Option<(&mut BandMatrix, &mut [f64])>,
 ) -> f64 {
     let p = ctx.params;
@@ -104,7 +104,7 @@ fn evaluate(
             ctx.r_min,
             p.weight_kinematics_nh,
             p.weight_kinematics_forward_drive,
-            p.weight_kinematics_turning_radius,
+            w_turn,
         );
         terms::time_optimal::add(&mut sink, dt, pdt(k), p.weight_optimaltime, weights[k]);
         if k == 0 {
@@ -219,11 +219,30 @@ fn evaluate(
     sink.cost
 }
 
+/// Largest relative shortfall of an interval's turning radius below `r_min`.
+fn turning_excess(band: &Band, r_min: f64) -> f64 {
+    (0..band.dts.len())
+        .map(|k| {
+            let (a, c) = (band.poses[k], band.poses[k + 1]);
+            let dth = normalize_angle(c.theta - a.theta).abs();
+            if dth < 1e-9 {
+                0.0
+            } else {
+                (r_min / (a.pos().dist(c.pos()) / dth) - 1.0).max(0.0)
+            }
+        })
+        .fold(0.0, f64::max)
+}
+
 /// Runs teb's outer loop on `band` in place.
 pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats {
     let p = ctx.params;
     let mut stats = OptStats::default();
     let mut w_obst = p.weight_obstacle;
+    // The turning radius is a length residual that teb's weight (1) barely feels; like an
+    // augmented-Lagrangian update, its weight grows tenfold after each outer iteration that ends
+    // with the radius violated by more than 1%.
+    let mut w_turn = p.weight_kinematics_turning_radius;
     let mut converged = false;
     for _outer in 0..p.no_outer_iterations {
         let resized = p.teb_autosize
@@ -250,7 +269,7 @@ pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats 
             ws.h.reset(dim);
             ws.g.clear();
             ws.g.resize(dim, 0.0);
-            let cost = evaluate(band, ctx, &ws.weights, w_obst, Some((&mut ws.h, &mut ws.g)));
+            let cost = evaluate(band, ctx, &ws.weights, (w_obst, w_turn), Some((&mut ws.h, &mut ws.g)));
             stats.cost = cost;
             for fixed in [0, 1, 2, px(n - 1), px(n - 1) + 1, px(n - 1) + 2] {
                 ws.h.fix(fixed);
@@ -280,7 +299,7 @@ pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats 
                         ws.trial.dts[k] = (ws.trial.dts[k] + ws.delta[pdt(k)]).max(1e-3);
                     }
                 }
-                let c = evaluate(&ws.trial, ctx, &ws.weights, w_obst, None);
+                let c = evaluate(&ws.trial, ctx, &ws.weights, (w_obst, w_turn), None);
                 if c < cost {
                     std::mem::swap(band, &mut ws.trial);
                     stats.cost = c;
@@ -303,6 +322,10 @@ pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats 
         }
         if !converged {
             w_obst *= p.weight_adapt_factor;
+        }
+        if ctx.r_min > 0.0 && turning_excess(band, ctx.r_min) > 0.01 {
+            w_turn = (w_turn * 10.0).min(1e6);
+            converged = false;
         }
     }
     stats
@@ -351,7 +374,7 @@ mod tests {
         let mut h = BandMatrix::default();
         h.reset(dim);
         let mut g = vec![0.0; dim];
-        evaluate(&band, &ctx, &weights, 50.0, Some((&mut h, &mut g)));
+        evaluate(&band, &ctx, &weights, (50.0, 1.0), Some((&mut h, &mut g)));
         let get = |b: &Band, i: usize| {
             if i % 4 == 3 {
                 b.dts[i / 4]
@@ -378,8 +401,9 @@ mod tests {
             set(&mut b1, i, x + eps);
             let mut b2 = band.clone();
             set(&mut b2, i, x - eps);
-            let num =
-                (evaluate(&b1, &ctx, &weights, 50.0, None) - evaluate(&b2, &ctx, &weights, 50.0, None)) / (2.0 * eps);
+            let num = (evaluate(&b1, &ctx, &weights, (50.0, 1.0), None)
+                - evaluate(&b2, &ctx, &weights, (50.0, 1.0), None))
+                / (2.0 * eps);
             assert!(
                 (2.0 * g[i] - num).abs() <= 1e-4 * (1.0 + num.abs()),
                 "variable {i}: 2Jᵀr {} vs numeric {num}",
