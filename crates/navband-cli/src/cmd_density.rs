@@ -4,7 +4,7 @@
 use crate::Outcome;
 use navband::scenario::file::Scenario;
 use navband::teb::check::{density_stats, BEND_CURVATURE};
-use navband::teb::{Request, TebPlanner};
+use navband::teb::TebPlanner;
 use serde_json::json;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -27,16 +27,7 @@ pub fn run(a: Args) -> Outcome {
     let sc = Scenario::load(&a.scenario)?;
     let obstacles = sc.frozen_obstacles();
     let field = sc.distance_field(&a.scenario)?;
-    let req = Request {
-        start: sc.start_pose(),
-        goal: sc.goal_pose(),
-        start_vel: (sc.start_velocity[0], sc.start_velocity[1]),
-        obstacles: &obstacles,
-        kinematics: sc.vehicle.kinematics,
-        footprint: sc.vehicle.footprint,
-        initial_path: None,
-        field: field.as_ref(),
-    };
+    let req = sc.request(&obstacles, field.as_ref());
     let mut rows = Vec::new();
     for density in [false, true] {
         let mut params = sc.planner.clone();

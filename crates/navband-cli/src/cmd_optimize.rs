@@ -6,7 +6,7 @@ use crate::Outcome;
 use anyhow::Context;
 use navband::report::band_svg::band_svg;
 use navband::scenario::file::Scenario;
-use navband::teb::{Request, TebPlanner};
+use navband::teb::TebPlanner;
 use serde_json::json;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -47,16 +47,7 @@ pub fn run(a: Args) -> Outcome {
     let mut planner = TebPlanner::new(params)?;
     let obstacles = sc.frozen_obstacles();
     let field = sc.distance_field(&a.scenario)?;
-    let req = Request {
-        start: sc.start_pose(),
-        goal: sc.goal_pose(),
-        start_vel: (sc.start_velocity[0], sc.start_velocity[1]),
-        obstacles: &obstacles,
-        kinematics: sc.vehicle.kinematics,
-        footprint: sc.vehicle.footprint,
-        initial_path: None,
-        field: field.as_ref(),
-    };
+    let req = sc.request(&obstacles, field.as_ref());
     let mut ms = Vec::with_capacity(a.cycles);
     let mut plan = None;
     for _ in 0..a.cycles {

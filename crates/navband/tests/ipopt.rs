@@ -4,7 +4,7 @@
 mod common;
 
 use navband::scenario::file::Scenario;
-use navband::teb::{Request, Status, TebPlanner};
+use navband::teb::{Status, TebPlanner};
 use serde_json::json;
 use std::path::Path;
 
@@ -12,16 +12,7 @@ fn compare(name: &str) -> Option<(f64, f64)> {
     let py = common::python()?;
     let sc = Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name)).unwrap();
     let obstacles = sc.frozen_obstacles();
-    let req = Request {
-        start: sc.start_pose(),
-        goal: sc.goal_pose(),
-        start_vel: (sc.start_velocity[0], sc.start_velocity[1]),
-        obstacles: &obstacles,
-        kinematics: sc.vehicle.kinematics,
-        footprint: sc.vehicle.footprint,
-        initial_path: None,
-        field: None,
-    };
+    let req = sc.request(&obstacles, None);
     let mut planner = TebPlanner::new(sc.planner.clone()).unwrap();
     let init = planner.initial_band(&req);
     let lim = &sc.planner;

@@ -14,16 +14,7 @@ fn scenario(name: &str) -> Scenario {
 fn plan(sc: &Scenario, cycles: usize) -> navband::teb::Plan {
     let mut planner = TebPlanner::new(sc.planner.clone()).unwrap();
     let obstacles = sc.frozen_obstacles();
-    let req = Request {
-        start: sc.start_pose(),
-        goal: sc.goal_pose(),
-        start_vel: (sc.start_velocity[0], sc.start_velocity[1]),
-        obstacles: &obstacles,
-        kinematics: sc.vehicle.kinematics,
-        footprint: sc.vehicle.footprint,
-        initial_path: None,
-        field: None,
-    };
+    let req = sc.request(&obstacles, None);
     let mut last = None;
     for _ in 0..cycles {
         last = Some(planner.plan(&req));

@@ -195,6 +195,25 @@ impl Scenario {
         Ok(Some(crate::map::DistanceField::from_costmap(&cm, true)))
     }
 
+    /// The planning request of this scenario from its start, over `obstacles` and the walls of
+    /// `field`, with no initial path.
+    pub fn request<'a>(
+        &'a self,
+        obstacles: &'a [TebObstacle],
+        field: Option<&'a crate::map::DistanceField>,
+    ) -> crate::teb::Request<'a> {
+        crate::teb::Request {
+            start: self.start_pose(),
+            goal: self.goal_pose(),
+            start_vel: (self.start_velocity[0], self.start_velocity[1]),
+            obstacles,
+            kinematics: self.vehicle.kinematics,
+            footprint: self.vehicle.footprint,
+            initial_path: None,
+            field,
+        }
+    }
+
     /// Start pose.
     pub fn start_pose(&self) -> Pose2 {
         Pose2::new(self.start[0], self.start[1], self.start[2])

@@ -5,7 +5,6 @@
 use super::Sink;
 use crate::geom::Vec2;
 use crate::map::DistanceField;
-use crate::teb::penalty::below;
 
 /// Adds the wall-clearance residuals of a pose at `p` with indices `idx`.
 #[allow(clippy::too_many_arguments)]
@@ -22,13 +21,5 @@ pub fn add(
     w_inf: f64,
 ) {
     let (d, g) = field.query(p);
-    let c = d - radius;
-    let (r, dr) = below(c, min_dist, eps);
-    let s = w_o.sqrt();
-    sink.add(s * r, idx, [s * dr * g.x, s * dr * g.y]);
-    if inflation > min_dist {
-        let (r, dr) = below(c, inflation, 0.0);
-        let s = w_inf.sqrt();
-        sink.add(s * r, idx, [s * dr * g.x, s * dr * g.y]);
-    }
+    super::obstacle::add_clearance(sink, d - radius, g, idx, min_dist, inflation, eps, w_o, w_inf);
 }

@@ -29,6 +29,23 @@ pub fn add(
     w_inf: f64,
 ) {
     let (c, g) = clearance(shape, at, p, radius);
+    add_clearance(sink, c, g, idx, min_dist, inflation, eps, w_o, w_inf);
+}
+
+/// The two clearance residuals for a clearance `c` [m] with gradient `g` over (x, y) at `idx`;
+/// shared with the wall term.
+#[allow(clippy::too_many_arguments)]
+pub fn add_clearance(
+    sink: &mut Sink,
+    c: f64,
+    g: Vec2,
+    idx: [usize; 2],
+    min_dist: f64,
+    inflation: f64,
+    eps: f64,
+    w_o: f64,
+    w_inf: f64,
+) {
     let (r, dr) = below(c, min_dist, eps);
     let s = w_o.sqrt();
     sink.add(s * r, idx, [s * dr * g.x, s * dr * g.y]);
