@@ -179,41 +179,25 @@ fn evaluate(
         }
     }
     let cutoff = p.obstacle_association_cutoff_factor * p.min_obstacle_dist;
+    let spec = terms::obstacle::ClearanceSpec {
+        radius: ctx.radius,
+        min_dist: p.min_obstacle_dist,
+        inflation: p.inflation_dist,
+        eps,
+        w_o: w_obst,
+        w_inf: p.weight_inflation,
+    };
     for k in 1..n - 1 {
         let q = pose(k).pos();
+        let idx = [px(k), px(k) + 1];
         for o in ctx.obstacles {
             let (c, _) = terms::obstacle::clearance(&o.shape, o.position, q, ctx.radius);
-            if c > cutoff {
-                continue;
+            if c <= cutoff {
+                terms::obstacle::add(&mut sink, &o.shape, o.position, q, idx, &spec);
             }
-            terms::obstacle::add(
-                &mut sink,
-                &o.shape,
-                o.position,
-                q,
-                [px(k), px(k) + 1],
-                ctx.radius,
-                p.min_obstacle_dist,
-                p.inflation_dist,
-                eps,
-                w_obst,
-                p.weight_inflation,
-            );
         }
         if let Some(f) = ctx.field {
-            let (mind, infl) = (p.min_obstacle_dist, p.inflation_dist);
-            terms::costmap::add(
-                &mut sink,
-                f,
-                q,
-                [px(k), px(k) + 1],
-                ctx.radius,
-                mind,
-                infl,
-                eps,
-                w_obst,
-                p.weight_inflation,
-            );
+            terms::costmap::add(&mut sink, f, q, idx, &spec);
         }
     }
     sink.cost

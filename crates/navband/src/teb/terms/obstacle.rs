@@ -13,45 +13,39 @@ pub fn clearance(shape: &Shape, at: Vec2, p: Vec2, radius: f64) -> (f64, Vec2) {
     (d - radius, g)
 }
 
-/// Adds the clearance residuals of a pose at (x, y) with indices `idx`.
-#[allow(clippy::too_many_arguments)]
-pub fn add(
-    sink: &mut Sink,
-    shape: &Shape,
-    at: Vec2,
-    p: Vec2,
-    idx: [usize; 2],
-    radius: f64,
-    min_dist: f64,
-    inflation: f64,
-    eps: f64,
-    w_o: f64,
-    w_inf: f64,
-) {
-    let (c, g) = clearance(shape, at, p, radius);
-    add_clearance(sink, c, g, idx, min_dist, inflation, eps, w_o, w_inf);
+/// Footprint radius, clearance limits and weights of the clearance penalties.
+#[derive(Debug, Clone, Copy)]
+pub struct ClearanceSpec {
+    /// Footprint radius [m].
+    pub radius: f64,
+    /// min_obstacle_dist [m].
+    pub min_dist: f64,
+    /// inflation_dist [m].
+    pub inflation: f64,
+    /// penalty_epsilon [m].
+    pub eps: f64,
+    /// Weight of the minimum clearance.
+    pub w_o: f64,
+    /// Weight of the inflation penalty.
+    pub w_inf: f64,
 }
 
-/// The two clearance residuals for a clearance `c` [m] with gradient `g` over (x, y) at `idx`;
-/// shared with the wall term.
-#[allow(clippy::too_many_arguments)]
-pub fn add_clearance(
-    sink: &mut Sink,
-    c: f64,
-    g: Vec2,
-    idx: [usize; 2],
-    min_dist: f64,
-    inflation: f64,
-    eps: f64,
-    w_o: f64,
-    w_inf: f64,
-) {
-    let (r, dr) = below(c, min_dist, eps);
-    let s = w_o.sqrt();
+/// Adds the clearance residuals of a pose at `p` [m] (variables `idx` = its x, y) from `shape`
+/// placed at `at`.
+pub fn add(sink: &mut Sink, shape: &Shape, at: Vec2, p: Vec2, idx: [usize; 2], spec: &ClearanceSpec) {
+    let (c, g) = clearance(shape, at, p, spec.radius);
+    add_clearance(sink, c, g, idx, spec);
+}
+
+/// The two clearance residuals for a clearance `c` [m] (footprint included) with gradient `g`
+/// over (x, y) at `idx`; shared with the wall term.
+pub fn add_clearance(sink: &mut Sink, c: f64, g: Vec2, idx: [usize; 2], spec: &ClearanceSpec) {
+    let (r, dr) = below(c, spec.min_dist, spec.eps);
+    let s = spec.w_o.sqrt();
     sink.add(s * r, idx, [s * dr * g.x, s * dr * g.y]);
-    if inflation > min_dist {
-        let (r, dr) = below(c, inflation, 0.0);
-        let s = w_inf.sqrt();
+    if spec.inflation > spec.min_dist {
+        let (r, dr) = below(c, spec.inflation, 0.0);
+        let s = spec.w_inf.sqrt();
         sink.add(s * r, idx, [s * dr * g.x, s * dr * g.y]);
     }
 }
