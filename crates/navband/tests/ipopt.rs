@@ -22,7 +22,7 @@ fn compare(name: &str) -> Option<(f64, f64)> {
         "start_vel": sc.start_velocity[0],
         "limits": {"max_vel_x": lim.max_vel_x, "max_vel_theta": lim.max_vel_theta, "acc_lim_x": lim.acc_lim_x, "acc_lim_theta": lim.acc_lim_theta},
         "min_obstacle_dist": lim.min_obstacle_dist,
-        "radius": sc.vehicle.footprint.radius(),
+        "radius": sc.vehicle.footprint.bounding_radius(),
         "obstacles": sc.obstacles.iter().map(|o| o.position).collect::<Vec<_>>(),
     });
     let want = common::run_reference(&py, "teb_ipopt.py", &input.to_string());

@@ -3,7 +3,7 @@
 //! bad scenario files name the field.
 
 use navband::scenario::file::Scenario;
-use navband::teb::check::dense_clearance;
+use navband::teb::check::dense_clearance_with;
 use navband::teb::{Request, Status, TebPlanner};
 use std::path::Path;
 
@@ -63,7 +63,7 @@ fn limits_and_clearance_hold_on_every_scenario() {
             "{name}: stop at the goal"
         );
         assert!(f.limit_violation <= 0.01, "{name}: {}", f.limit_violation);
-        let c = dense_clearance(b, &sc.frozen_obstacles(), sc.vehicle.footprint.radius(), 0.01);
+        let c = dense_clearance_with(b, &sc.frozen_obstacles(), None, &sc.vehicle.footprint, 0.01);
         assert!(c >= 0.99 * lim.min_obstacle_dist, "{name}: clearance {c}");
         assert_eq!(b.poses[0], sc.start_pose());
         assert_eq!(*b.poses.last().unwrap(), sc.goal_pose());
@@ -149,7 +149,7 @@ fn walls_of_a_map_are_kept_at_min_obstacle_dist() {
         p = planner.plan(&req);
     }
     assert_eq!(p.status, Status::Ok, "{:?}", p.status);
-    let c = navband::teb::check::dense_clearance_with(&p.band, &[], Some(&field), 0.0, 0.01);
+    let c = dense_clearance_with(&p.band, &[], Some(&field), &navband::vehicle::Footprint::Point, 0.01);
     assert!(c >= 0.49, "wall clearance {c}");
     assert!(
         p.band.poses.iter().any(|q| q.y > 0.15),
@@ -180,4 +180,26 @@ fn car_like_turning_radius_holds_and_steering_follows() {
     let steer = steer.expect("a car-like robot gets a steering angle");
     assert!((steer - (1.0 * w / v).atan()).abs() < 1e-12);
     assert!(steer.abs() <= (1.0f64 / 1.5).atan() * 1.01);
+}
+
+#[test]
+fn footprints_keep_their_outline_clear() {
+    let base = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-static.toml"))
+        .unwrap();
+    for fp in [
+        "footprint = { type = \"circular\", radius = 0.25 }",
+        "footprint = { type = \"two_circles\", front_offset = 0.2, front_radius = 0.2, rear_offset = 0.2, rear_radius = 0.2 }",
+        "footprint = { type = \"line\", line_start = [-0.3, 0.0], line_end = [0.3, 0.0] }",
+        "footprint = { type = \"polygon\", vertices = [[0.3, 0.2], [-0.3, 0.2], [-0.3, -0.2], [0.3, -0.2]] }",
+    ] {
+        let text = format!("{base}\n[vehicle]\n{fp}\n");
+        let sc = Scenario::parse(Path::new("fp.toml"), &text).unwrap();
+        let p = plan(&sc, 5);
+        assert_eq!(p.status, Status::Ok, "{fp}: {:?}", p.status);
+        let c = dense_clearance_with(&p.band, &sc.frozen_obstacles(), None, &sc.vehicle.footprint, 0.01);
+        assert!(c >= 0.99 * sc.planner.min_obstacle_dist, "{fp}: clearance {c}");
+    }
+    let bad = format!("{base}\n[vehicle]\nfootprint = {{ type = \"polygon\", vertices = [[0.3, 0.2], [0.1, 0.1]] }}\n");
+    let e = Scenario::parse(Path::new("fp.toml"), &bad).unwrap_err().to_string();
+    assert!(e.contains("vehicle.footprint"), "{e}");
 }

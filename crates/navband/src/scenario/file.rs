@@ -155,10 +155,30 @@ impl Scenario {
                 }
             }
         }
-        if let Footprint::Circular { radius } = s.vehicle.footprint {
-            if !(radius.is_finite() && radius >= 0.0) {
-                return Err(bad("vehicle.footprint.radius", "a finite number >= 0 [m]"));
+        let dims: Vec<f64> = match &s.vehicle.footprint {
+            Footprint::Point => vec![],
+            Footprint::Circular { radius } => vec![*radius],
+            Footprint::TwoCircles {
+                front_offset,
+                front_radius,
+                rear_offset,
+                rear_radius,
+            } => vec![*front_offset, *front_radius, *rear_offset, *rear_radius],
+            Footprint::Line { line_start, line_end } => vec![
+                line_start[0].abs(),
+                line_start[1].abs(),
+                line_end[0].abs(),
+                line_end[1].abs(),
+            ],
+            Footprint::Polygon { vertices } => {
+                if vertices.len() < 3 {
+                    return Err(bad("vehicle.footprint.vertices", "at least three [x, y] vertices [m]"));
+                }
+                vertices.iter().flat_map(|v| [v[0].abs(), v[1].abs()]).collect()
             }
+        };
+        if !dims.iter().all(|v| v.is_finite() && *v >= 0.0) {
+            return Err(bad("vehicle.footprint", "finite, non-negative radii and offsets [m]"));
         }
         if let Kinematics::CarLike {
             min_turning_radius,
@@ -208,7 +228,7 @@ impl Scenario {
             start_vel: (self.start_velocity[0], self.start_velocity[1]),
             obstacles,
             kinematics: self.vehicle.kinematics,
-            footprint: self.vehicle.footprint,
+            footprint: self.vehicle.footprint.clone(),
             initial_path: None,
             field,
         }

@@ -5,9 +5,9 @@
 use super::band::Band;
 use super::optimizer::TebObstacle;
 use super::params::TebParams;
-use super::terms::obstacle::clearance;
 use super::terms::velocity::{speed, turn_rate};
-use crate::geom::normalize_angle;
+use crate::geom::{normalize_angle, Pose2};
+use crate::vehicle::Footprint;
 use serde::Serialize;
 
 /// Figures of a band.
@@ -55,43 +55,44 @@ fn accelerations(b: &Band, v0: (f64, f64), free_goal_vel: bool) -> Vec<(f64, f64
     out
 }
 
-/// Dense clearance [m] of the band from the obstacles and the walls of `field`, footprint
-/// `radius` [m], sampling each interval at most `step` [m] apart.
+/// Dense clearance [m] of the band's footprint from the obstacles and the walls of `field`,
+/// sampling each interval at most `step` [m] (and 0.05 rad) apart with interpolated poses.
 pub fn dense_clearance_with(
     b: &Band,
     obstacles: &[TebObstacle],
     field: Option<&crate::map::DistanceField>,
-    radius: f64,
+    footprint: &Footprint,
     step: f64,
 ) -> f64 {
-    let mut best = dense_clearance(b, obstacles, radius, step);
-    if let Some(f) = field {
-        for k in 0..b.dts.len() {
-            let (a, c) = (b.poses[k].pos(), b.poses[k + 1].pos());
-            let m = ((a.dist(c) / step).ceil() as usize).max(1);
-            for i in 0..=m {
-                best = best.min(f.distance(a + (c - a) * (i as f64 / m as f64)) - radius);
+    let mut best = f64::INFINITY;
+    for k in 0..b.dts.len() {
+        let (a, c) = (b.poses[k], b.poses[k + 1]);
+        let dth = normalize_angle(c.theta - a.theta);
+        let m = ((a.pos().dist(c.pos()) / step).max(dth.abs() / 0.05).ceil() as usize).max(1);
+        for i in 0..=m {
+            let f = i as f64 / m as f64;
+            let q = a.pos() + (c.pos() - a.pos()) * f;
+            let pose = Pose2::new(q.x, q.y, a.theta + dth * f);
+            for o in obstacles {
+                best = best.min(footprint.clearance(pose, &o.shape, o.position).0);
+            }
+            if let Some(fl) = field {
+                best = best.min(footprint.field_clearance(pose, fl).0);
             }
         }
     }
     best
 }
 
-/// Dense clearance [m] of the band from the obstacles, footprint `radius` [m], sampling each
-/// interval at most `step` [m] apart.
+/// Dense clearance [m] of a point (or circle of `radius`) moving along the band from the
+/// obstacles, sampling each interval at most `step` [m] apart.
 pub fn dense_clearance(b: &Band, obstacles: &[TebObstacle], radius: f64, step: f64) -> f64 {
-    let mut best = f64::INFINITY;
-    for k in 0..b.dts.len() {
-        let (a, c) = (b.poses[k].pos(), b.poses[k + 1].pos());
-        let m = ((a.dist(c) / step).ceil() as usize).max(1);
-        for i in 0..=m {
-            let q = a + (c - a) * (i as f64 / m as f64);
-            for o in obstacles {
-                best = best.min(clearance(&o.shape, o.position, q, radius).0);
-            }
-        }
-    }
-    best
+    let fp = if radius > 0.0 {
+        Footprint::Circular { radius }
+    } else {
+        Footprint::Point
+    };
+    dense_clearance_with(b, obstacles, None, &fp, step)
 }
 
 /// The figures of `b`, clearance including the walls of `field`.
@@ -101,7 +102,7 @@ pub fn figures(
     v0: (f64, f64),
     obstacles: &[TebObstacle],
     field: Option<&crate::map::DistanceField>,
-    radius: f64,
+    footprint: &Footprint,
 ) -> Figures {
     let vw = speeds(b);
     let acc = accelerations(b, v0, p.free_goal_vel);
@@ -136,7 +137,7 @@ pub fn figures(
         max_abs_acc: max_a,
         max_abs_alpha: max_al,
         limit_violation: viol,
-        min_clearance_m: dense_clearance_with(b, obstacles, field, radius, 0.05),
+        min_clearance_m: dense_clearance_with(b, obstacles, field, footprint, 0.05),
     }
 }
 
@@ -178,7 +179,7 @@ pub fn time_scale(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) ->
             break;
         }
     }
-    figures(b, p, v0, &[], None, 0.0).limit_violation
+    figures(b, p, v0, &[], None, &Footprint::Point).limit_violation
 }
 
 /// How a band's poses are distributed: the paper's trajectory density, measured.

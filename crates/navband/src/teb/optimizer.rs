@@ -25,8 +25,8 @@ pub struct Context<'a> {
     pub params: &'a TebParams,
     /// Obstacles.
     pub obstacles: &'a [TebObstacle],
-    /// Footprint radius [m].
-    pub radius: f64,
+    /// The vehicle's footprint.
+    pub footprint: &'a crate::vehicle::Footprint,
     /// Velocity at the start: forward speed [m/s] and turn rate [rad/s].
     pub start_vel: (f64, f64),
     /// Minimum turning radius [m] (0: differential drive).
@@ -180,7 +180,6 @@ fn evaluate(
     }
     let cutoff = p.obstacle_association_cutoff_factor * p.min_obstacle_dist;
     let spec = terms::obstacle::ClearanceSpec {
-        radius: ctx.radius,
         min_dist: p.min_obstacle_dist,
         inflation: p.inflation_dist,
         eps,
@@ -188,16 +187,16 @@ fn evaluate(
         w_inf: p.weight_inflation,
     };
     for k in 1..n - 1 {
-        let q = pose(k).pos();
-        let idx = [px(k), px(k) + 1];
+        let q = pose(k);
+        let idx = [px(k), px(k) + 1, px(k) + 2];
+        let reach = cutoff + ctx.footprint.bounding_radius();
         for o in ctx.obstacles {
-            let (c, _) = terms::obstacle::clearance(&o.shape, o.position, q, ctx.radius);
-            if c <= cutoff {
-                terms::obstacle::add(&mut sink, &o.shape, o.position, q, idx, &spec);
+            if o.shape.distance(o.position, q.pos()).0 <= reach {
+                terms::obstacle::add(&mut sink, ctx.footprint, q, &o.shape, o.position, idx, &spec);
             }
         }
         if let Some(f) = ctx.field {
-            terms::costmap::add(&mut sink, f, q, idx, &spec);
+            terms::costmap::add(&mut sink, ctx.footprint, f, q, idx, &spec);
         }
     }
     sink.cost
@@ -347,7 +346,12 @@ mod tests {
         let ctx = Context {
             params: &params,
             obstacles: &obstacles,
-            radius: 0.1,
+            footprint: &crate::vehicle::Footprint::TwoCircles {
+                front_offset: 0.2,
+                front_radius: 0.1,
+                rear_offset: 0.1,
+                rear_radius: 0.1,
+            },
             start_vel: (0.1, 0.0),
             r_min: 0.0,
             field: None,

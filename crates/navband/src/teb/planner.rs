@@ -125,7 +125,7 @@ impl TebPlanner {
     pub fn initial_band(&self, req: &Request) -> Band {
         let p = &self.params;
         let step = p.dt_ref * p.max_vel_x;
-        let radius = req.footprint.radius();
+        let radius = req.footprint.bounding_radius();
         let clear = p.inflation_dist.max(p.min_obstacle_dist) + p.penalty_epsilon;
         let path: Vec<Vec2> = match req.initial_path {
             Some(path) if path.len() >= 2 => path.to_vec(),
@@ -145,10 +145,9 @@ impl TebPlanner {
             Kinematics::CarLike { min_turning_radius, .. } => min_turning_radius.max(p.min_turning_radius),
             Kinematics::DiffDrive => p.min_turning_radius,
         };
-        let radius = req.footprint.radius();
         let warm = self.band.take().filter(|b| {
             b.poses.last().is_some_and(|g| g.pos().dist(req.goal.pos()) < 1e-9)
-                && dense_clearance_with(b, req.obstacles, req.field, radius, 0.05) >= 0.99 * p.min_obstacle_dist
+                && dense_clearance_with(b, req.obstacles, req.field, &req.footprint, 0.05) >= 0.99 * p.min_obstacle_dist
         });
         let mut band = match warm {
             Some(mut b) => {
@@ -162,7 +161,7 @@ impl TebPlanner {
         let ctx = Context {
             params: p,
             obstacles: req.obstacles,
-            radius,
+            footprint: &req.footprint,
             start_vel: req.start_vel,
             r_min,
             field: req.field,
@@ -171,7 +170,7 @@ impl TebPlanner {
         self.band = Some(band.clone());
         let mut out = band;
         time_scale(&mut out, p, req.start_vel, 100);
-        let figures = figures(&out, p, req.start_vel, req.obstacles, req.field, ctx.radius);
+        let figures = figures(&out, p, req.start_vel, req.obstacles, req.field, &req.footprint);
         let status = if figures.limit_violation > 0.01 {
             Status::Infeasible(format!("limits exceeded by {:.1}%", 100.0 * figures.limit_violation))
         } else if figures.min_clearance_m < 0.99 * p.min_obstacle_dist {

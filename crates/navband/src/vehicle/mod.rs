@@ -19,8 +19,9 @@ pub enum Kinematics {
     },
 }
 
-/// The vehicle's outline for clearance: a point or a circle about the pose.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default, schemars::JsonSchema)]
+/// The vehicle's outline for clearance (teb_local_planner's footprint models), in the robot
+/// frame: x forward, y left [m].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Footprint {
     /// The pose itself.
@@ -31,14 +32,29 @@ pub enum Footprint {
         /// Radius [m].
         radius: f64,
     },
+    /// Two circles on the x axis: one `front_offset` [m] ahead, one `rear_offset` [m] behind.
+    TwoCircles {
+        /// Front circle centre ahead of the pose [m].
+        front_offset: f64,
+        /// Front circle radius [m].
+        front_radius: f64,
+        /// Rear circle centre behind the pose [m].
+        rear_offset: f64,
+        /// Rear circle radius [m].
+        rear_radius: f64,
+    },
+    /// A segment from `line_start` to `line_end` [m].
+    Line {
+        /// One end [x, y] [m].
+        line_start: [f64; 2],
+        /// The other end [x, y] [m].
+        line_end: [f64; 2],
+    },
+    /// A polygon [[x, y], ...] [m].
+    Polygon {
+        /// Vertices [m].
+        vertices: Vec<[f64; 2]>,
+    },
 }
 
-impl Footprint {
-    /// Radius [m] to subtract from a centre distance (0 for a point).
-    pub fn radius(&self) -> f64 {
-        match *self {
-            Self::Point => 0.0,
-            Self::Circular { radius } => radius,
-        }
-    }
-}
+mod footprint;

@@ -1,0 +1,201 @@
+//! Footprint clearance: the distance [m] from a footprint at a pose to an obstacle or to the map's
+//! walls, with its gradient over the pose (x, y, θ).
+//!
+//! Circles (point, circular, two circles) are exact for every obstacle shape. A line or polygon
+//! footprint is exact against point and circle obstacles (the obstacle centre is taken into the
+//! robot frame and measured against the outline); against a segment or polygon obstacle the
+//! obstacle is replaced by its point nearest to the pose, and against the walls the outline is
+//! sampled every 5 cm.
+
+use super::Footprint;
+use crate::geom::{Pose2, Vec2};
+use crate::map::DistanceField;
+use crate::obstacle::Shape;
+
+fn rot(t: f64, v: Vec2) -> Vec2 {
+    let (s, c) = t.sin_cos();
+    Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
+}
+
+/// d/dθ of rot(θ, v).
+fn drot(t: f64, v: Vec2) -> Vec2 {
+    let (s, c) = t.sin_cos();
+    Vec2::new(-s * v.x - c * v.y, c * v.x - s * v.y)
+}
+
+impl Footprint {
+    /// The footprint's circles in the robot frame: (offset [m], radius [m]); empty for outlines.
+    fn circles(&self) -> Vec<(Vec2, f64)> {
+        match *self {
+            Self::Point => vec![(Vec2::default(), 0.0)],
+            Self::Circular { radius } => vec![(Vec2::default(), radius)],
+            Self::TwoCircles {
+                front_offset,
+                front_radius,
+                rear_offset,
+                rear_radius,
+            } => vec![
+                (Vec2::new(front_offset, 0.0), front_radius),
+                (Vec2::new(-rear_offset, 0.0), rear_radius),
+            ],
+            Self::Line { .. } | Self::Polygon { .. } => Vec::new(),
+        }
+    }
+
+    /// The outline in the robot frame as a shape at the origin (line and polygon footprints).
+    fn outline(&self) -> Option<Shape> {
+        match self {
+            Self::Line { line_start, line_end } => Some(Shape::Segment {
+                a: Vec2::new(line_start[0], line_start[1]),
+                b: Vec2::new(line_end[0], line_end[1]),
+            }),
+            Self::Polygon { vertices } => Some(Shape::Polygon {
+                vertices: vertices.iter().map(|v| Vec2::new(v[0], v[1])).collect(),
+            }),
+            _ => None,
+        }
+    }
+
+    /// Clearance [m] of the footprint at `pose` from `shape` placed at `at`, and d/d(x, y, θ).
+    pub fn clearance(&self, pose: Pose2, shape: &Shape, at: Vec2) -> (f64, [f64; 3]) {
+        let p = pose.pos();
+        if let Some(outline) = self.outline() {
+            // The obstacle as a point (and radius) measured in the robot frame.
+            let (q, r) = match shape {
+                Shape::Point => (at, 0.0),
+                Shape::Circle { radius } => (at, *radius),
+                other => {
+                    let (d, g) = other.distance(at, p);
+                    (p - g * d, 0.0)
+                }
+            };
+            let rel = rot(-pose.theta, q - p);
+            let (d, g) = outline.distance(Vec2::default(), rel);
+            // d(rel)/dp = -R(-θ); d(rel)/dθ = drot(-θ, q - p) · (-1).
+            let gw = rot(pose.theta, g);
+            let dth = -g.dot(drot(-pose.theta, q - p));
+            return (d - r, [-gw.x, -gw.y, dth]);
+        }
+        let mut best = (f64::INFINITY, [0.0; 3]);
+        for (o, r) in self.circles() {
+            let c = p + rot(pose.theta, o);
+            let (d, g) = shape.distance(at, c);
+            if d - r < best.0 {
+                best = (d - r, [g.x, g.y, g.dot(drot(pose.theta, o))]);
+            }
+        }
+        best
+    }
+
+    /// Clearance [m] of the footprint at `pose` from the walls of `field`, and d/d(x, y, θ).
+    pub fn field_clearance(&self, pose: Pose2, field: &DistanceField) -> (f64, [f64; 3]) {
+        let p = pose.pos();
+        let mut best = (f64::INFINITY, [0.0; 3]);
+        let mut consider = |o: Vec2, r: f64| {
+            let (d, g) = field.query(p + rot(pose.theta, o));
+            if d - r < best.0 {
+                best = (d - r, [g.x, g.y, g.dot(drot(pose.theta, o))]);
+            }
+        };
+        match self {
+            Self::Line { line_start, line_end } => sample_edge(
+                Vec2::new(line_start[0], line_start[1]),
+                Vec2::new(line_end[0], line_end[1]),
+                &mut consider,
+            ),
+            Self::Polygon { vertices } => {
+                for i in 0..vertices.len() {
+                    let (a, b) = (vertices[i], vertices[(i + 1) % vertices.len()]);
+                    sample_edge(Vec2::new(a[0], a[1]), Vec2::new(b[0], b[1]), &mut consider);
+                }
+            }
+            _ => {
+                for (o, r) in self.circles() {
+                    consider(o, r);
+                }
+            }
+        }
+        best
+    }
+
+    /// Radius of the smallest circle about the pose that holds the footprint [m].
+    pub fn bounding_radius(&self) -> f64 {
+        match self {
+            Self::Point => 0.0,
+            Self::Circular { radius } => *radius,
+            Self::TwoCircles {
+                front_offset,
+                front_radius,
+                rear_offset,
+                rear_radius,
+            } => (front_offset + front_radius).max(rear_offset + rear_radius),
+            Self::Line { line_start, line_end } => {
+                line_start[0].hypot(line_start[1]).max(line_end[0].hypot(line_end[1]))
+            }
+            Self::Polygon { vertices } => vertices.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max),
+        }
+    }
+}
+
+fn sample_edge(a: Vec2, b: Vec2, f: &mut impl FnMut(Vec2, f64)) {
+    let m = ((a.dist(b) / 0.05).ceil() as usize).max(1);
+    for i in 0..=m {
+        f(a + (b - a) * (i as f64 / m as f64), 0.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gradients_match_finite_differences() {
+        let feet = [
+            Footprint::Circular { radius: 0.3 },
+            Footprint::TwoCircles {
+                front_offset: 0.4,
+                front_radius: 0.25,
+                rear_offset: 0.3,
+                rear_radius: 0.2,
+            },
+            Footprint::Line {
+                line_start: [-0.4, 0.0],
+                line_end: [0.5, 0.0],
+            },
+            Footprint::Polygon {
+                vertices: vec![[0.5, 0.3], [-0.4, 0.3], [-0.4, -0.3], [0.5, -0.3]],
+            },
+        ];
+        let shapes = [Shape::Point, Shape::Circle { radius: 0.2 }];
+        let at = Vec2::new(1.5, 0.9);
+        let h = 1e-6;
+        for f in &feet {
+            for s in &shapes {
+                for pose in [Pose2::new(0.1, -0.2, 0.4), Pose2::new(-0.5, 0.6, -1.2)] {
+                    let (c, g) = f.clearance(pose, s, at);
+                    assert!(c > 0.0);
+                    let fd = |dx: f64, dy: f64, dt: f64| {
+                        let q = |k: f64| {
+                            f.clearance(Pose2::new(pose.x + k * dx, pose.y + k * dy, pose.theta + k * dt), s, at)
+                                .0
+                        };
+                        (q(h) - q(-h)) / (2.0 * h)
+                    };
+                    let num = [fd(1.0, 0.0, 0.0), fd(0.0, 1.0, 0.0), fd(0.0, 0.0, 1.0)];
+                    for i in 0..3 {
+                        assert!(
+                            (num[i] - g[i]).abs() < 1e-5,
+                            "{f:?} {s:?} {pose:?} d{i}: {} vs {}",
+                            g[i],
+                            num[i]
+                        );
+                    }
+                }
+            }
+        }
+        // A polygon footprint rotated: the obstacle ahead is 0.5 m from the front edge.
+        let box_ = &feet[3];
+        let (c, _) = box_.clearance(Pose2::new(0.0, 0.0, 0.0), &Shape::Point, Vec2::new(1.0, 0.0));
+        assert!((c - 0.5).abs() < 1e-12);
+    }
+}
