@@ -68,7 +68,9 @@ pub fn dense_clearance_with(
     for k in 0..b.dts.len() {
         let (a, c) = (b.poses[k], b.poses[k + 1]);
         let dth = normalize_angle(c.theta - a.theta);
-        let m = ((a.pos().dist(c.pos()) / step).max(dth.abs() / 0.05).ceil() as usize).max(1);
+        // A round footprint does not care about heading; others are sampled every 0.05 rad too.
+        let turn = if footprint.is_round() { 0.0 } else { dth.abs() / 0.05 };
+        let m = ((a.pos().dist(c.pos()) / step).max(turn).ceil() as usize).max(1);
         for i in 0..=m {
             let f = i as f64 / m as f64;
             let q = a.pos() + (c.pos() - a.pos()) * f;

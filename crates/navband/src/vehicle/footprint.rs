@@ -24,21 +24,26 @@ fn drot(t: f64, v: Vec2) -> Vec2 {
 }
 
 impl Footprint {
-    /// The footprint's circles in the robot frame: (offset [m], radius [m]); empty for outlines.
-    fn circles(&self) -> Vec<(Vec2, f64)> {
+    /// The footprint's circles in the robot frame, (offset [m], radius [m]), and how many of the
+    /// two slots are used (0 for outlines); no allocation, it runs per pose per obstacle.
+    fn circles(&self) -> ([(Vec2, f64); 2], usize) {
+        let z = (Vec2::default(), 0.0);
         match *self {
-            Self::Point => vec![(Vec2::default(), 0.0)],
-            Self::Circular { radius } => vec![(Vec2::default(), radius)],
+            Self::Point => ([z, z], 1),
+            Self::Circular { radius } => ([(Vec2::default(), radius), z], 1),
             Self::TwoCircles {
                 front_offset,
                 front_radius,
                 rear_offset,
                 rear_radius,
-            } => vec![
-                (Vec2::new(front_offset, 0.0), front_radius),
-                (Vec2::new(-rear_offset, 0.0), rear_radius),
-            ],
-            Self::Line { .. } | Self::Polygon { .. } => Vec::new(),
+            } => (
+                [
+                    (Vec2::new(front_offset, 0.0), front_radius),
+                    (Vec2::new(-rear_offset, 0.0), rear_radius),
+                ],
+                2,
+            ),
+            Self::Line { .. } | Self::Polygon { .. } => ([z, z], 0),
         }
     }
 
@@ -77,7 +82,8 @@ impl Footprint {
             return (d - r, [-gw.x, -gw.y, dth]);
         }
         let mut best = (f64::INFINITY, [0.0; 3]);
-        for (o, r) in self.circles() {
+        let (circles, n) = self.circles();
+        for &(o, r) in &circles[..n] {
             let c = p + rot(pose.theta, o);
             let (d, g) = shape.distance(at, c);
             if d - r < best.0 {
@@ -110,12 +116,18 @@ impl Footprint {
                 }
             }
             _ => {
-                for (o, r) in self.circles() {
+                let (circles, n) = self.circles();
+                for &(o, r) in &circles[..n] {
                     consider(o, r);
                 }
             }
         }
         best
+    }
+
+    /// Whether the clearance is independent of the heading (a point or a circle about the pose).
+    pub fn is_round(&self) -> bool {
+        matches!(self, Self::Point | Self::Circular { .. })
     }
 
     /// Radius of the smallest circle about the pose that holds the footprint [m].
