@@ -27,7 +27,8 @@ pub fn run(a: Args) -> Outcome {
     let sc = Scenario::load(&a.scenario)?;
     let obstacles = sc.frozen_obstacles();
     let field = sc.distance_field(&a.scenario)?;
-    let req = sc.request(&obstacles, field.as_ref());
+    let vias = sc.via_point_list();
+    let req = sc.request(&obstacles, field.as_ref(), &vias);
     let mut rows = Vec::new();
     for density in [false, true] {
         let mut params = sc.planner.clone();

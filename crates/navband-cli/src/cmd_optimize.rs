@@ -47,7 +47,8 @@ pub fn run(a: Args) -> Outcome {
     let mut planner = TebPlanner::new(params)?;
     let obstacles = sc.frozen_obstacles();
     let field = sc.distance_field(&a.scenario)?;
-    let req = sc.request(&obstacles, field.as_ref());
+    let vias = sc.via_point_list();
+    let req = sc.request(&obstacles, field.as_ref(), &vias);
     let mut ms = Vec::with_capacity(a.cycles);
     let mut plan = None;
     for _ in 0..a.cycles {

@@ -12,7 +12,8 @@ fn compare(name: &str) -> Option<(f64, f64)> {
     let py = common::python()?;
     let sc = Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name)).unwrap();
     let obstacles = sc.frozen_obstacles();
-    let req = sc.request(&obstacles, None);
+    let vias = sc.via_point_list();
+    let req = sc.request(&obstacles, None, &vias);
     let mut planner = TebPlanner::new(sc.planner.clone()).unwrap();
     let init = planner.initial_band(&req);
     let lim = &sc.planner;

@@ -14,7 +14,8 @@ fn scenario(name: &str) -> Scenario {
 fn plan(sc: &Scenario, cycles: usize) -> navband::teb::Plan {
     let mut planner = TebPlanner::new(sc.planner.clone()).unwrap();
     let obstacles = sc.frozen_obstacles();
-    let req = sc.request(&obstacles, None);
+    let vias = sc.via_point_list();
+    let req = sc.request(&obstacles, None, &vias);
     let mut last = None;
     for _ in 0..cycles {
         last = Some(planner.plan(&req));
@@ -143,6 +144,7 @@ fn walls_of_a_map_are_kept_at_min_obstacle_dist() {
         footprint: sc.vehicle.footprint,
         initial_path: None,
         field: Some(&field),
+        via_points: &[],
     };
     let mut p = planner.plan(&req);
     for _ in 0..4 {
@@ -202,4 +204,31 @@ fn footprints_keep_their_outline_clear() {
     let bad = format!("{base}\n[vehicle]\nfootprint = {{ type = \"polygon\", vertices = [[0.3, 0.2], [0.1, 0.1]] }}\n");
     let e = Scenario::parse(Path::new("fp.toml"), &bad).unwrap_err().to_string();
     assert!(e.contains("vehicle.footprint"), "{e}");
+}
+
+#[test]
+fn via_points_pull_the_band() {
+    let base = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-static.toml"))
+        .unwrap();
+    let text = base.replace(
+        "goal = [4.0, 0.0, 0.0]",
+        "goal = [4.0, 0.0, 0.0]\nvia_points = [[2.0, -0.5]]\n[planner]\nweight_viapoint = 100.0",
+    );
+    let sc = Scenario::parse(Path::new("via.toml"), &text).unwrap();
+    let with = plan(&sc, 5);
+    let without = plan(&scenario("paper-static.toml"), 5);
+    let near = |p: &navband::teb::Plan| {
+        p.band
+            .poses
+            .iter()
+            .map(|q| q.pos().dist(navband::geom::Vec2::new(2.0, -0.5)))
+            .fold(f64::INFINITY, f64::min)
+    };
+    assert_eq!(with.status, Status::Ok, "{:?}", with.status);
+    assert!(
+        near(&with) < 0.3 && near(&with) < 0.5 * near(&without),
+        "{} vs {}",
+        near(&with),
+        near(&without)
+    );
 }

@@ -61,6 +61,9 @@ pub struct Scenario {
     /// Obstacles.
     #[serde(default)]
     pub obstacles: Vec<ObstacleSpec>,
+    /// Via-points [[x, y], ...] the band should pass [m] (weight_viapoint).
+    #[serde(default)]
+    pub via_points: Vec<[f64; 2]>,
     /// A ROS map_server YAML for walls, relative to the scenario file.
     #[serde(default)]
     pub map: Option<PathBuf>,
@@ -136,6 +139,9 @@ impl Scenario {
             expected: expected.into(),
         };
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !s.via_points.iter().all(|v| finite(v)) {
+            return Err(bad("via_points", "finite [x, y] pairs [m]"));
+        }
         if !finite(&s.start) || !finite(&s.goal) || !finite(&s.start_velocity) {
             return Err(bad("start", "finite numbers in start, goal and start_velocity"));
         }
@@ -221,6 +227,7 @@ impl Scenario {
         &'a self,
         obstacles: &'a [TebObstacle],
         field: Option<&'a crate::map::DistanceField>,
+        via_points: &'a [Vec2],
     ) -> crate::teb::Request<'a> {
         crate::teb::Request {
             start: self.start_pose(),
@@ -231,7 +238,13 @@ impl Scenario {
             footprint: self.vehicle.footprint.clone(),
             initial_path: None,
             field,
+            via_points,
         }
+    }
+
+    /// The via-points as points [m].
+    pub fn via_point_list(&self) -> Vec<Vec2> {
+        self.via_points.iter().map(|v| Vec2::new(v[0], v[1])).collect()
     }
 
     /// Start pose.

@@ -33,6 +33,8 @@ pub struct Context<'a> {
     pub r_min: f64,
     /// The walls of a map as a signed distance field, if any.
     pub field: Option<&'a crate::map::DistanceField>,
+    /// Via-points the band should pass [m].
+    pub via_points: &'a [Vec2],
 }
 
 /// Reusable buffers.
@@ -199,6 +201,21 @@ fn evaluate(
             terms::costmap::add(&mut sink, ctx.footprint, f, q, idx, &spec);
         }
     }
+    if p.weight_shortest_path > 0.0 {
+        for k in 0..n - 1 {
+            let i = [px(k), px(k) + 1, px(k + 1), px(k + 1) + 1];
+            terms::path::add_length(&mut sink, pose(k).pos(), pose(k + 1).pos(), i, p.weight_shortest_path);
+        }
+    }
+    // Each via-point pulls its nearest interior pose (teb's association, redone per evaluation).
+    if n > 2 {
+        for &v in ctx.via_points {
+            let k = (1..n - 1)
+                .min_by(|&a, &b| pose(a).pos().dist(v).total_cmp(&pose(b).pos().dist(v)))
+                .unwrap_or(1);
+            terms::path::add_via(&mut sink, pose(k).pos(), v, [px(k), px(k) + 1], p.weight_viapoint);
+        }
+    }
     sink.cost
 }
 
@@ -337,6 +354,7 @@ mod tests {
         }
         let params = TebParams {
             max_vel_x: 0.3,
+            weight_shortest_path: 0.5,
             ..TebParams::default()
         };
         let obstacles = [TebObstacle {
@@ -355,6 +373,7 @@ mod tests {
             start_vel: (0.1, 0.0),
             r_min: 0.0,
             field: None,
+            via_points: &[Vec2::new(0.5, 0.1)],
         };
         let weights: Vec<f64> = (0..band.dts.len()).map(|k| band.density_weight(k, true, 1.0)).collect();
         let n = band.len();

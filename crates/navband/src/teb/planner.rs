@@ -28,6 +28,8 @@ pub struct Request<'a> {
     pub initial_path: Option<&'a [Vec2]>,
     /// The walls of a map as a signed distance field, or None.
     pub field: Option<&'a crate::map::DistanceField>,
+    /// Via-points the band should pass [m] (weight_viapoint).
+    pub via_points: &'a [Vec2],
 }
 
 /// Outcome of a plan.
@@ -165,6 +167,7 @@ impl TebPlanner {
             start_vel: req.start_vel,
             r_min,
             field: req.field,
+            via_points: req.via_points,
         };
         let stats = optimize(&mut band, &ctx, &mut self.ws);
         self.band = Some(band.clone());

@@ -7,6 +7,7 @@ pub mod acceleration;
 pub mod costmap;
 pub mod kinematics;
 pub mod obstacle;
+pub mod path;
 pub mod time_optimal;
 pub mod velocity;
 
