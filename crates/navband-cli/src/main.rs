@@ -18,7 +18,12 @@ use std::process::ExitCode;
 /// Motion planning among moving obstacles: potential-field global planning (A*/Dijkstra +
 /// gradient descent) on ROS and MovingAI maps.
 #[derive(Parser)]
-#[command(name = "navband", version, about, long_about = None)]
+#[command(
+    name = "navband",
+    version,
+    about = "Motion planning among moving obstacles: potential-field global planning, Timed Elastic Band, Kalman tracking",
+    long_about = None
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -42,7 +47,7 @@ enum Command {
     Schema(cmd_schema::Args),
     /// Write a built-in map as ROS map_server YAML + PGM.
     Maps(cmd_maps::Args),
-    /// The main job (also what runs with no subcommand): the paper's Fig. 1 on the built-in parking lot.
+    /// The main job (also what runs with no subcommand): the paper's Fig. 1 and filter experiments.
     Demo(cmd_demo::Args),
 }
 
