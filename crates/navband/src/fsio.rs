@@ -1,4 +1,5 @@
-//! File output that is written whole or not at all.
+//! File input and output shared by the layers: TOML files read with errors that name the file
+//! and field, and output written whole or not at all.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -25,6 +26,64 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         let _ = std::fs::remove_file(&tmp);
     }
     result
+}
+
+/// Why a TOML input file is unusable; every variant names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum FileError {
+    /// The file could not be read.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// Malformed TOML, an unknown or missing field, or a value of the wrong type.
+    #[error("{path}: {msg}")]
+    Toml {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message (names the field, line and column).
+        msg: String,
+    },
+    /// A value outside its domain.
+    #[error("{path}: field `{field}`: expected {expected}")]
+    Field {
+        /// The file.
+        path: PathBuf,
+        /// The field.
+        field: String,
+        /// Its domain.
+        expected: String,
+    },
+}
+
+impl FileError {
+    /// A field error for `path`.
+    pub fn field(path: &Path, field: impl Into<String>, expected: impl Into<String>) -> Self {
+        Self::Field {
+            path: path.to_path_buf(),
+            field: field.into(),
+            expected: expected.into(),
+        }
+    }
+}
+
+/// Reads a file's text, naming it in the error.
+pub fn read_text(path: &Path) -> Result<String, FileError> {
+    std::fs::read_to_string(path).map_err(|source| FileError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Parses TOML `text`; `path` names it in the error.
+pub fn parse_toml<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<T, FileError> {
+    toml::from_str(text).map_err(|e| FileError::Toml {
+        path: path.to_path_buf(),
+        msg: e.to_string(),
+    })
 }
 
 #[cfg(test)]

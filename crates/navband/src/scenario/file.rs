@@ -1,6 +1,7 @@
 //! Scenario files (TOML, documented in docs/scenario.md): start, goal, vehicle, obstacles with
 //! their motion, an optional ROS map, and planner parameters under teb_local_planner's names.
 
+use crate::fsio::{parse_toml, read_text, FileError};
 use crate::geom::{Pose2, Vec2};
 use crate::obstacle::{ObstacleMotion, Shape};
 use crate::teb::{TebObstacle, TebParams};
@@ -75,22 +76,9 @@ pub struct Scenario {
 /// Why a scenario file is unusable.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
-    /// The file could not be read.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The OS error.
-        source: std::io::Error,
-    },
-    /// Malformed TOML, an unknown field or a value of the wrong type.
-    #[error("{path}: {msg}")]
-    Toml {
-        /// The file.
-        path: PathBuf,
-        /// The parser's message (names the field, line and column).
-        msg: String,
-    },
+    /// Unreadable, malformed, or a field outside its domain.
+    #[error(transparent)]
+    File(#[from] FileError),
     /// The scenario's map could not be loaded.
     #[error("{path}: field `map`: {source}")]
     Map {
@@ -98,16 +86,6 @@ pub enum ScenarioError {
         path: PathBuf,
         /// Why the map failed.
         source: crate::map::MapError,
-    },
-    /// A value outside its domain.
-    #[error("{path}: field `{field}`: expected {expected}")]
-    Field {
-        /// The file.
-        path: PathBuf,
-        /// The field.
-        field: String,
-        /// Its domain.
-        expected: String,
     },
 }
 
@@ -120,24 +98,13 @@ pub fn json_schema() -> String {
 impl Scenario {
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::parse(path, &text)
+        Self::parse(path, &read_text(path)?)
     }
 
     /// Parses and validates scenario text; `path` names it in errors.
     pub fn parse(path: &Path, text: &str) -> Result<Self, ScenarioError> {
-        let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Toml {
-            path: path.to_path_buf(),
-            msg: e.to_string(),
-        })?;
-        let bad = |field: &str, expected: &str| ScenarioError::Field {
-            path: path.to_path_buf(),
-            field: field.into(),
-            expected: expected.into(),
-        };
+        let s: Scenario = parse_toml(path, text)?;
+        let bad = |field: &str, expected: &str| ScenarioError::File(FileError::field(path, field, expected));
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
         if !s.via_points.iter().all(|v| finite(v)) {
             return Err(bad("via_points", "finite [x, y] pairs [m]"));
@@ -200,11 +167,7 @@ impl Scenario {
         }
         s.planner
             .validate(&path.display().to_string())
-            .map_err(|e| ScenarioError::Field {
-                path: path.to_path_buf(),
-                field: "planner".into(),
-                expected: e.to_string(),
-            })?;
+            .map_err(|e| bad("planner", &e.to_string()))?;
         Ok(s)
     }
 

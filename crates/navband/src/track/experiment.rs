@@ -9,7 +9,7 @@ use super::kalman::{CaFilter, CvFilter, Formulation};
 pub use super::truth::Motion;
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A filter experiment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -41,60 +41,19 @@ pub struct Experiment {
 }
 
 /// Why an experiment file is unusable.
-#[derive(Debug, thiserror::Error)]
-pub enum ExperimentError {
-    /// The file could not be read.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The OS error.
-        source: std::io::Error,
-    },
-    /// The TOML is malformed or has unknown or missing fields.
-    #[error("{path}: {msg}")]
-    Toml {
-        /// The file.
-        path: PathBuf,
-        /// The parser's message (names the field, line and column).
-        msg: String,
-    },
-    /// A value is outside its domain.
-    #[error("{path}: field `{field}`: expected {expected}")]
-    Field {
-        /// The file.
-        path: PathBuf,
-        /// The field.
-        field: &'static str,
-        /// Its domain.
-        expected: &'static str,
-    },
-}
+pub type ExperimentError = crate::fsio::FileError;
 
 impl Experiment {
     /// Reads and validates an experiment file.
     pub fn load(path: &Path) -> Result<Self, ExperimentError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ExperimentError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        let e: Experiment = toml::from_str(&text).map_err(|err| ExperimentError::Toml {
-            path: path.to_path_buf(),
-            msg: err.to_string(),
-        })?;
+        let e: Experiment = crate::fsio::parse_toml(path, &crate::fsio::read_text(path)?)?;
         e.validate(path)?;
         Ok(e)
     }
 
     /// Checks every value against its domain; `path` names the source in errors.
     pub fn validate(&self, path: &Path) -> Result<(), ExperimentError> {
-        let bad = |field, expected| {
-            Err(ExperimentError::Field {
-                path: path.to_path_buf(),
-                field,
-                expected,
-            })
-        };
+        let bad = |field: &str, expected: &str| Err(ExperimentError::field(path, field, expected));
         let pos = |v: f64| v.is_finite() && v > 0.0;
         if !pos(self.dt) {
             return bad("dt", "a positive number [s]");
