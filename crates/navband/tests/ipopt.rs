@@ -45,7 +45,13 @@ fn duration_against_ipopt_is_reported() {
             "{name}: navband {ours:.3} s, IPOPT {ipopt:.3} s, gap {:.1}%",
             100.0 * gap
         );
-        // Both feasible; navband never beats the hard-constrained optimum by more than rounding.
+        // Both feasible; navband never beats the hard-constrained optimum by more than rounding,
+        // and stays within 8% of it (measured 5.1-5.3%; the target is 2%).
         assert!(gap > -0.01, "{name}: navband {ours} s is below the optimum {ipopt} s");
+        assert!(
+            gap < 0.08,
+            "{name}: navband {ours} s is {:.1}% above IPOPT's {ipopt} s",
+            100.0 * gap
+        );
     }
 }

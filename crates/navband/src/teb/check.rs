@@ -147,6 +147,7 @@ pub fn figures(
 /// path: only time changes. At most `rounds` passes; returns the remaining violation.
 pub fn time_scale(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) -> f64 {
     let tight = 0.995;
+    retime(b, p, v0, tight);
     for _ in 0..rounds {
         let mut changed = false;
         for k in 0..b.dts.len() {
@@ -182,6 +183,51 @@ pub fn time_scale(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) ->
         }
     }
     figures(b, p, v0, &[], None, &Footprint::Point).limit_violation
+}
+
+/// Re-times a forward-driving band along its fixed path: the fastest interval speeds that keep
+/// the forward speed, turn rate and translational acceleration within `tight` × their limits
+/// (a forward and a backward pass over the speed profile, closed-form per junction), starting at
+/// `v0` and stopping at the goal unless free_goal_vel. Bands with a backward or a
+/// turn-on-the-spot interval are left as they are.
+pub fn retime(b: &mut Band, p: &TebParams, v0: (f64, f64), tight: f64) {
+    let n = b.dts.len();
+    let mut len = Vec::with_capacity(n);
+    let mut s = Vec::with_capacity(n);
+    for k in 0..n {
+        let (a, c) = (b.poses[k], b.poses[k + 1]);
+        let l = a.pos().dist(c.pos());
+        let (v, _) = speed(&[a.x, a.y, a.theta, c.x, c.y, c.theta, b.dts[k]]);
+        if l < 1e-6 || v < 0.0 {
+            return;
+        }
+        let dth = normalize_angle(c.theta - a.theta).abs();
+        let mut cap = tight * p.max_vel_x;
+        if dth > 1e-12 {
+            cap = cap.min(tight * p.max_vel_theta * l / dth);
+        }
+        len.push(l);
+        s.push(cap);
+    }
+    let a = tight * p.acc_lim_x;
+    // Forward: from v0, s_{k+1} - s_k <= a (L_k / s_k + L_{k+1} / s_{k+1}) / 2.
+    let v0 = v0.0.max(0.0);
+    s[0] = s[0].min(0.5 * (v0 + (v0 * v0 + 4.0 * a * len[0]).sqrt()));
+    for k in 0..n - 1 {
+        let c = s[k] + 0.5 * a * len[k] / s[k];
+        s[k + 1] = s[k + 1].min(0.5 * (c + (c * c + 2.0 * a * len[k + 1]).sqrt()));
+    }
+    // Backward: to rest at the goal, then the same bound in reverse.
+    if !p.free_goal_vel {
+        s[n - 1] = s[n - 1].min((a * len[n - 1]).sqrt());
+    }
+    for k in (0..n - 1).rev() {
+        let c = s[k + 1] + 0.5 * a * len[k + 1] / s[k + 1];
+        s[k] = s[k].min(0.5 * (c + (c * c + 2.0 * a * len[k]).sqrt()));
+    }
+    for k in 0..n {
+        b.dts[k] = len[k] / s[k];
+    }
 }
 
 /// How a band's poses are distributed: the paper's trajectory density, measured.

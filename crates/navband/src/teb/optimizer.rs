@@ -60,17 +60,43 @@ pub struct OptStats {
     pub solves: usize,
 }
 
+/// The weights and margins in force during one outer iteration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Stage {
+    /// Clearance weight (teb's weight_obstacle, adapted).
+    pub w_obst: f64,
+    /// Turning-radius weight.
+    pub w_turn: f64,
+    /// Margin of the velocity and acceleration limits [m/s, rad/s, m/s², rad/s²].
+    pub eps: f64,
+    /// Margin of the clearance over min_obstacle_dist [m].
+    pub eps_obst: f64,
+}
+
+impl Stage {
+    /// teb's stage: penalty_epsilon on every limit, the teb weights.
+    pub fn teb(p: &TebParams) -> Self {
+        Self {
+            w_obst: p.weight_obstacle,
+            w_turn: p.weight_kinematics_turning_radius,
+            eps: p.penalty_epsilon,
+            eps_obst: p.penalty_epsilon,
+        }
+    }
+}
+
 /// Evaluates the cost of `band`; with `lin`, also fills the gradient and the normal matrix.
 #[allow(clippy::needless_range_loop)] // k indexes poses, intervals and weights together
 fn evaluate(
     band: &Band,
     ctx: &Context,
     weights: &[f64],
-    (w_obst, w_turn): (f64, f64),
+    stage: &Stage,
     lin: Option<(&mut BandMatrix, &mut [f64])>,
 ) -> f64 {
     let p = ctx.params;
-    let eps = p.penalty_epsilon;
+    let eps = stage.eps;
+    let (w_obst, w_turn) = (stage.w_obst, stage.w_turn);
     let mut sink = Sink { cost: 0.0, lin };
     let n = band.len();
     let pose = |k: usize| band.poses[k];
@@ -184,7 +210,7 @@ fn evaluate(
     let spec = terms::obstacle::ClearanceSpec {
         min_dist: p.min_obstacle_dist,
         inflation: p.inflation_dist,
-        eps,
+        eps: stage.eps_obst,
         w_o: w_obst,
         w_inf: p.weight_inflation,
     };
@@ -238,11 +264,7 @@ fn turning_excess(band: &Band, r_min: f64) -> f64 {
 pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats {
     let p = ctx.params;
     let mut stats = OptStats::default();
-    let mut w_obst = p.weight_obstacle;
-    // The turning radius is a length residual that teb's weight (1) barely feels; like an
-    // augmented-Lagrangian update, its weight grows tenfold after each outer iteration that ends
-    // with the radius violated by more than 1%.
-    let mut w_turn = p.weight_kinematics_turning_radius;
+    let mut stage = Stage::teb(p);
     let mut converged = false;
     for _outer in 0..p.no_outer_iterations {
         let resized = p.teb_autosize
@@ -258,77 +280,92 @@ pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats 
         if converged && !resized {
             break;
         }
-        converged = false;
-        let n = band.len();
-        ws.weights.clear();
-        ws.weights
-            .extend((0..n - 1).map(|k| band.density_weight(k, p.trajectory_density, p.trajectory_density_gain)));
-        let dim = 4 * n - 1;
+        // Each outer iteration re-linearises a (possibly resized) band from light damping.
         let mut lambda = 1e-4;
-        for _inner in 0..p.no_inner_iterations {
-            ws.h.reset(dim);
-            ws.g.clear();
-            ws.g.resize(dim, 0.0);
-            let cost = evaluate(band, ctx, &ws.weights, (w_obst, w_turn), Some((&mut ws.h, &mut ws.g)));
-            stats.cost = cost;
-            for fixed in [0, 1, 2, px(n - 1), px(n - 1) + 1, px(n - 1) + 2] {
-                ws.h.fix(fixed);
-                ws.g[fixed] = 0.0;
-            }
-            ws.diag.clear();
-            ws.diag.extend((0..dim).map(|i| ws.h.get(i, i)));
-            let mut improved = false;
-            for _try in 0..6 {
-                ws.h.damp(&ws.diag, lambda);
-                ws.hf.copy_from(&ws.h);
-                stats.solves += 1;
-                if !ws.hf.cholesky() {
-                    lambda *= 10.0;
-                    continue;
-                }
-                ws.delta.clear();
-                ws.delta.extend(ws.g.iter().map(|v| -v));
-                ws.hf.solve(&mut ws.delta);
-                ws.trial.clone_from(band);
-                for k in 0..n {
-                    let q = &mut ws.trial.poses[k];
-                    q.x += ws.delta[px(k)];
-                    q.y += ws.delta[px(k) + 1];
-                    q.theta = normalize_angle(q.theta + ws.delta[px(k) + 2]);
-                    if k + 1 < n {
-                        ws.trial.dts[k] = (ws.trial.dts[k] + ws.delta[pdt(k)]).max(1e-3);
-                    }
-                }
-                let c = evaluate(&ws.trial, ctx, &ws.weights, (w_obst, w_turn), None);
-                if c < cost {
-                    std::mem::swap(band, &mut ws.trial);
-                    stats.cost = c;
-                    stats.accepted += 1;
-                    lambda = (lambda * 0.3).max(1e-9);
-                    improved = true;
-                    // Relative decrease below 1e-4: converged at this weight.
-                    converged = cost - c <= 1e-4 * cost.max(1e-12);
-                    break;
-                }
-                lambda *= 5.0;
-            }
-            if !improved {
-                converged = true;
-                break;
-            }
-            if converged {
-                break;
-            }
-        }
+        converged = inner_loop(band, ctx, ws, &stage, &mut lambda, &mut stats);
         if !converged {
-            w_obst *= p.weight_adapt_factor;
+            stage.w_obst *= p.weight_adapt_factor;
         }
+        // The turning radius is a length residual that teb's weight (1) barely feels; like an
+        // augmented-Lagrangian update, its weight grows tenfold after each outer iteration that
+        // ends with the radius violated by more than 1%.
         if ctx.r_min > 0.0 && turning_excess(band, ctx.r_min) > 0.01 {
-            w_turn = (w_turn * 10.0).min(1e6);
+            stage.w_turn = (stage.w_turn * 10.0).min(1e6);
             converged = false;
         }
     }
     stats
+}
+
+/// Levenberg-Marquardt iterations at one stage (damping `lambda`: ×0.3 after an accepted step,
+/// ×5 after a rejected one); true when converged (relative decrease below 1e-4, or no step
+/// improves).
+fn inner_loop(
+    band: &mut Band,
+    ctx: &Context,
+    ws: &mut Workspace,
+    stage: &Stage,
+    lambda: &mut f64,
+    stats: &mut OptStats,
+) -> bool {
+    let p = ctx.params;
+    let n = band.len();
+    ws.weights.clear();
+    ws.weights
+        .extend((0..n - 1).map(|k| band.density_weight(k, p.trajectory_density, p.trajectory_density_gain)));
+    let dim = 4 * n - 1;
+    for _inner in 0..p.no_inner_iterations {
+        ws.h.reset(dim);
+        ws.g.clear();
+        ws.g.resize(dim, 0.0);
+        let cost = evaluate(band, ctx, &ws.weights, stage, Some((&mut ws.h, &mut ws.g)));
+        stats.cost = cost;
+        for fixed in [0, 1, 2, px(n - 1), px(n - 1) + 1, px(n - 1) + 2] {
+            ws.h.fix(fixed);
+            ws.g[fixed] = 0.0;
+        }
+        ws.diag.clear();
+        ws.diag.extend((0..dim).map(|i| ws.h.get(i, i)));
+        let mut improved = false;
+        let mut converged = false;
+        for _try in 0..12 {
+            ws.h.damp(&ws.diag, *lambda);
+            ws.hf.copy_from(&ws.h);
+            stats.solves += 1;
+            if !ws.hf.cholesky() {
+                *lambda *= 10.0;
+                continue;
+            }
+            ws.delta.clear();
+            ws.delta.extend(ws.g.iter().map(|v| -v));
+            ws.hf.solve(&mut ws.delta);
+            ws.trial.clone_from(band);
+            for k in 0..n {
+                let q = &mut ws.trial.poses[k];
+                q.x += ws.delta[px(k)];
+                q.y += ws.delta[px(k) + 1];
+                q.theta = normalize_angle(q.theta + ws.delta[px(k) + 2]);
+                if k + 1 < n {
+                    ws.trial.dts[k] = (ws.trial.dts[k] + ws.delta[pdt(k)]).max(1e-3);
+                }
+            }
+            let c = evaluate(&ws.trial, ctx, &ws.weights, stage, None);
+            if c < cost {
+                std::mem::swap(band, &mut ws.trial);
+                stats.cost = c;
+                stats.accepted += 1;
+                *lambda = (*lambda * 0.3).max(1e-9);
+                improved = true;
+                converged = cost - c <= 1e-4 * cost.max(1e-12);
+                break;
+            }
+            *lambda *= 5.0;
+        }
+        if !improved || converged {
+            return true;
+        }
+    }
+    false
 }
 
 #[cfg(test)]
@@ -376,12 +413,13 @@ mod tests {
             via_points: &[Vec2::new(0.5, 0.1)],
         };
         let weights: Vec<f64> = (0..band.dts.len()).map(|k| band.density_weight(k, true, 1.0)).collect();
+        let stage = Stage::teb(&params);
         let n = band.len();
         let dim = 4 * n - 1;
         let mut h = BandMatrix::default();
         h.reset(dim);
         let mut g = vec![0.0; dim];
-        evaluate(&band, &ctx, &weights, (50.0, 1.0), Some((&mut h, &mut g)));
+        evaluate(&band, &ctx, &weights, &stage, Some((&mut h, &mut g)));
         let get = |b: &Band, i: usize| {
             if i % 4 == 3 {
                 b.dts[i / 4]
@@ -408,8 +446,7 @@ mod tests {
             set(&mut b1, i, x + eps);
             let mut b2 = band.clone();
             set(&mut b2, i, x - eps);
-            let num = (evaluate(&b1, &ctx, &weights, (50.0, 1.0), None)
-                - evaluate(&b2, &ctx, &weights, (50.0, 1.0), None))
+            let num = (evaluate(&b1, &ctx, &weights, &stage, None) - evaluate(&b2, &ctx, &weights, &stage, None))
                 / (2.0 * eps);
             assert!(
                 (2.0 * g[i] - num).abs() <= 1e-4 * (1.0 + num.abs()),

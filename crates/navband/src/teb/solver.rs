@@ -78,50 +78,56 @@ impl BandMatrix {
     pub fn cholesky(&mut self) -> bool {
         const W: usize = BANDWIDTH + 1;
         let n = self.n;
-        let d = &mut self.data;
-        // Row r holds L[r][r - o] at d[r * W + o], o = 0..=BANDWIDTH.
+        // Row r holds L[r][r - t] at data[r * W + t], t = 0..=BANDWIDTH; the dot products below
+        // run over contiguous slices of two rows.
         for j in 0..n {
-            let kj = j.saturating_sub(BANDWIDTH);
-            let mut diag = d[j * W];
-            for k in kj..j {
-                let l = d[j * W + (j - k)];
-                diag -= l * l;
-            }
+            let (head, tail) = self.data.split_at_mut((j + 1) * W);
+            let row_j = &mut head[j * W..];
+            let cnt = BANDWIDTH.min(j);
+            let diag = row_j[0] - row_j[1..=cnt].iter().map(|l| l * l).sum::<f64>();
             if !(diag > 0.0) {
                 return false;
             }
             let diag = diag.sqrt();
-            d[j * W] = diag;
+            row_j[0] = diag;
             let inv = 1.0 / diag;
-            for i in j + 1..(j + W).min(n) {
-                let ki = i - BANDWIDTH.min(i);
-                let mut s = d[i * W + (i - j)];
-                for k in ki.max(kj)..j {
-                    s -= d[i * W + (i - k)] * d[j * W + (j - k)];
-                }
-                d[i * W + (i - j)] = s * inv;
+            let row_j = &*row_j;
+            for m in 1..W.min(n - j) {
+                let row_i = &mut tail[(m - 1) * W..m * W];
+                let cnt = (BANDWIDTH - m).min(j);
+                let dot: f64 = row_i[m + 1..=m + cnt]
+                    .iter()
+                    .zip(&row_j[1..=cnt])
+                    .map(|(a, b)| a * b)
+                    .sum();
+                row_i[m] = (row_i[m] - dot) * inv;
             }
         }
         true
     }
 
-    /// Solves L Lᵀ x = rhs in place after [`Self::cholesky`].
-    #[allow(clippy::needless_range_loop)] // band index arithmetic reads clearer with indices
+    /// Solves L Lᵀ x = b in place after [`Self::cholesky`].
     pub fn solve(&self, x: &mut [f64]) {
-        let (n, b) = (self.n, BANDWIDTH);
+        const W: usize = BANDWIDTH + 1;
+        let n = self.n;
+        let d = &self.data;
         for i in 0..n {
-            let mut s = x[i];
-            for k in i.saturating_sub(b)..i {
-                s -= self.get(i, k) * x[k];
-            }
-            x[i] = s / self.get(i, i);
+            let row = &d[i * W..(i + 1) * W];
+            let cnt = BANDWIDTH.min(i);
+            let dot: f64 = row[1..=cnt]
+                .iter()
+                .zip(x[i - cnt..i].iter().rev())
+                .map(|(a, b)| a * b)
+                .sum();
+            x[i] = (x[i] - dot) / row[0];
         }
         for i in (0..n).rev() {
+            let cnt = BANDWIDTH.min(n - 1 - i);
             let mut s = x[i];
-            for k in i + 1..(i + b + 1).min(n) {
-                s -= self.get(k, i) * x[k];
+            for m in 1..=cnt {
+                s -= d[(i + m) * W + m] * x[i + m];
             }
-            x[i] = s / self.get(i, i);
+            x[i] = s / d[i * W];
         }
     }
 }
