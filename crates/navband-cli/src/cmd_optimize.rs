@@ -45,7 +45,7 @@ pub fn run(a: Args) -> Outcome {
     }
     anyhow::ensure!(a.cycles >= 1, "--cycles: expected at least 1");
     let mut planner = TebPlanner::new(params)?;
-    let obstacles = sc.frozen_obstacles();
+    let obstacles = sc.predicted_obstacles();
     let field = sc.distance_field(&a.scenario)?;
     let vias = sc.via_point_list();
     let req = sc.request(&obstacles, field.as_ref(), &vias);
@@ -79,6 +79,7 @@ pub fn run(a: Args) -> Outcome {
             "duration_s": plan.band.duration(),
             "cycle_ms": {"median": q(0.5), "p90": q(0.9), "max": ms[ms.len() - 1]},
             "min_clearance_m": fig.min_clearance_m,
+            "min_predicted_clearance_m": fig.min_predicted_clearance_m,
             "max_speed_mps": fig.max_speed_mps,
             "max_abs_omega": fig.max_abs_omega,
             "max_abs_acc": fig.max_abs_acc,
@@ -89,13 +90,14 @@ pub fn run(a: Args) -> Outcome {
         println!("{out}");
     } else {
         println!(
-            "{}: {} ({}), {} poses, {:.2} s, clearance {:.3} m, max speed {:.3} m/s, limit violation {:.4}, cycle median {:.2} ms",
+            "{}: {} ({}), {} poses, {:.2} s, clearance {:.3} m (predicted {:.3} m), max speed {:.3} m/s, limit violation {:.4}, cycle median {:.2} ms",
             sc.name,
             plan.status.as_str(),
             reason.as_deref().unwrap_or("limits and clearance hold"),
             plan.band.len(),
             plan.band.duration(),
             fig.min_clearance_m,
+            fig.min_predicted_clearance_m,
             fig.max_speed_mps,
             fig.limit_violation,
             q(0.5)

@@ -238,15 +238,20 @@ impl Scenario {
             })
             .collect()
     }
-    /// The obstacles frozen at their t = 0 positions (moving obstacles are predicted in the
-    /// optimiser by the homotopy/dynamic issue; here they are static).
+    /// The obstacles frozen at their t = 0 positions (for references that treat them as static).
     pub fn frozen_obstacles(&self) -> Vec<TebObstacle> {
         self.obstacles
             .iter()
-            .map(|o| TebObstacle {
-                shape: o.shape.clone(),
-                position: Vec2::new(o.position[0], o.position[1]),
-            })
+            .map(|o| TebObstacle::fixed(o.shape.clone(), Vec2::new(o.position[0], o.position[1])))
+            .collect()
+    }
+
+    /// The obstacles with their motion models, as the optimiser predicts them.
+    pub fn predicted_obstacles(&self) -> Vec<TebObstacle> {
+        self.obstacles
+            .iter()
+            .zip(self.motions())
+            .map(|(o, m)| TebObstacle::moving(o.shape.clone(), m))
             .collect()
     }
 }

@@ -23,8 +23,12 @@ pub struct Figures {
     pub max_abs_alpha: f64,
     /// Largest relative excess over any limit (0 when none).
     pub limit_violation: f64,
-    /// Smallest footprint clearance along the interpolated trajectory [m].
+    /// Smallest footprint clearance along the interpolated trajectory [m] from the static
+    /// obstacles and walls (moving obstacles count here only when frozen).
     pub min_clearance_m: f64,
+    /// Smallest footprint clearance at every instant (samples at most 0.05 s and 5 cm apart) from
+    /// every obstacle at its predicted position then, walls included [m].
+    pub min_predicted_clearance_m: f64,
 }
 
 fn speeds(b: &Band) -> Vec<(f64, f64)> {
@@ -86,6 +90,40 @@ pub fn dense_clearance_with(
     best
 }
 
+/// Dense clearance over time [m]: the footprint along the interpolated trajectory, sampled at
+/// most `dt` [s] and 5 cm apart (and 0.05 rad for a footprint that is not round), from every
+/// obstacle at its predicted position at that instant and from the walls of `field`.
+pub fn dense_predicted_clearance(
+    b: &Band,
+    obstacles: &[TebObstacle],
+    field: Option<&crate::map::DistanceField>,
+    footprint: &Footprint,
+    dt: f64,
+) -> f64 {
+    let mut best = f64::INFINITY;
+    let mut t0 = 0.0;
+    for k in 0..b.dts.len() {
+        let (a, c) = (b.poses[k], b.poses[k + 1]);
+        let dth = normalize_angle(c.theta - a.theta);
+        let turn = if footprint.is_round() { 0.0 } else { dth.abs() / 0.05 };
+        let m = ((b.dts[k] / dt).max(a.pos().dist(c.pos()) / 0.05).max(turn).ceil() as usize).max(1);
+        for i in 0..=m {
+            let f = i as f64 / m as f64;
+            let q = a.pos() + (c.pos() - a.pos()) * f;
+            let pose = Pose2::new(q.x, q.y, a.theta + dth * f);
+            let t = t0 + f * b.dts[k];
+            for o in obstacles {
+                best = best.min(footprint.clearance(pose, &o.shape, o.at(t)).0);
+            }
+            if let Some(fl) = field {
+                best = best.min(footprint.field_clearance(pose, fl).0);
+            }
+        }
+        t0 += b.dts[k];
+    }
+    best
+}
+
 /// Dense clearance [m] of a point (or circle of `radius`) moving along the band from the
 /// obstacles, sampling each interval at most `step` [m] apart.
 pub fn dense_clearance(b: &Band, obstacles: &[TebObstacle], radius: f64, step: f64) -> f64 {
@@ -139,15 +177,27 @@ pub fn figures(
         max_abs_acc: max_a,
         max_abs_alpha: max_al,
         limit_violation: viol,
-        min_clearance_m: dense_clearance_with(b, obstacles, field, footprint, 0.05),
+        min_clearance_m: if obstacles.iter().any(TebObstacle::is_dynamic) && p.include_dynamic_obstacles {
+            let fixed: Vec<TebObstacle> = obstacles.iter().filter(|o| !o.is_dynamic()).cloned().collect();
+            dense_clearance_with(b, &fixed, field, footprint, 0.05)
+        } else {
+            dense_clearance_with(b, obstacles, field, footprint, 0.05)
+        },
+        min_predicted_clearance_m: dense_predicted_clearance(b, obstacles, field, footprint, 0.05),
     }
 }
 
 /// Stretches intervals until the velocity and acceleration limits hold (to 0.5%), keeping the
 /// path: only time changes. At most `rounds` passes; returns the remaining violation.
 pub fn time_scale(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) -> f64 {
+    retime(b, p, v0, 0.995);
+    stretch(b, p, v0, rounds)
+}
+
+/// Stretches intervals in place (no re-timing) until the limits hold; returns the remaining
+/// violation. Keeps the optimiser's timing where it is feasible, which moving obstacles need.
+pub fn stretch(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) -> f64 {
     let tight = 0.995;
-    retime(b, p, v0, tight);
     for _ in 0..rounds {
         let mut changed = false;
         for k in 0..b.dts.len() {

@@ -70,6 +70,37 @@ pub fn detour(start: Vec2, goal: Vec2, obstacles: &[TebObstacle], radius: f64, c
     path
 }
 
+/// Where each obstacle stands when a robot driving straight from `start` to `goal` at `speed`
+/// [m/s] comes closest to it: moving obstacles are replaced by a static copy at that predicted
+/// position (static ones are kept), so that a detour or keypoints can be placed around the
+/// encounter rather than around where the obstacle starts.
+pub fn encounters(start: Vec2, goal: Vec2, obstacles: &[TebObstacle], speed: f64) -> Vec<TebObstacle> {
+    let len = start.dist(goal);
+    let horizon = len / speed.max(1e-3) + 2.0;
+    let steps = ((horizon / 0.1).ceil() as usize).max(1);
+    obstacles
+        .iter()
+        .map(|o| {
+            if !o.is_dynamic() {
+                return o.clone();
+            }
+            let robot = |t: f64| {
+                let s = (speed * t).min(len);
+                if len > 1e-9 {
+                    start + (goal - start) * (s / len)
+                } else {
+                    start
+                }
+            };
+            let best = (0..=steps)
+                .map(|i| i as f64 * horizon / steps as f64)
+                .min_by(|&a, &b| robot(a).dist(o.at(a)).total_cmp(&robot(b).dist(o.at(b))))
+                .unwrap_or(0.0);
+            TebObstacle::fixed(o.shape.clone(), o.at(best))
+        })
+        .collect()
+}
+
 /// Moves the interior poses of `band` out along the wall field's gradient until each keeps
 /// `clear` [m] (a few projection rounds), so that a cold band starts clear of the map's walls.
 pub fn push_out(band: &mut super::Band, field: &crate::map::DistanceField, radius: f64, clear: f64) {
@@ -98,10 +129,7 @@ mod tests {
 
     #[test]
     fn goes_around_an_obstacle_on_the_line() {
-        let obs = [TebObstacle {
-            shape: Shape::Point,
-            position: Vec2::new(-2.0, 0.0),
-        }];
+        let obs = [TebObstacle::fixed(Shape::Point, Vec2::new(-2.0, 0.0))];
         let p = detour(Vec2::new(-4.0, 0.0), Vec2::new(4.0, 0.0), &obs, 0.0, 0.6);
         assert!(p.len() >= 3);
         let (c, _, _) = worst(&p, &obs, 0.0).unwrap();

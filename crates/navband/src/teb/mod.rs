@@ -4,7 +4,7 @@
 
 mod band;
 pub mod check;
-mod init;
+pub mod init;
 pub mod optimizer;
 mod params;
 mod penalty;

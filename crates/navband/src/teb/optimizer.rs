@@ -7,15 +7,57 @@ use super::params::TebParams;
 use super::solver::BandMatrix;
 use super::terms::{self, pdt, px, Sink};
 use crate::geom::{normalize_angle, Vec2};
-use crate::obstacle::Shape;
+use crate::obstacle::{ObstacleMotion, Shape};
 
-/// An obstacle as the optimiser sees it: a shape at a position (static in this layer).
+/// An obstacle as the optimiser sees it: a shape at a position, and how it moves from there.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TebObstacle {
     /// Shape about `position`.
     pub shape: Shape,
-    /// Reference position [m].
+    /// Position at the planning epoch t = 0 [m].
     pub position: Vec2,
+    /// Predicted motion from the planning epoch; None for a static obstacle.
+    pub motion: Option<ObstacleMotion>,
+}
+
+impl TebObstacle {
+    /// A static obstacle of `shape` at `position` [m].
+    pub fn fixed(shape: Shape, position: Vec2) -> Self {
+        Self {
+            shape,
+            position,
+            motion: None,
+        }
+    }
+
+    /// An obstacle of `shape` moving by `motion` (times from the planning epoch).
+    pub fn moving(shape: Shape, motion: ObstacleMotion) -> Self {
+        let position = motion.position_at(0.0);
+        let motion = match motion {
+            ObstacleMotion::Static { .. } => None,
+            m => Some(m),
+        };
+        Self {
+            shape,
+            position,
+            motion,
+        }
+    }
+
+    /// Whether the obstacle moves.
+    pub fn is_dynamic(&self) -> bool {
+        self.motion.is_some()
+    }
+
+    /// Predicted position at time `t` after the planning epoch [m].
+    pub fn at(&self, t: f64) -> Vec2 {
+        self.motion.as_ref().map_or(self.position, |m| m.position_at(t))
+    }
+
+    /// Predicted velocity at time `t` [m/s].
+    pub fn velocity(&self, t: f64) -> Vec2 {
+        self.motion.as_ref().map_or(Vec2::default(), |m| m.velocity_at(t))
+    }
 }
 
 /// What the optimisation needs besides the band.
@@ -47,6 +89,8 @@ pub struct Workspace {
     delta: Vec<f64>,
     trial: Band,
     weights: Vec<f64>,
+    /// Pose times frozen at the start of an outer iteration (teb's behaviour) [s].
+    frozen_t: Vec<f64>,
 }
 
 /// Statistics of one optimisation.
@@ -71,6 +115,8 @@ pub(crate) struct Stage {
     pub eps: f64,
     /// Margin of the clearance over min_obstacle_dist [m].
     pub eps_obst: f64,
+    /// Moving-obstacle clearance weight (weight_dynamic_obstacle, adapted).
+    pub w_dyn: f64,
 }
 
 impl Stage {
@@ -81,6 +127,7 @@ impl Stage {
             w_turn: p.weight_kinematics_turning_radius,
             eps: p.penalty_epsilon,
             eps_obst: p.penalty_epsilon,
+            w_dyn: p.weight_dynamic_obstacle,
         }
     }
 }
@@ -92,6 +139,7 @@ fn evaluate(
     ctx: &Context,
     weights: &[f64],
     stage: &Stage,
+    frozen_t: Option<&[f64]>,
     lin: Option<(&mut BandMatrix, &mut [f64])>,
 ) -> f64 {
     let p = ctx.params;
@@ -214,12 +262,27 @@ fn evaluate(
         w_o: w_obst,
         w_inf: p.weight_inflation,
     };
+    let dyn_spec = terms::obstacle::ClearanceSpec {
+        inflation: p.dynamic_obstacle_inflation_dist,
+        w_o: stage.w_dyn,
+        w_inf: p.weight_dynamic_obstacle_inflation,
+        ..spec
+    };
+    let predict = p.include_dynamic_obstacles;
+    let mut t_k = 0.0;
     for k in 1..n - 1 {
+        t_k += band.dts[k - 1];
         let q = pose(k);
         let idx = [px(k), px(k) + 1, px(k) + 2];
         let reach = cutoff + ctx.footprint.bounding_radius();
         for o in ctx.obstacles {
-            if o.shape.distance(o.position, q.pos()).0 <= reach {
+            if predict && o.is_dynamic() {
+                let t = frozen_t.map_or(t_k, |f| f[k]);
+                if o.shape.distance(o.at(t), q.pos()).0 <= reach {
+                    let with_time = frozen_t.is_none();
+                    terms::dynamic_obstacle::add(&mut sink, ctx.footprint, q, k, o, t, idx, &dyn_spec, with_time);
+                }
+            } else if o.shape.distance(o.position, q.pos()).0 <= reach {
                 terms::obstacle::add(&mut sink, ctx.footprint, q, &o.shape, o.position, idx, &spec);
             }
         }
@@ -285,6 +348,7 @@ pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats 
         converged = inner_loop(band, ctx, ws, &stage, &mut lambda, &mut stats);
         if !converged {
             stage.w_obst *= p.weight_adapt_factor;
+            stage.w_dyn *= p.weight_adapt_factor;
         }
         // The turning radius is a length residual that teb's weight (1) barely feels; like an
         // augmented-Lagrangian update, its weight grows tenfold after each outer iteration that
@@ -314,11 +378,22 @@ fn inner_loop(
     ws.weights
         .extend((0..n - 1).map(|k| band.density_weight(k, p.trajectory_density, p.trajectory_density_gain)));
     let dim = 4 * n - 1;
+    // teb's behaviour: the pose times of the moving-obstacle terms are fixed for this stage.
+    let frozen = !p.dynamic_obstacle_time_derivative && ctx.obstacles.iter().any(TebObstacle::is_dynamic);
+    ws.frozen_t.clear();
+    if frozen {
+        ws.frozen_t.push(0.0);
+        for k in 0..n - 1 {
+            let t = ws.frozen_t[k] + band.dts[k];
+            ws.frozen_t.push(t);
+        }
+    }
     for _inner in 0..p.no_inner_iterations {
         ws.h.reset(dim);
         ws.g.clear();
         ws.g.resize(dim, 0.0);
-        let cost = evaluate(band, ctx, &ws.weights, stage, Some((&mut ws.h, &mut ws.g)));
+        let ft = frozen.then_some(&ws.frozen_t[..]);
+        let cost = evaluate(band, ctx, &ws.weights, stage, ft, Some((&mut ws.h, &mut ws.g)));
         stats.cost = cost;
         for fixed in [0, 1, 2, px(n - 1), px(n - 1) + 1, px(n - 1) + 2] {
             ws.h.fix(fixed);
@@ -349,7 +424,8 @@ fn inner_loop(
                     ws.trial.dts[k] = (ws.trial.dts[k] + ws.delta[pdt(k)]).max(1e-3);
                 }
             }
-            let c = evaluate(&ws.trial, ctx, &ws.weights, stage, None);
+            let ft = frozen.then_some(&ws.frozen_t[..]);
+            let c = evaluate(&ws.trial, ctx, &ws.weights, stage, ft, None);
             if c < cost {
                 std::mem::swap(band, &mut ws.trial);
                 stats.cost = c;
@@ -394,10 +470,17 @@ mod tests {
             weight_shortest_path: 0.5,
             ..TebParams::default()
         };
-        let obstacles = [TebObstacle {
-            shape: Shape::Circle { radius: 0.1 },
-            position: Vec2::new(0.2, 0.45),
-        }];
+        let obstacles = [
+            TebObstacle::fixed(Shape::Circle { radius: 0.1 }, Vec2::new(0.2, 0.45)),
+            TebObstacle::moving(
+                Shape::Point,
+                ObstacleMotion::ConstantAcceleration {
+                    position: Vec2::new(1.0, -0.5),
+                    velocity: Vec2::new(-0.1, 0.3),
+                    acceleration: Vec2::new(0.05, 0.0),
+                },
+            ),
+        ];
         let ctx = Context {
             params: &params,
             obstacles: &obstacles,
@@ -419,7 +502,7 @@ mod tests {
         let mut h = BandMatrix::default();
         h.reset(dim);
         let mut g = vec![0.0; dim];
-        evaluate(&band, &ctx, &weights, &stage, Some((&mut h, &mut g)));
+        evaluate(&band, &ctx, &weights, &stage, None, Some((&mut h, &mut g)));
         let get = |b: &Band, i: usize| {
             if i % 4 == 3 {
                 b.dts[i / 4]
@@ -446,7 +529,8 @@ mod tests {
             set(&mut b1, i, x + eps);
             let mut b2 = band.clone();
             set(&mut b2, i, x - eps);
-            let num = (evaluate(&b1, &ctx, &weights, &stage, None) - evaluate(&b2, &ctx, &weights, &stage, None))
+            let num = (evaluate(&b1, &ctx, &weights, &stage, None, None)
+                - evaluate(&b2, &ctx, &weights, &stage, None, None))
                 / (2.0 * eps);
             assert!(
                 (2.0 * g[i] - num).abs() <= 1e-4 * (1.0 + num.abs()),

@@ -80,6 +80,11 @@ pub struct TebParams {
     pub weight_dynamic_obstacle: f64,
     /// Weight of the inflation penalty of moving obstacles.
     pub weight_dynamic_obstacle_inflation: f64,
+    /// Predict moving obstacles along their motion (false: freeze them at t = 0).
+    pub include_dynamic_obstacles: bool,
+    /// navband: differentiate the moving-obstacle clearance with respect to every ΔT before the
+    /// pose (false: teb's behaviour, pose times frozen at each outer iteration).
+    pub dynamic_obstacle_time_derivative: bool,
     /// Weight of the via-points.
     pub weight_viapoint: f64,
     /// Factor applied to weight_obstacle at each outer iteration.
@@ -129,6 +134,8 @@ impl Default for TebParams {
             weight_inflation: 0.1,
             weight_dynamic_obstacle: 50.0,
             weight_dynamic_obstacle_inflation: 0.1,
+            include_dynamic_obstacles: true,
+            dynamic_obstacle_time_derivative: true,
             weight_viapoint: 1.0,
             weight_adapt_factor: 2.0,
             trajectory_density: true,

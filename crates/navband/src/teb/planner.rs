@@ -2,8 +2,8 @@
 //! by time scaling, checks the dense clearance, and reports a status — never a silent bad band.
 
 use super::band::Band;
-use super::check::{dense_clearance_with, figures, time_scale, Figures};
-use super::init::{detour, push_out};
+use super::check::{dense_clearance_with, dense_predicted_clearance, figures, stretch, time_scale, Figures};
+use super::init::{detour, encounters, push_out};
 use super::optimizer::{optimize, Context, OptStats, TebObstacle, Workspace};
 use super::params::TebParams;
 use crate::geom::{Pose2, Vec2};
@@ -97,6 +97,15 @@ impl Plan {
     }
 }
 
+/// Clearance of a warm band for `req`: over time when obstacles move, else along the path [m].
+fn warm_clearance(b: &Band, req: &Request, p: &TebParams) -> f64 {
+    if p.include_dynamic_obstacles && req.obstacles.iter().any(TebObstacle::is_dynamic) {
+        dense_predicted_clearance(b, req.obstacles, req.field, &req.footprint, 0.05)
+    } else {
+        dense_clearance_with(b, req.obstacles, req.field, &req.footprint, 0.05)
+    }
+}
+
 /// The planner with its warm-start band and buffers.
 #[derive(Debug, Default)]
 pub struct TebPlanner {
@@ -131,7 +140,14 @@ impl TebPlanner {
         let clear = p.inflation_dist.max(p.min_obstacle_dist) + p.penalty_epsilon;
         let path: Vec<Vec2> = match req.initial_path {
             Some(path) if path.len() >= 2 => path.to_vec(),
-            _ => detour(req.start.pos(), req.goal.pos(), req.obstacles, radius, clear),
+            _ => {
+                let at = if p.include_dynamic_obstacles {
+                    encounters(req.start.pos(), req.goal.pos(), req.obstacles, 0.9 * p.max_vel_x)
+                } else {
+                    req.obstacles.to_vec()
+                };
+                detour(req.start.pos(), req.goal.pos(), &at, radius, clear)
+            }
         };
         let mut b = Band::through(&path, req.start, req.goal, step, p.dt_ref, p.min_samples);
         if let Some(f) = req.field {
@@ -149,7 +165,7 @@ impl TebPlanner {
         };
         let warm = self.band.take().filter(|b| {
             b.poses.last().is_some_and(|g| g.pos().dist(req.goal.pos()) < 1e-9)
-                && dense_clearance_with(b, req.obstacles, req.field, &req.footprint, 0.05) >= 0.99 * p.min_obstacle_dist
+                && warm_clearance(b, req, p) >= 0.99 * p.min_obstacle_dist
         });
         let mut band = match warm {
             Some(mut b) => {
@@ -171,15 +187,28 @@ impl TebPlanner {
         };
         let stats = optimize(&mut band, &ctx, &mut self.ws);
         self.band = Some(band.clone());
-        let mut out = band;
+        let dynamic = p.include_dynamic_obstacles && req.obstacles.iter().any(TebObstacle::is_dynamic);
+        let mut out = band.clone();
         time_scale(&mut out, p, req.start_vel, 100);
-        let figures = figures(&out, p, req.start_vel, req.obstacles, req.field, &req.footprint);
+        let mut figures = figures(&out, p, req.start_vel, req.obstacles, req.field, &req.footprint);
+        if dynamic && figures.min_predicted_clearance_m < 0.99 * p.min_obstacle_dist {
+            // Re-timing moved the band into a moving obstacle's way: keep the optimiser's timing
+            // and only stretch where a limit is exceeded.
+            let mut kept = band;
+            stretch(&mut kept, p, req.start_vel, 100);
+            let f = super::check::figures(&kept, p, req.start_vel, req.obstacles, req.field, &req.footprint);
+            if f.min_predicted_clearance_m > figures.min_predicted_clearance_m {
+                out = kept;
+                figures = f;
+            }
+        }
+        let clearance = figures.min_clearance_m.min(figures.min_predicted_clearance_m);
         let status = if figures.limit_violation > 0.01 {
             Status::Infeasible(format!("limits exceeded by {:.1}%", 100.0 * figures.limit_violation))
-        } else if figures.min_clearance_m < 0.99 * p.min_obstacle_dist {
+        } else if clearance < 0.99 * p.min_obstacle_dist {
             Status::Infeasible(format!(
                 "clearance {:.3} m below min_obstacle_dist {:.3} m",
-                figures.min_clearance_m, p.min_obstacle_dist
+                clearance, p.min_obstacle_dist
             ))
         } else {
             Status::Ok

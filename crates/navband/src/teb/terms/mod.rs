@@ -5,6 +5,7 @@
 
 pub mod acceleration;
 pub mod costmap;
+pub mod dynamic_obstacle;
 pub mod kinematics;
 pub mod obstacle;
 pub mod path;
