@@ -4,7 +4,9 @@
 use crate::cli_map::write_out;
 use crate::Outcome;
 use anyhow::Context;
+use navband::homotopy::HomotopyPlanner;
 use navband::report::band_svg::band_svg;
+use navband::report::xyt_svg::xyt_svg;
 use navband::scenario::file::Scenario;
 use navband::teb::TebPlanner;
 use serde_json::json;
@@ -29,6 +31,24 @@ pub struct Args {
     /// Draw the band as arrows and the obstacles with their safety circles into this SVG file.
     #[arg(long)]
     svg: Option<PathBuf>,
+    /// Draw the x-y-t views (perspective, top, front, left) into this SVG file.
+    #[arg(long)]
+    xyt_svg: Option<PathBuf>,
+    /// Planner: a single band (`teb`) or the homotopy-class planner (`homotopy`).
+    #[arg(long, value_enum, default_value_t = PlannerKind::Teb)]
+    planner: PlannerKind,
+    /// Homotopy planner: most classes (teb's max_number_classes).
+    #[arg(long)]
+    max_classes: Option<usize>,
+}
+
+/// Which local planner `optimize` runs.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlannerKind {
+    /// One band.
+    Teb,
+    /// Several bands in distinct homotopy classes, the cheapest selected.
+    Homotopy,
 }
 
 /// Runs the subcommand; exit code 1 when the final plan is not feasible.
@@ -44,27 +64,65 @@ pub fn run(a: Args) -> Outcome {
         }
     }
     anyhow::ensure!(a.cycles >= 1, "--cycles: expected at least 1");
-    let mut planner = TebPlanner::new(params)?;
+    if let Some(n) = a.max_classes {
+        params.max_number_classes = n;
+    }
     let obstacles = sc.predicted_obstacles();
     let field = sc.distance_field(&a.scenario)?;
     let vias = sc.via_point_list();
     let req = sc.request(&obstacles, field.as_ref(), &vias);
+    let min_dist = params.min_obstacle_dist;
     let mut ms = Vec::with_capacity(a.cycles);
-    let mut plan = None;
-    for _ in 0..a.cycles {
-        let t0 = Instant::now();
-        let p = planner.plan(&req);
-        ms.push(t0.elapsed().as_secs_f64() * 1e3);
-        plan = Some(p);
-    }
-    let plan = plan.unwrap_or_else(|| unreachable!("at least one cycle"));
+    // (selected plan, alternatives, classes)
+    let (plan, alternatives, classes) = match a.planner {
+        PlannerKind::Teb => {
+            let mut planner = TebPlanner::new(params)?;
+            let mut plan = None;
+            for _ in 0..a.cycles {
+                let t0 = Instant::now();
+                let p = planner.plan(&req);
+                ms.push(t0.elapsed().as_secs_f64() * 1e3);
+                plan = Some(p);
+            }
+            (
+                plan.unwrap_or_else(|| unreachable!("at least one cycle")),
+                Vec::new(),
+                1,
+            )
+        }
+        PlannerKind::Homotopy => {
+            let mut planner = HomotopyPlanner::new(params)?;
+            let mut out = None;
+            for _ in 0..a.cycles {
+                let t0 = Instant::now();
+                let p = planner.plan(&req, 0.0);
+                ms.push(t0.elapsed().as_secs_f64() * 1e3);
+                out = Some(p);
+            }
+            let out = out.unwrap_or_else(|| unreachable!("at least one cycle"));
+            let classes = out.candidates.len();
+            let best = out.best().clone();
+            let alts: Vec<_> = out
+                .candidates
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != out.selected)
+                .map(|(_, c)| c.clone())
+                .collect();
+            (best, alts, classes)
+        }
+    };
     ms.sort_by(f64::total_cmp);
     let q = |p: f64| ms[((ms.len() - 1) as f64 * p).round() as usize];
+    let alt_bands: Vec<&navband::teb::Band> = alternatives.iter().map(|c| &c.plan.band).collect();
     if let Some(f) = &a.svg {
         write_out(
             f,
-            band_svg(&sc.name, &plan.band, &obstacles, planner.params.min_obstacle_dist).as_bytes(),
+            band_svg(&sc.name, &plan.band, &alt_bands, &obstacles, min_dist).as_bytes(),
         )?;
+    }
+    if let Some(f) = &a.xyt_svg {
+        write_out(f, xyt_svg(&sc.name, &plan.band, &alt_bands, &obstacles).as_bytes())?;
     }
     let fig = plan.figures;
     let reason = match &plan.status {
@@ -84,16 +142,26 @@ pub fn run(a: Args) -> Outcome {
             "max_abs_omega": fig.max_abs_omega,
             "max_abs_acc": fig.max_abs_acc,
             "limit_violation": fig.limit_violation,
+            "classes": classes,
+            "alternatives": alternatives.iter().map(|c| json!({
+                "status": c.plan.status.as_str(),
+                "duration_s": c.plan.band.duration(),
+                "poses": c.plan.band.len(),
+                "cost": c.cost,
+                "initial_plan_class": c.initial,
+                "min_predicted_clearance_m": c.plan.figures.min_predicted_clearance_m,
+            })).collect::<Vec<_>>(),
             "unknown_params": unknown,
             "trajectory": plan.trajectory(),
         });
         println!("{out}");
     } else {
         println!(
-            "{}: {} ({}), {} poses, {:.2} s, clearance {:.3} m (predicted {:.3} m), max speed {:.3} m/s, limit violation {:.4}, cycle median {:.2} ms",
+            "{}: {} ({}), {} class(es), {} poses, {:.2} s, clearance {:.3} m (predicted {:.3} m), max speed {:.3} m/s, limit violation {:.4}, cycle median {:.2} ms",
             sc.name,
             plan.status.as_str(),
             reason.as_deref().unwrap_or("limits and clearance hold"),
+            classes,
             plan.band.len(),
             plan.band.duration(),
             fig.min_clearance_m,

@@ -9,6 +9,8 @@
 //! - [`global`]: the potential-field global planner of the paper (A*/Dijkstra expansion,
 //!   simple/quadratic potentials, gradient and grid tracebacks) and an exact octile A*.
 //! - [`teb`]: the Timed Elastic Band local planner.
+//! - [`homotopy`]: homotopy signatures, candidate exploration and the parallel homotopy-class
+//!   planner over TEB bands.
 //! - [`scenario`]: scenario files and built-in maps.
 //! - [`track`]: Kalman filters, the multi-object tracker, simulated sensors, costmap perception
 //!   and the paper's filter experiments.
@@ -22,6 +24,7 @@
 pub mod fsio;
 pub mod geom;
 pub mod global;
+pub mod homotopy;
 pub mod map;
 pub mod obstacle;
 pub mod report;

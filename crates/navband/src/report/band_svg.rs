@@ -1,20 +1,31 @@
-//! The band as the paper's Fig. 5 draws it: an arrow per pose, obstacles as dots with their
-//! safety circles (radius min_obstacle_dist), on a metric grid.
+//! The band as the paper's Fig. 5 draws it: an arrow per pose, the alternative candidates as
+//! thin lines in another colour, obstacles as dots with their safety circles (radius
+//! min_obstacle_dist) and, for moving ones, their predicted paths over the band's duration, on a
+//! metric grid.
 
 use super::svg::text;
 use crate::teb::{Band, TebObstacle};
-use svg::node::element::{Circle, Line, Polygon, Rectangle};
+use svg::node::element::{Circle, Line, Polygon, Polyline, Rectangle};
 use svg::Document;
 
-/// An SVG of `band` and `obstacles` titled `title`.
-pub fn band_svg(title: &str, band: &Band, obstacles: &[TebObstacle], safety: f64) -> String {
+/// An SVG of `band` (arrows), the `alternatives` (lines) and `obstacles` titled `title`.
+pub fn band_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[TebObstacle], safety: f64) -> String {
+    let horizon = band.duration();
+    let predicted: Vec<Vec<crate::geom::Vec2>> = obstacles
+        .iter()
+        .filter(|o| o.is_dynamic())
+        .map(|o| (0..=40).map(|i| o.at(horizon * i as f64 / 40.0)).collect())
+        .collect();
     let pts = band
         .poses
         .iter()
         .map(|p| p.pos())
-        .chain(obstacles.iter().map(|o| o.position));
+        .chain(alternatives.iter().flat_map(|b| b.poses.iter().map(|p| p.pos())))
+        .chain(obstacles.iter().map(|o| o.position))
+        .chain(predicted.iter().flatten().copied())
+        .collect::<Vec<_>>();
     let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
-    for p in pts {
+    for p in &pts {
         x0 = x0.min(p.x);
         y0 = y0.min(p.y);
         x1 = x1.max(p.x);
@@ -37,7 +48,16 @@ pub fn band_svg(title: &str, band: &Band, obstacles: &[TebObstacle], safety: f64
             8.0,
             22.0,
             15.0,
-            &format!("{title}: {} poses, {:.2} s", band.len(), band.duration()),
+            &format!(
+                "{title}: {} poses, {:.2} s{}",
+                band.len(),
+                band.duration(),
+                if alternatives.is_empty() {
+                    String::new()
+                } else {
+                    format!(" (selected; {} alternatives in grey)", alternatives.len())
+                }
+            ),
         )
         .set("font-weight", "bold"),
     );
@@ -60,6 +80,42 @@ pub fn band_svg(title: &str, band: &Band, obstacles: &[TebObstacle], safety: f64
                 .set("y2", ty(gy as f64))
                 .set("stroke", "#eee"),
         );
+    }
+    for b in alternatives {
+        let line: Vec<String> = b
+            .poses
+            .iter()
+            .map(|p| format!("{:.1},{:.1}", tx(p.x), ty(p.y)))
+            .collect();
+        doc = doc.add(
+            Polyline::new()
+                .set("points", line.join(" "))
+                .set("fill", "none")
+                .set("stroke", "#7f7f7f")
+                .set("stroke-width", 1.4)
+                .set("stroke-dasharray", "5 3"),
+        );
+    }
+    for path in &predicted {
+        let line: Vec<String> = path.iter().map(|p| format!("{:.1},{:.1}", tx(p.x), ty(p.y))).collect();
+        doc = doc.add(
+            Polyline::new()
+                .set("points", line.join(" "))
+                .set("fill", "none")
+                .set("stroke", "#2b83ba")
+                .set("stroke-width", 1.2)
+                .set("stroke-dasharray", "2 3"),
+        );
+        if let Some(end) = path.last() {
+            doc = doc.add(
+                Circle::new()
+                    .set("cx", tx(end.x))
+                    .set("cy", ty(end.y))
+                    .set("r", 2.5)
+                    .set("fill", "none")
+                    .set("stroke", "#2b83ba"),
+            );
+        }
     }
     for o in obstacles {
         let (cx, cy) = (tx(o.position.x), ty(o.position.y));

@@ -4,3 +4,4 @@ pub mod band_svg;
 pub mod filter_plot;
 pub mod svg;
 pub mod timeseries;
+pub mod xyt_svg;

@@ -89,6 +89,31 @@ pub struct TebParams {
     pub weight_viapoint: f64,
     /// Factor applied to weight_obstacle at each outer iteration.
     pub weight_adapt_factor: f64,
+    /// Homotopy planner: most candidate bands (classes) kept at once.
+    pub max_number_classes: usize,
+    /// Homotopy planner: a candidate replaces the selected one only if its cost is below this
+    /// factor times the selected one's.
+    pub selection_cost_hysteresis: f64,
+    /// Homotopy planner: factor on the cost of the candidate in the initial plan's class.
+    pub selection_prefer_initial_plan: f64,
+    /// Homotopy planner: weight of the clearance shortfall in the selection cost [s/m²].
+    pub selection_obst_cost_scale: f64,
+    /// Homotopy planner: no switch of class within this time after the last switch [s].
+    pub switching_blocking_period: f64,
+    /// Homotopy planner: roadmap samples per exploration.
+    pub roadmap_graph_no_samples: usize,
+    /// Homotopy planner: width of the sampled area across the start-goal line [m].
+    pub roadmap_graph_area_width: f64,
+    /// Homotopy planner: length of the sampled area relative to the start-goal distance.
+    pub roadmap_graph_area_length_scale: f64,
+    /// Homotopy planner: keypoint distance beside an obstacle beyond the clearance [m].
+    pub obstacle_keypoint_offset: f64,
+    /// Homotopy planner: candidates slower than this factor times the best are dropped.
+    pub max_ratio_detours_duration_best_duration: f64,
+    /// Homotopy planner: optimise the candidates in parallel (rayon); results do not depend on it.
+    pub enable_multithreading: bool,
+    /// navband: seed of the roadmap samples (each exploration draws from seed + cycle number).
+    pub roadmap_seed: u64,
     /// navband: the paper's trajectory density (eq. 2-4); false is the plain eq. 1.
     pub trajectory_density: bool,
     /// navband: curvature gain of the density weight w_k = 1 + gain · |Δβ_k| / ‖d_k‖ [m].
@@ -135,6 +160,18 @@ impl Default for TebParams {
             weight_dynamic_obstacle: 50.0,
             weight_dynamic_obstacle_inflation: 0.1,
             include_dynamic_obstacles: true,
+            max_number_classes: 5,
+            selection_cost_hysteresis: 1.0,
+            selection_prefer_initial_plan: 0.95,
+            selection_obst_cost_scale: 100.0,
+            switching_blocking_period: 0.0,
+            roadmap_graph_no_samples: 15,
+            roadmap_graph_area_width: 6.0,
+            roadmap_graph_area_length_scale: 1.0,
+            obstacle_keypoint_offset: 0.1,
+            max_ratio_detours_duration_best_duration: 3.0,
+            enable_multithreading: true,
+            roadmap_seed: 1,
             dynamic_obstacle_time_derivative: true,
             weight_viapoint: 1.0,
             weight_adapt_factor: 2.0,
@@ -203,10 +240,30 @@ impl TebParams {
             ("trajectory_density_gain", self.trajectory_density_gain),
             ("weight_optimaltime", self.weight_optimaltime),
             ("weight_obstacle", self.weight_obstacle),
+            ("selection_obst_cost_scale", self.selection_obst_cost_scale),
+            ("switching_blocking_period", self.switching_blocking_period),
+            ("roadmap_graph_area_width", self.roadmap_graph_area_width),
+            ("obstacle_keypoint_offset", self.obstacle_keypoint_offset),
         ] {
             if !nonneg(v) {
                 return bad(name, "a finite number >= 0", v);
             }
+        }
+        for (name, v) in [
+            ("selection_cost_hysteresis", self.selection_cost_hysteresis),
+            ("selection_prefer_initial_plan", self.selection_prefer_initial_plan),
+            ("roadmap_graph_area_length_scale", self.roadmap_graph_area_length_scale),
+            (
+                "max_ratio_detours_duration_best_duration",
+                self.max_ratio_detours_duration_best_duration,
+            ),
+        ] {
+            if !pos(v) {
+                return bad(name, "a positive number", v);
+            }
+        }
+        if self.max_number_classes == 0 {
+            return bad("max_number_classes", "at least 1", 0.0);
         }
         if self.dt_hysteresis >= self.dt_ref {
             return bad("dt_hysteresis", "less than dt_ref", self.dt_hysteresis);

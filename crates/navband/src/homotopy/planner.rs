@@ -1,0 +1,261 @@
+//! The homotopy-class planner: keeps up to max_number_classes candidate bands, one per class,
+//! warm-starts each every cycle, adds candidates from the exploration when classes are missing,
+//! optimises them all in parallel (rayon; each candidate is independent, so results do not depend
+//! on the thread count), drops duplicates and hopeless detours, and selects by cost with teb's
+//! hysteresis, initial-plan preference and switching block.
+
+use super::explore::{explore, Exploration};
+use super::signature::Signature;
+use crate::geom::{Pose2, Vec2};
+use crate::teb::{Plan, Request, Status, TebParamError, TebParams, TebPlanner};
+use rayon::prelude::*;
+
+/// One candidate band and its last plan.
+#[derive(Debug)]
+struct Slot {
+    /// Stable id.
+    id: u64,
+    planner: TebPlanner,
+    /// The initial path (None: the planner's own initialisation = the initial plan's class).
+    path: Option<Vec<Vec2>>,
+    /// Whether this is the initial plan's candidate.
+    initial: bool,
+    plan: Option<Plan>,
+    signature: Signature,
+    cost: f64,
+}
+
+/// A candidate as reported.
+#[derive(Debug, Clone)]
+pub struct Candidate {
+    /// Stable id across cycles.
+    pub id: u64,
+    /// Its plan.
+    pub plan: Plan,
+    /// Selection cost (duration [s] plus the weighted clearance shortfall, with the
+    /// initial-plan factor applied).
+    pub cost: f64,
+    /// Whether it is the initial plan's candidate.
+    pub initial: bool,
+    /// Its signature.
+    pub signature: Signature,
+}
+
+/// The outcome of a cycle.
+#[derive(Debug, Clone)]
+pub struct HomotopyPlan {
+    /// Index of the selected candidate in `candidates`.
+    pub selected: usize,
+    /// Every candidate of this cycle, selected one included.
+    pub candidates: Vec<Candidate>,
+}
+
+impl HomotopyPlan {
+    /// The selected plan.
+    pub fn best(&self) -> &Plan {
+        &self.candidates[self.selected].plan
+    }
+}
+
+/// The planner.
+#[derive(Debug)]
+pub struct HomotopyPlanner {
+    /// Parameters (teb names).
+    pub params: TebParams,
+    slots: Vec<Slot>,
+    next_id: u64,
+    selected: Option<u64>,
+    last_switch_s: f64,
+    goal: Option<Pose2>,
+    cycle: u64,
+}
+
+/// Penalty added to the cost of an infeasible candidate [s].
+const INFEASIBLE_COST: f64 = 1e6;
+
+impl HomotopyPlanner {
+    /// A planner with validated parameters.
+    pub fn new(params: TebParams) -> Result<Self, TebParamError> {
+        params.validate("parameters")?;
+        Ok(Self {
+            params,
+            slots: Vec::new(),
+            next_id: 0,
+            selected: None,
+            last_switch_s: f64::NEG_INFINITY,
+            goal: None,
+            cycle: 0,
+        })
+    }
+
+    /// Forgets every candidate.
+    pub fn reset(&mut self) {
+        self.slots.clear();
+        self.selected = None;
+        self.goal = None;
+    }
+
+    fn add_slot(&mut self, path: Option<Vec<Vec2>>, initial: bool, signature: Signature) {
+        let planner = TebPlanner::new(self.params.clone()).expect("validated in new");
+        self.slots.push(Slot {
+            id: self.next_id,
+            planner,
+            path,
+            initial,
+            plan: None,
+            signature,
+            cost: f64::INFINITY,
+        });
+        self.next_id += 1;
+    }
+
+    /// Plans a cycle for `req` at time `now_s` [s] (for switching_blocking_period).
+    pub fn plan(&mut self, req: &Request, now_s: f64) -> HomotopyPlan {
+        let p = self.params.clone();
+        if self.goal.is_some_and(|g| g.pos().dist(req.goal.pos()) > 1e-9) {
+            self.reset();
+        }
+        self.goal = Some(req.goal);
+        self.cycle += 1;
+        if !self.slots.iter().any(|s| s.initial) {
+            self.add_slot(req.initial_path.map(<[Vec2]>::to_vec), true, Signature::default());
+        }
+        // New classes from the exploration while some are missing.
+        if self.slots.len() < p.max_number_classes {
+            let e = Exploration {
+                start: req.start.pos(),
+                goal: req.goal.pos(),
+                obstacles: req.obstacles,
+                field: req.field,
+                radius: req.footprint.bounding_radius(),
+                speed: 0.9 * p.max_vel_x,
+                seed: p.roadmap_seed.wrapping_add(self.cycle),
+            };
+            let known: Vec<Signature> = self
+                .slots
+                .iter()
+                .filter(|s| s.plan.is_some())
+                .map(|s| s.signature.clone())
+                .collect();
+            let want = p.max_number_classes - self.slots.len();
+            for (path, sig) in explore(&e, &p, &known, want) {
+                self.add_slot(Some(path), false, sig);
+            }
+        }
+        // Optimise every candidate (in parallel when enabled); each is independent.
+        let run = |s: &mut Slot| {
+            let r = Request {
+                initial_path: s.path.as_deref().or(req.initial_path),
+                ..req.clone()
+            };
+            let plan = s.planner.plan(&r);
+            s.signature = Signature::of_band(&plan.band, req.obstacles);
+            s.cost = selection_cost(&plan, &p)
+                * if s.initial {
+                    p.selection_prefer_initial_plan
+                } else {
+                    1.0
+                };
+            s.plan = Some(plan);
+        };
+        if p.enable_multithreading {
+            self.slots.par_iter_mut().for_each(run);
+        } else {
+            self.slots.iter_mut().for_each(run);
+        }
+        self.prune(&p);
+        let best = self.select(&p, now_s);
+        let candidates: Vec<Candidate> = self
+            .slots
+            .iter()
+            .map(|s| Candidate {
+                id: s.id,
+                plan: s.plan.clone().expect("planned above"),
+                cost: s.cost,
+                initial: s.initial,
+                signature: s.signature.clone(),
+            })
+            .collect();
+        HomotopyPlan {
+            selected: best,
+            candidates,
+        }
+    }
+
+    /// Drops candidates that fell into another's class (the costlier one; the initial plan's
+    /// candidate stays) and detours slower than max_ratio_detours_duration_best_duration × best.
+    fn prune(&mut self, p: &TebParams) {
+        let mut keep = vec![true; self.slots.len()];
+        for i in 0..self.slots.len() {
+            for j in i + 1..self.slots.len() {
+                if keep[i] && keep[j] && self.slots[i].signature.same_class(&self.slots[j].signature) {
+                    let drop_j = if self.slots[i].initial {
+                        true
+                    } else if self.slots[j].initial {
+                        false
+                    } else {
+                        self.slots[j].cost >= self.slots[i].cost
+                    };
+                    keep[if drop_j { j } else { i }] = false;
+                }
+            }
+        }
+        let best = self
+            .slots
+            .iter()
+            .filter(|s| s.plan.as_ref().is_some_and(|pl| pl.status == Status::Ok))
+            .map(|s| s.plan.as_ref().map_or(f64::INFINITY, |pl| pl.band.duration()))
+            .fold(f64::INFINITY, f64::min);
+        for (i, s) in self.slots.iter().enumerate() {
+            let d = s.plan.as_ref().map_or(f64::INFINITY, |pl| pl.band.duration());
+            if !s.initial && best.is_finite() && d > p.max_ratio_detours_duration_best_duration * best {
+                keep[i] = false;
+            }
+        }
+        let mut i = 0;
+        self.slots.retain(|_| {
+            i += 1;
+            keep[i - 1]
+        });
+    }
+
+    /// Index of the selected slot.
+    fn select(&mut self, p: &TebParams, now_s: f64) -> usize {
+        let cheapest = (0..self.slots.len())
+            .min_by(|&a, &b| self.slots[a].cost.total_cmp(&self.slots[b].cost))
+            .expect("the initial candidate always exists");
+        let previous = self.selected.and_then(|id| self.slots.iter().position(|s| s.id == id));
+        let pick = match previous {
+            Some(prev) if prev != cheapest => {
+                let blocked = now_s - self.last_switch_s < p.switching_blocking_period;
+                let better = self.slots[cheapest].cost < p.selection_cost_hysteresis * self.slots[prev].cost;
+                let prev_ok = self.slots[prev].cost < INFEASIBLE_COST;
+                if prev_ok && (blocked || !better) {
+                    prev
+                } else {
+                    cheapest
+                }
+            }
+            _ => cheapest,
+        };
+        if previous != Some(pick) {
+            self.last_switch_s = now_s;
+        }
+        self.selected = Some(self.slots[pick].id);
+        pick
+    }
+}
+
+/// Selection cost of a plan: its duration [s] plus selection_obst_cost_scale × the squared
+/// clearance shortfall below min_obstacle_dist [m²], plus a large constant when infeasible.
+pub fn selection_cost(plan: &Plan, p: &TebParams) -> f64 {
+    let f = &plan.figures;
+    let c = f.min_clearance_m.min(f.min_predicted_clearance_m);
+    let short = (p.min_obstacle_dist - c).max(0.0);
+    let infeasible = if plan.status == Status::Ok {
+        0.0
+    } else {
+        INFEASIBLE_COST
+    };
+    plan.band.duration() + p.selection_obst_cost_scale * short * short + infeasible
+}
