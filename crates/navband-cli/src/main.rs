@@ -8,6 +8,7 @@ mod cmd_density;
 mod cmd_maps;
 mod cmd_movingai;
 mod cmd_optimize;
+mod cmd_paper;
 mod cmd_plan;
 mod cmd_schema;
 mod cmd_track;
@@ -35,6 +36,8 @@ enum Command {
     Plan(cmd_plan::Args),
     /// Optimise a Timed Elastic Band for a scenario, warm-started over several cycles.
     Optimize(cmd_optimize::Args),
+    /// The paper's motion-planning experiments (Table 2, Fig. 5) with the homotopy planner.
+    Paper(cmd_paper::Args),
     /// The paper's trajectory density measured: a scenario planned with and without it.
     Density(cmd_density::Args),
     /// Run a MovingAI .map.scen file with the exact octile A* and score it against the optima.
@@ -61,6 +64,7 @@ fn main() -> ExitCode {
         Some(Command::Movingai(a)) => cmd_movingai::run(a),
         Some(Command::Optimize(a)) => cmd_optimize::run(a),
         Some(Command::Density(a)) => cmd_density::run(a),
+        Some(Command::Paper(a)) => cmd_paper::run(a),
         Some(Command::Costmap(a)) => cmd_costmap::run(a),
         Some(Command::Maps(a)) => cmd_maps::run(a),
         Some(Command::Schema(a)) => cmd_schema::run(a),

@@ -313,3 +313,56 @@ fn optimize_prints_the_documented_json() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("max_vel_x"));
 }
+
+#[test]
+fn optimize_with_the_homotopy_planner_reports_classes_and_predicted_clearance() {
+    let sc = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-all.toml");
+    let d = tmp("homotopy");
+    let (svg, xyt) = (d.join("fig5.svg"), d.join("xyt.svg"));
+    let o = navband(&[
+        "optimize",
+        sc.to_str().unwrap(),
+        "--planner",
+        "homotopy",
+        "--max-classes",
+        "3",
+        "--cycles",
+        "5",
+        "--json",
+        "--svg",
+        svg.to_str().unwrap(),
+        "--xyt-svg",
+        xyt.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    assert_eq!(v["status"], "ok");
+    let classes = v["classes"].as_u64().unwrap();
+    assert!((2..=3).contains(&classes), "{classes} classes with --max-classes 3");
+    assert_eq!(v["alternatives"].as_array().unwrap().len() as u64, classes - 1);
+    assert!(v["min_predicted_clearance_m"].as_f64().unwrap() >= 0.495);
+    for f in [&svg, &xyt] {
+        assert!(std::fs::read_to_string(f).unwrap().starts_with("<svg"));
+    }
+    let o = navband(&["optimize", sc.to_str().unwrap(), "--planner", "fastest"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn paper_writes_the_table_and_figures() {
+    let d = tmp("paper");
+    let o = navband(&["paper", "--out", d.to_str().unwrap(), "--cycles", "3", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = json(&o);
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 5);
+    assert_eq!(rows[0]["scenario"], "paper-static");
+    assert_eq!(rows[0]["paper"][0], 81);
+    let md = std::fs::read_to_string(d.join("table.md")).unwrap();
+    assert!(md.contains("| paper-constant-acceleration | ok |"), "{md}");
+    assert!(d.join("table.json").exists());
+    for name in ["paper-static", "paper-all", "test-optim"] {
+        assert!(d.join(format!("{name}-fig5.svg")).exists());
+        assert!(d.join(format!("{name}-xyt.svg")).exists());
+    }
+}

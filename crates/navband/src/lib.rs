@@ -15,6 +15,7 @@
 //! - [`track`]: Kalman filters, the multi-object tracker, simulated sensors, costmap perception
 //!   and the paper's filter experiments.
 //! - [`report`]: SVG and PNG figures.
+//! - [`paper`]: the paper's motion-planning experiments (Table 2, Fig. 5) as a report.
 //!
 //! All units are SI: metres, seconds, radians.
 
@@ -27,6 +28,7 @@ pub mod global;
 pub mod homotopy;
 pub mod map;
 pub mod obstacle;
+pub mod paper;
 pub mod report;
 pub mod scenario;
 pub mod teb;

@@ -113,6 +113,7 @@ pub fn explore(e: &Exploration, p: &TebParams, known: &[Signature], want: usize)
             }
         }
     }
+    let keypoints = nodes.len();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(e.seed);
     for _ in 0..p.roadmap_graph_no_samples {
         let a = rng.random_range(lo..hi);
@@ -133,35 +134,44 @@ pub fn explore(e: &Exploration, p: &TebParams, known: &[Signature], want: usize)
                 (0..=m).all(|i| f.query(a + (b - a) * (i as f64 / m as f64)).0 - e.radius >= 0.9 * p.min_obstacle_dist)
             })
     };
-    let mut adj: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
-    for i in 0..nodes.len() {
-        for j in 0..nodes.len() {
-            if i != j && j != 0 && i != goal && along(nodes[j]) > along(nodes[i]) && seg_clear(nodes[i], nodes[j]) {
-                adj[i].push(j);
-            }
-        }
-        // Shortest way on to the goal first, so that the first paths found have few, long legs
-        // (smooth initial bands) rather than zigzags through the samples.
-        let via = |j: usize| nodes[i].dist(nodes[j]) + nodes[j].dist(nodes[goal]);
-        adj[i].sort_by(|&a, &b| via(a).total_cmp(&via(b)));
-    }
+    // Two passes: the keypoints alone first (a small graph enumerated whole: the classes of
+    // passing each obstacle left or right), then the roadmap samples too.
+    let n_key = keypoints;
     let mut found: Vec<(Vec<Vec2>, Signature)> = Vec::new();
-    let mut stack = vec![0usize];
-    let mut expansions = 0;
-    let mut complete = 0;
-    dfs(&adj, goal, &mut stack, &mut expansions, &mut |path| {
-        complete += 1;
-        let poly: Vec<Vec2> = path.iter().map(|&i| nodes[i]).collect();
-        let sig = Signature::of_path(&poly, e.speed, e.obstacles);
-        if !known
-            .iter()
-            .chain(found.iter().map(|f| &f.1))
-            .any(|k| k.same_class(&sig))
-        {
-            found.push((poly, sig));
+    for with_samples in [false, true] {
+        let usable = |i: usize| i == 0 || i == goal || i < n_key || with_samples;
+        let mut adj: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
+        for i in (0..nodes.len()).filter(|&i| usable(i) && i != goal) {
+            for j in (1..nodes.len()).filter(|&j| usable(j)) {
+                if i != j && along(nodes[j]) > along(nodes[i]) && seg_clear(nodes[i], nodes[j]) {
+                    adj[i].push(j);
+                }
+            }
+            // Shortest way on to the goal first, so that the first paths found have few, long
+            // legs (smooth initial bands) rather than zigzags through the samples.
+            let via = |j: usize| nodes[i].dist(nodes[j]) + nodes[j].dist(nodes[goal]);
+            adj[i].sort_by(|&a, &b| via(a).total_cmp(&via(b)));
         }
-        found.len() < want && complete < MAX_PATHS
-    });
+        let mut stack = vec![0usize];
+        let mut expansions = 0;
+        let mut complete = 0;
+        dfs(&adj, goal, &mut stack, &mut expansions, &mut |path| {
+            complete += 1;
+            let poly: Vec<Vec2> = path.iter().map(|&i| nodes[i]).collect();
+            let sig = Signature::of_path(&poly, e.speed, e.obstacles);
+            if !known
+                .iter()
+                .chain(found.iter().map(|f| &f.1))
+                .any(|k| k.same_class(&sig))
+            {
+                found.push((poly, sig));
+            }
+            found.len() < want && complete < MAX_PATHS
+        });
+        if found.len() >= want {
+            break;
+        }
+    }
     found
 }
 
