@@ -10,6 +10,7 @@ mod cmd_movingai;
 mod cmd_optimize;
 mod cmd_paper;
 mod cmd_plan;
+mod cmd_run;
 mod cmd_schema;
 mod cmd_track;
 
@@ -36,6 +37,8 @@ enum Command {
     Plan(cmd_plan::Args),
     /// Optimise a Timed Elastic Band for a scenario, warm-started over several cycles.
     Optimize(cmd_optimize::Args),
+    /// Run a scenario closed-loop: metrics.json, log.csv, figures and replay.html.
+    Run(cmd_run::Args),
     /// The paper's motion-planning experiments (Table 2, Fig. 5) with the homotopy planner.
     Paper(cmd_paper::Args),
     /// The paper's trajectory density measured: a scenario planned with and without it.
@@ -65,6 +68,7 @@ fn main() -> ExitCode {
         Some(Command::Optimize(a)) => cmd_optimize::run(a),
         Some(Command::Density(a)) => cmd_density::run(a),
         Some(Command::Paper(a)) => cmd_paper::run(a),
+        Some(Command::Run(a)) => cmd_run::run(a),
         Some(Command::Costmap(a)) => cmd_costmap::run(a),
         Some(Command::Maps(a)) => cmd_maps::run(a),
         Some(Command::Schema(a)) => cmd_schema::run(a),

@@ -14,6 +14,8 @@
 //! - [`scenario`]: scenario files and built-in maps.
 //! - [`track`]: Kalman filters, the multi-object tracker, simulated sensors, costmap perception
 //!   and the paper's filter experiments.
+//! - [`sim`]: the closed-loop simulator (vehicle models, true obstacles, the planning loop with
+//!   its safety behaviours, random scenarios).
 //! - [`report`]: SVG and PNG figures.
 //! - [`paper`]: the paper's motion-planning experiments (Table 2, Fig. 5) as a report.
 //!
@@ -31,6 +33,7 @@ pub mod obstacle;
 pub mod paper;
 pub mod report;
 pub mod scenario;
+pub mod sim;
 pub mod teb;
 pub mod track;
 pub mod vehicle;

@@ -145,6 +145,7 @@ fn walls_of_a_map_are_kept_at_min_obstacle_dist() {
         initial_path: None,
         field: Some(&field),
         via_points: &[],
+        deadline: None,
     };
     let mut p = planner.plan(&req);
     for _ in 0..4 {

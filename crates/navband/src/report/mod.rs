@@ -2,6 +2,9 @@
 
 pub mod band_svg;
 pub mod filter_plot;
+pub mod replay;
+pub mod run_report;
+pub mod run_svg;
 pub mod svg;
 pub mod timeseries;
 pub mod xyt_svg;

@@ -24,6 +24,87 @@ pub struct ObstacleSpec {
     /// Constant acceleration [m/s²].
     #[serde(default)]
     pub acceleration: Option<[f64; 2]>,
+    /// Simulation only: how the obstacle really moves, beyond its velocity and acceleration
+    /// (the planner still predicts from what it perceives).
+    #[serde(default)]
+    pub truth: Option<TruthMotion>,
+}
+
+/// Ground-truth motions the planner's models do not assume.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum TruthMotion {
+    /// Moves by its velocity and acceleration and bounces (velocity component reversed) off the
+    /// sides of a box.
+    Bounce {
+        /// Lower-left corner [m].
+        min: [f64; 2],
+        /// Upper-right corner [m].
+        max: [f64; 2],
+    },
+    /// Constant velocity, redrawn every `period` [s]: each component gets a seeded normal step of
+    /// `sigma` [m/s], the speed capped at `max_speed` [m/s].
+    RandomVelocity {
+        /// Time between changes [s].
+        period: f64,
+        /// Standard deviation of a change per component [m/s].
+        sigma: f64,
+        /// Speed cap [m/s].
+        max_speed: f64,
+        /// Seed.
+        seed: u64,
+    },
+}
+
+/// How the simulated vehicle perceives obstacles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum PerceptionKind {
+    /// True positions and velocities, predicted at constant velocity.
+    #[default]
+    GroundTruth,
+    /// Noisy centroids (sim.noise_std_m, sim.dropout) through the Kalman tracker.
+    Centroids,
+}
+
+/// Closed-loop simulation settings of a scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimSpec {
+    /// Planning (control) rate [Hz].
+    pub control_rate: f64,
+    /// Integration step of the vehicle and the obstacles [s].
+    pub step_s: f64,
+    /// Give up after this simulated time [s].
+    pub max_time_s: f64,
+    /// Compute deadline of a planning cycle [ms].
+    pub deadline_ms: f64,
+    /// Perception.
+    pub perception: PerceptionKind,
+    /// Position noise of the centroid sensor [m].
+    pub noise_std_m: f64,
+    /// Probability that the sensor misses an obstacle in a scan.
+    pub dropout: f64,
+    /// Seed of the sensor noise.
+    pub seed: u64,
+    /// Global re-planning rate [Hz] when the scenario has a map (0: once at the start).
+    pub global_rate: f64,
+}
+
+impl Default for SimSpec {
+    fn default() -> Self {
+        Self {
+            control_rate: 10.0,
+            step_s: 0.02,
+            max_time_s: 60.0,
+            deadline_ms: 50.0,
+            perception: PerceptionKind::GroundTruth,
+            noise_std_m: 0.05,
+            dropout: 0.0,
+            seed: 1,
+            global_rate: 0.0,
+        }
+    }
 }
 
 fn point() -> Shape {
@@ -71,6 +152,9 @@ pub struct Scenario {
     /// Planner parameters (teb_local_planner names).
     #[serde(default)]
     pub planner: TebParams,
+    /// Closed-loop simulation settings (`navband run`).
+    #[serde(default)]
+    pub sim: SimSpec,
 }
 
 /// Why a scenario file is unusable.
@@ -128,6 +212,73 @@ impl Scenario {
                 }
             }
         }
+        for (i, o) in s.obstacles.iter().enumerate() {
+            match &o.truth {
+                Some(TruthMotion::Bounce { min, max })
+                    if !(finite(min) && finite(max) && min[0] < max[0] && min[1] < max[1]) =>
+                {
+                    return Err(bad(&format!("obstacles[{i}].truth"), "a box with min < max [m]"));
+                }
+                Some(TruthMotion::RandomVelocity {
+                    period,
+                    sigma,
+                    max_speed,
+                    ..
+                }) if !(*period > 0.0
+                    && sigma.is_finite()
+                    && *sigma >= 0.0
+                    && *max_speed >= 0.0
+                    && max_speed.is_finite()) =>
+                {
+                    return Err(bad(
+                        &format!("obstacles[{i}].truth"),
+                        "period > 0 [s], sigma >= 0 and max_speed >= 0 [m/s]",
+                    ));
+                }
+                _ => {}
+            }
+        }
+        let sim = &s.sim;
+        for (name, v, ok) in [
+            (
+                "sim.control_rate",
+                sim.control_rate,
+                sim.control_rate > 0.0 && sim.control_rate <= 1000.0,
+            ),
+            (
+                "sim.step_s",
+                sim.step_s,
+                sim.step_s > 0.0 && sim.step_s <= 1.0 / sim.control_rate,
+            ),
+            (
+                "sim.max_time_s",
+                sim.max_time_s,
+                sim.max_time_s > 0.0 && sim.max_time_s <= 1e5,
+            ),
+            (
+                "sim.deadline_ms",
+                sim.deadline_ms,
+                sim.deadline_ms > 0.0 && sim.deadline_ms.is_finite(),
+            ),
+            (
+                "sim.noise_std_m",
+                sim.noise_std_m,
+                sim.noise_std_m >= 0.0 && sim.noise_std_m.is_finite(),
+            ),
+            ("sim.dropout", sim.dropout, (0.0..1.0).contains(&sim.dropout)),
+            (
+                "sim.global_rate",
+                sim.global_rate,
+                sim.global_rate >= 0.0 && sim.global_rate.is_finite(),
+            ),
+        ] {
+            if !ok {
+                return Err(bad(
+                    name,
+                    &format!("a value in its range (found {v}; step_s at most 1 / control_rate)"),
+                ));
+            }
+        }
         let dims: Vec<f64> = match &s.vehicle.footprint {
             Footprint::Point => vec![],
             Footprint::Circular { radius } => vec![*radius],
@@ -174,14 +325,23 @@ impl Scenario {
     /// The walls of the scenario's map as a signed distance field (lethal and unknown cells are
     /// walls), or None without a map; `path` is the scenario file, which `map` is relative to.
     pub fn distance_field(&self, path: &Path) -> Result<Option<crate::map::DistanceField>, ScenarioError> {
+        Ok(self
+            .costmap(path)?
+            .map(|cm| crate::map::DistanceField::from_costmap(&cm, true)))
+    }
+
+    /// The static costmap of the scenario's map (costmap_2d defaults), or None without a map.
+    pub fn costmap(&self, path: &Path) -> Result<Option<crate::map::Costmap>, ScenarioError> {
         let Some(m) = &self.map else { return Ok(None) };
         let file = path.parent().unwrap_or(Path::new(".")).join(m);
         let grid = crate::map::load_map(&file).map_err(|source| ScenarioError::Map {
             path: path.to_path_buf(),
             source,
         })?;
-        let cm = crate::map::Costmap::from_occupancy_static(&grid, &crate::map::CostmapParams::default());
-        Ok(Some(crate::map::DistanceField::from_costmap(&cm, true)))
+        Ok(Some(crate::map::Costmap::from_occupancy_static(
+            &grid,
+            &crate::map::CostmapParams::default(),
+        )))
     }
 
     /// The planning request of this scenario from its start, over `obstacles` and the walls of
@@ -202,6 +362,7 @@ impl Scenario {
             initial_path: None,
             field,
             via_points,
+            deadline: None,
         }
     }
 

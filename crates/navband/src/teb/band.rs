@@ -54,6 +54,27 @@ impl Band {
         }
     }
 
+    /// Drops the poses the vehicle has passed (teb's pruning): the first of the leading
+    /// `look` poses nearest to `start` becomes the first pose, then set to `start`. Keeps at
+    /// least `min_samples` poses.
+    pub fn prune_to(&mut self, start: Pose2, look: usize, min_samples: usize) {
+        let n = self.len();
+        let upto = look.min(n.saturating_sub(min_samples.max(2)));
+        let k = (0..=upto)
+            .min_by(|&a, &b| {
+                self.poses[a]
+                    .pos()
+                    .dist(start.pos())
+                    .total_cmp(&self.poses[b].pos().dist(start.pos()))
+            })
+            .unwrap_or(0);
+        if k > 0 {
+            self.poses.drain(..k);
+            self.dts.drain(..k);
+        }
+        self.poses[0] = start;
+    }
+
     /// Number of poses.
     pub fn len(&self) -> usize {
         self.poses.len()

@@ -77,6 +77,8 @@ pub struct Context<'a> {
     pub field: Option<&'a crate::map::DistanceField>,
     /// Via-points the band should pass [m].
     pub via_points: &'a [Vec2],
+    /// Stop with the best band so far once this instant has passed.
+    pub deadline: Option<std::time::Instant>,
 }
 
 /// Reusable buffers.
@@ -389,6 +391,9 @@ fn inner_loop(
         }
     }
     for _inner in 0..p.no_inner_iterations {
+        if ctx.deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+            return true;
+        }
         ws.h.reset(dim);
         ws.g.clear();
         ws.g.resize(dim, 0.0);
@@ -494,6 +499,7 @@ mod tests {
             r_min: 0.0,
             field: None,
             via_points: &[Vec2::new(0.5, 0.1)],
+            deadline: None,
         };
         let weights: Vec<f64> = (0..band.dts.len()).map(|k| band.density_weight(k, true, 1.0)).collect();
         let stage = Stage::teb(&params);

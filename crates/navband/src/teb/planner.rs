@@ -30,6 +30,8 @@ pub struct Request<'a> {
     pub field: Option<&'a crate::map::DistanceField>,
     /// Via-points the band should pass [m] (weight_viapoint).
     pub via_points: &'a [Vec2],
+    /// Wall-clock time by which the optimisation stops with the best band so far (None: none).
+    pub deadline: Option<std::time::Instant>,
 }
 
 /// Outcome of a plan.
@@ -169,7 +171,7 @@ impl TebPlanner {
         });
         let mut band = match warm {
             Some(mut b) => {
-                b.poses[0] = req.start;
+                b.prune_to(req.start, 10, p.min_samples);
                 let last = b.len() - 1;
                 b.poses[last] = req.goal;
                 b
@@ -184,6 +186,7 @@ impl TebPlanner {
             r_min,
             field: req.field,
             via_points: req.via_points,
+            deadline: req.deadline,
         };
         let stats = optimize(&mut band, &ctx, &mut self.ws);
         self.band = Some(band.clone());

@@ -1,0 +1,58 @@
+//! `navband run`: one scenario closed-loop, its metrics, log, figures and replay.
+
+use crate::Outcome;
+use navband::scenario::file::Scenario;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `navband run`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Scenario file (TOML).
+    scenario: PathBuf,
+    /// Output folder (metrics.json, log.csv, run.svg, timeseries.svg, xyt.svg, replay.html).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Also print metrics.json.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs the subcommand; exit code 1 when the goal is not reached or a collision happened.
+pub fn run(a: Args) -> Outcome {
+    let sc = Scenario::load(&a.scenario)?;
+    let cm = sc.costmap(&a.scenario)?;
+    let log = navband::sim::run(&sc, cm.as_ref())
+        .map_err(|e| anyhow::anyhow!("{}: field `{}`: {}", a.scenario.display(), e.field, e.msg))?;
+    let out = a.out.unwrap_or_else(|| PathBuf::from("navband-out").join(&sc.name));
+    navband::report::run_report::write_run(
+        &out,
+        &log,
+        cm.as_ref(),
+        sc.vehicle.footprint.bounding_radius(),
+        sc.planner.min_obstacle_dist,
+    )?;
+    let m = &log.metrics;
+    if a.json {
+        println!("{}", serde_json::to_string(m)?);
+    } else {
+        println!(
+            "{}: {} — {}; min clearance {:.3} m, path {:.2} m, {} cycles (median {:.2} ms), {} deadline misses, {} safe stops",
+            m.scenario,
+            m.outcome,
+            m.reason,
+            m.min_clearance_m,
+            m.path_length_m,
+            m.cycles,
+            m.cycle_ms.median,
+            m.deadline_misses,
+            m.safe_stops
+        );
+        println!("open {}", out.join("replay.html").display());
+    }
+    Ok(if m.reached_goal && !m.collision {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

@@ -1,0 +1,153 @@
+//! Vehicle models of the simulator: the unicycle (differential drive) and the kinematic bicycle
+//! (car-like, with steering-angle and steering-rate limits), integrated exactly over a step with
+//! the commanded speeds reached within the acceleration limits. The model enforces the limits:
+//! whatever the planner commands, the vehicle never exceeds them.
+
+use crate::geom::{normalize_angle, Pose2};
+use crate::teb::TebParams;
+use crate::vehicle::Kinematics;
+
+/// The vehicle's state.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct VehicleState {
+    /// Pose [m, rad].
+    pub pose: Pose2,
+    /// Forward speed [m/s].
+    pub v: f64,
+    /// Turn rate [rad/s].
+    pub omega: f64,
+    /// Steering angle (bicycle) [rad].
+    pub steer: f64,
+}
+
+/// Limits the model enforces.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// max_vel_x [m/s].
+    pub max_vel_x: f64,
+    /// max_vel_x_backwards [m/s].
+    pub max_vel_x_backwards: f64,
+    /// max_vel_theta [rad/s].
+    pub max_vel_theta: f64,
+    /// acc_lim_x [m/s²].
+    pub acc_lim_x: f64,
+    /// acc_lim_theta [rad/s²].
+    pub acc_lim_theta: f64,
+    /// Largest steering angle [rad] (bicycle).
+    pub max_steer: f64,
+    /// Largest steering rate [rad/s] (bicycle).
+    pub max_steer_rate: f64,
+}
+
+impl Limits {
+    /// The limits of teb parameters; the steering angle from the minimum turning radius.
+    pub fn from_params(p: &TebParams, kin: Kinematics) -> Self {
+        let max_steer = match kin {
+            Kinematics::CarLike {
+                min_turning_radius,
+                wheelbase,
+            } => (wheelbase / min_turning_radius).atan(),
+            Kinematics::DiffDrive => std::f64::consts::FRAC_PI_2,
+        };
+        Self {
+            max_vel_x: p.max_vel_x,
+            max_vel_x_backwards: p.max_vel_x_backwards,
+            max_vel_theta: p.max_vel_theta,
+            acc_lim_x: p.acc_lim_x,
+            acc_lim_theta: p.acc_lim_theta,
+            max_steer,
+            max_steer_rate: 1.0,
+        }
+    }
+}
+
+fn toward(x: f64, target: f64, max_step: f64) -> f64 {
+    x + (target - x).clamp(-max_step, max_step)
+}
+
+/// Advances `s` by `dt` [s] under the command (v [m/s], ω [rad/s]); for a bicycle the turn rate
+/// is realised through a rate-limited steering angle.
+pub fn step(s: &VehicleState, cmd: (f64, f64), dt: f64, kin: Kinematics, lim: &Limits) -> VehicleState {
+    let v_cmd = cmd.0.clamp(-lim.max_vel_x_backwards, lim.max_vel_x);
+    let v = toward(s.v, v_cmd, lim.acc_lim_x * dt);
+    let (omega, steer) = match kin {
+        Kinematics::DiffDrive => {
+            let w_cmd = cmd.1.clamp(-lim.max_vel_theta, lim.max_vel_theta);
+            (toward(s.omega, w_cmd, lim.acc_lim_theta * dt), 0.0)
+        }
+        Kinematics::CarLike { wheelbase, .. } => {
+            let target = if cmd.0.abs() > 1e-6 {
+                (wheelbase * cmd.1 / cmd.0).atan()
+            } else {
+                s.steer
+            };
+            let target = target.clamp(-lim.max_steer, lim.max_steer);
+            let steer = toward(s.steer, target, lim.max_steer_rate * dt);
+            let w = (v * steer.tan() / wheelbase).clamp(-lim.max_vel_theta, lim.max_vel_theta);
+            (w, steer)
+        }
+    };
+    // Exact integration of the arc with the new (v, ω) held over the step.
+    let th = s.pose.theta;
+    let (x, y) = if omega.abs() < 1e-9 {
+        (s.pose.x + v * dt * th.cos(), s.pose.y + v * dt * th.sin())
+    } else {
+        let r = v / omega;
+        let th1 = th + omega * dt;
+        (
+            s.pose.x + r * (th1.sin() - th.sin()),
+            s.pose.y - r * (th1.cos() - th.cos()),
+        )
+    };
+    VehicleState {
+        pose: Pose2::new(x, y, normalize_angle(th + omega * dt)),
+        v,
+        omega,
+        steer,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn limits_are_enforced_and_a_circle_closes() {
+        let p = TebParams::default();
+        let lim = Limits::from_params(&p, Kinematics::DiffDrive);
+        let mut s = VehicleState::default();
+        for _ in 0..10 {
+            s = step(&s, (5.0, 5.0), 0.1, Kinematics::DiffDrive, &lim);
+        }
+        assert!((s.v - 0.4).abs() < 1e-12 && (s.omega - 0.3).abs() < 1e-12, "{s:?}");
+        // A full circle at v = 0.4, ω = 0.3 returns to where it started it.
+        let start = s.pose;
+        let n = (std::f64::consts::TAU / 0.3 / 0.01).round() as usize;
+        for _ in 0..n {
+            s = step(&s, (0.4, 0.3), 0.01, Kinematics::DiffDrive, &lim);
+        }
+        assert!(s.pose.pos().dist(start.pos()) < 0.01, "{:?} vs {start:?}", s.pose);
+        // The bicycle's turn rate follows its steering angle, limited in rate.
+        let kin = Kinematics::CarLike {
+            min_turning_radius: 1.5,
+            wheelbase: 0.5,
+        };
+        let lim = Limits::from_params(&p, kin);
+        let b = step(
+            &VehicleState {
+                v: 0.4,
+                ..Default::default()
+            },
+            (0.4, 0.3),
+            0.1,
+            kin,
+            &lim,
+        );
+        assert!(
+            (b.steer - 0.1).abs() < 1e-12,
+            "steering rate 1 rad/s over 0.1 s: {}",
+            b.steer
+        );
+        assert!((b.omega - 0.4 * 0.1f64.tan() / 0.5).abs() < 1e-12);
+    }
+}
