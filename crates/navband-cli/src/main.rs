@@ -2,6 +2,7 @@
 //! file and only parses arguments, calls the library and prints.
 
 mod cli_map;
+mod cmd_batch;
 mod cmd_costmap;
 mod cmd_demo;
 mod cmd_density;
@@ -39,6 +40,8 @@ enum Command {
     Optimize(cmd_optimize::Args),
     /// Run a scenario closed-loop: metrics.json, log.csv, figures and replay.html.
     Run(cmd_run::Args),
+    /// Run many scenarios closed-loop in parallel: seeded random ones or a folder of files.
+    Batch(cmd_batch::Args),
     /// The paper's motion-planning experiments (Table 2, Fig. 5) with the homotopy planner.
     Paper(cmd_paper::Args),
     /// The paper's trajectory density measured: a scenario planned with and without it.
@@ -69,6 +72,7 @@ fn main() -> ExitCode {
         Some(Command::Density(a)) => cmd_density::run(a),
         Some(Command::Paper(a)) => cmd_paper::run(a),
         Some(Command::Run(a)) => cmd_run::run(a),
+        Some(Command::Batch(a)) => cmd_batch::run(a),
         Some(Command::Costmap(a)) => cmd_costmap::run(a),
         Some(Command::Maps(a)) => cmd_maps::run(a),
         Some(Command::Schema(a)) => cmd_schema::run(a),

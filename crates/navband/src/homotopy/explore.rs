@@ -43,7 +43,7 @@ fn extent(s: &Shape) -> f64 {
 /// Most depth-first expansions per exploration.
 const MAX_EXPANSIONS: usize = 3_000;
 /// Most complete paths whose signature is computed per exploration.
-const MAX_PATHS: usize = 64;
+const MAX_PATHS: usize = 32;
 
 /// Distance [m] from the shape at `at` to the segment a-b: exact for points and circles,
 /// 5 cm samples otherwise.

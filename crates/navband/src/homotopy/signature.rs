@@ -20,12 +20,13 @@ pub struct Signature(pub Vec<f64>);
 
 impl Signature {
     /// The signature of timed samples (t [s], position [m]), subdivided so that consecutive
-    /// samples are at most 5 cm apart.
-    pub fn of_samples(samples: &[(f64, Vec2)], obstacles: &[TebObstacle]) -> Self {
+    /// samples are at most `step` [m] apart (the vector to an obstacle must turn by less than π
+    /// between samples: `step` well below twice the clearance).
+    pub fn of_samples(samples: &[(f64, Vec2)], obstacles: &[TebObstacle], step: f64) -> Self {
         let mut out = vec![0.0; obstacles.len()];
         for w in samples.windows(2) {
             let ((t0, p0), (t1, p1)) = (w[0], w[1]);
-            let m = ((p0.dist(p1) / 0.05).ceil() as usize).max(1);
+            let m = ((p0.dist(p1) / step).ceil() as usize).max(1);
             for (j, o) in obstacles.iter().enumerate() {
                 let mut prev = angle(p0 - o.at(t0));
                 for i in 1..=m {
@@ -40,7 +41,7 @@ impl Signature {
         Self(out)
     }
 
-    /// The signature of a band, its poses at their times.
+    /// The signature of a band, its poses at their times (subdivided 0.1 m apart).
     pub fn of_band(band: &Band, obstacles: &[TebObstacle]) -> Self {
         let mut t = 0.0;
         let mut samples = Vec::with_capacity(band.len());
@@ -50,10 +51,11 @@ impl Signature {
                 t += band.dts[k];
             }
         }
-        Self::of_samples(&samples, obstacles)
+        Self::of_samples(&samples, obstacles, 0.1)
     }
 
-    /// The signature of an untimed path driven at `speed` [m/s] from t = 0.
+    /// The signature of an untimed path driven at `speed` [m/s] from t = 0 (subdivided 0.1 m
+    /// apart).
     pub fn of_path(path: &[Vec2], speed: f64, obstacles: &[TebObstacle]) -> Self {
         let mut s = 0.0;
         let mut samples = Vec::with_capacity(path.len());
@@ -63,7 +65,7 @@ impl Signature {
             }
             samples.push((s / speed.max(1e-3), p));
         }
-        Self::of_samples(&samples, obstacles)
+        Self::of_samples(&samples, obstacles, 0.1)
     }
 
     /// Whether `self` and `other` are the same class (every component within π).

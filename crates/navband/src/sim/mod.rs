@@ -1,6 +1,7 @@
 //! The closed-loop simulator: vehicle models, the ground-truth world, the planning loop with its
 //! safety behaviours, and seeded random scenarios for batch runs.
 
+pub mod batch;
 pub mod random;
 pub mod run;
 pub mod vehicle;

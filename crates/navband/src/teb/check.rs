@@ -69,18 +69,31 @@ pub fn dense_clearance_with(
     step: f64,
 ) -> f64 {
     let mut best = f64::INFINITY;
+    let reach = footprint.bounding_radius();
+    let mut skip: Vec<bool> = Vec::with_capacity(obstacles.len());
     for k in 0..b.dts.len() {
         let (a, c) = (b.poses[k], b.poses[k + 1]);
         let dth = normalize_angle(c.theta - a.theta);
         // A round footprint does not care about heading; others are sampled every 0.05 rad too.
         let turn = if footprint.is_round() { 0.0 } else { dth.abs() / 0.05 };
-        let m = ((a.pos().dist(c.pos()) / step).max(turn).ceil() as usize).max(1);
+        let len = a.pos().dist(c.pos());
+        let m = ((len / step).max(turn).ceil() as usize).max(1);
+        // An obstacle farther from the interval's start than the best clearance so far plus the
+        // interval's length cannot lower it.
+        skip.clear();
+        skip.extend(
+            obstacles
+                .iter()
+                .map(|o| best.is_finite() && o.shape.distance(o.position, a.pos()).0 - reach - len > best),
+        );
         for i in 0..=m {
             let f = i as f64 / m as f64;
             let q = a.pos() + (c.pos() - a.pos()) * f;
             let pose = Pose2::new(q.x, q.y, a.theta + dth * f);
-            for o in obstacles {
-                best = best.min(footprint.clearance(pose, &o.shape, o.position).0);
+            for (o, far) in obstacles.iter().zip(&skip) {
+                if !far {
+                    best = best.min(footprint.clearance(pose, &o.shape, o.position).0);
+                }
             }
             if let Some(fl) = field {
                 best = best.min(footprint.field_clearance(pose, fl).0);
@@ -102,18 +115,32 @@ pub fn dense_predicted_clearance(
 ) -> f64 {
     let mut best = f64::INFINITY;
     let mut t0 = 0.0;
+    let reach = footprint.bounding_radius();
+    let mut skip: Vec<bool> = Vec::with_capacity(obstacles.len());
     for k in 0..b.dts.len() {
         let (a, c) = (b.poses[k], b.poses[k + 1]);
         let dth = normalize_angle(c.theta - a.theta);
         let turn = if footprint.is_round() { 0.0 } else { dth.abs() / 0.05 };
         let m = ((b.dts[k] / dt).max(a.pos().dist(c.pos()) / 0.05).max(turn).ceil() as usize).max(1);
+        // An obstacle whose distance at the interval's start exceeds the best clearance so far
+        // by more than both can move during the interval cannot lower it: skip its samples.
+        let t1 = t0 + b.dts[k];
+        skip.clear();
+        skip.extend(obstacles.iter().map(|o| {
+            let (p0, p1) = (o.at(t0), o.at(t1));
+            let moves = p0.dist(p1).max(o.velocity(t0).norm() * b.dts[k]).max(o.velocity(t1).norm() * b.dts[k]);
+            let d = o.shape.distance(p0, a.pos()).0 - reach;
+            best.is_finite() && d - 1.5 * moves - a.pos().dist(c.pos()) > best
+        }));
         for i in 0..=m {
             let f = i as f64 / m as f64;
             let q = a.pos() + (c.pos() - a.pos()) * f;
             let pose = Pose2::new(q.x, q.y, a.theta + dth * f);
             let t = t0 + f * b.dts[k];
-            for o in obstacles {
-                best = best.min(footprint.clearance(pose, &o.shape, o.at(t)).0);
+            for (o, far) in obstacles.iter().zip(&skip) {
+                if !far {
+                    best = best.min(footprint.clearance(pose, &o.shape, o.at(t)).0);
+                }
             }
             if let Some(fl) = field {
                 best = best.min(footprint.field_clearance(pose, fl).0);
@@ -198,7 +225,7 @@ pub fn time_scale(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) ->
 /// violation. Keeps the optimiser's timing where it is feasible, which moving obstacles need.
 pub fn stretch(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) -> f64 {
     let tight = 0.995;
-    for _ in 0..rounds {
+    for _r in 0..rounds {
         let mut changed = false;
         for k in 0..b.dts.len() {
             let (a, c) = (b.poses[k], b.poses[k + 1]);
@@ -219,7 +246,9 @@ pub fn stretch(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) -> f6
             // Rounding leaves r a few ulps above 1 at a junction already at the tight bound.
             if r > 1.0 + 1e-9 {
                 // Junction j joins intervals j-1 and j (start: 0; goal: n-1).
-                let f = r.sqrt().min(1.5);
+                // sqrt(r) fixes an isolated junction (a ∝ 1/ΔT²); a little more converges in
+                // fewer passes where neighbouring junctions interact.
+                let f = r.powf(0.7).min(1.5);
                 let lo = j.saturating_sub(1);
                 let hi = j.min(n - 1);
                 for dt in &mut b.dts[lo..=hi] {
