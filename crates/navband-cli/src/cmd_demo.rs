@@ -1,6 +1,7 @@
-//! The main job: the paper's Fig. 1 on the built-in parking lot — gradient path vs grid path —
-//! and its three Kalman filter experiments (scenarios/kf-*.toml, built in),
-//! written to `navband-out/`.
+//! The main job: the paper's motion-planning scenarios driven closed-loop (static, constant
+//! velocity, constant acceleration, all three, test_optim), its Table 2 with the homotopy
+//! planner, Fig. 1 on the built-in parking lot — gradient path vs grid path — and its three
+//! Kalman filter experiments, written to `navband-out/` with an index.html.
 
 use crate::cli_map::write_out;
 use crate::Outcome;
@@ -8,6 +9,7 @@ use navband::global::compare::compare_tracebacks;
 use navband::global::{GlobalPlanner, GlobalPlannerParams, POT_HIGH};
 use navband::map::Costmap;
 use navband::report::filter_plot::figure;
+use navband::report::index::{index_html, Entry};
 use navband::report::svg::comparison_svg;
 use navband::scenario::parking;
 use navband::track::experiment::{self, FilterKind};
@@ -78,5 +80,88 @@ pub fn run(a: Args) -> Outcome {
         );
     }
     println!("(x/y per column; figures: {}/kf-*.svg)", a.out.display());
-    Ok(ExitCode::SUCCESS)
+    let mut kf_entries = Vec::new();
+    for e in experiment::builtin() {
+        kf_entries.push(Entry {
+            title: e.name.clone(),
+            summary: "constant-acceleration filter: truth, measurements, estimates".into(),
+            links: vec![("figure".into(), format!("{}.svg", e.name))],
+        });
+    }
+
+    println!();
+    println!("the paper's motion-planning scenarios, closed loop (homotopy TEB at 10 Hz, ground-truth perception)");
+    let runs = navband::paper::closed_loop(&a.out, &mut |name| eprintln!("navband: driving {name}"))?;
+    println!(
+        "{:<28} {:>9} {:>10} {:>13} {:>10} {:>12} {:>10}",
+        "scenario", "outcome", "time_s", "clearance_m", "path_m", "cycle_med_ms", "safe_stops"
+    );
+    let mut run_entries = Vec::new();
+    for m in &runs {
+        println!(
+            "{:<28} {:>9} {:>10} {:>13.3} {:>10.2} {:>12.2} {:>10}",
+            m.scenario,
+            m.outcome,
+            m.time_to_goal_s.map_or("-".into(), |t| format!("{t:.2}")),
+            m.min_clearance_m,
+            m.path_length_m,
+            m.cycle_ms.median,
+            m.safe_stops
+        );
+        let d = &m.scenario;
+        run_entries.push(Entry {
+            title: d.clone(),
+            summary: format!(
+                "{} ({}), min clearance {:.3} m, path {:.2} m",
+                m.outcome, m.reason, m.min_clearance_m, m.path_length_m
+            ),
+            links: ["replay.html", "run.svg", "xyt.svg", "timeseries.svg", "metrics.json", "log.csv"]
+                .iter()
+                .map(|f| (f.to_string(), format!("{d}/{f}")))
+                .collect(),
+        });
+    }
+    let rows = navband::paper::write_report(&a.out.join("paper"), 200, &mut |_| {})?;
+    println!();
+    println!("Table 2 (homotopy planner, 200 warm cycles from the fixed start; the paper's figures in brackets)");
+    print!("{}", navband::paper::markdown(&rows));
+    let table_entries: Vec<Entry> = rows
+        .iter()
+        .map(|r| Entry {
+            title: r.scenario.clone(),
+            summary: format!("{} classes, {} states, {:.2} s", r.classes, r.states, r.duration_s),
+            links: vec![
+                ("Fig. 5".into(), format!("paper/{}-fig5.svg", r.scenario)),
+                ("x-y-t".into(), format!("paper/{}-xyt.svg", r.scenario)),
+            ],
+        })
+        .collect();
+    let sections = vec![
+        ("Closed-loop runs".to_string(), run_entries),
+        (
+            "Table 2 (open loop, warm-started)".to_string(),
+            std::iter::once(Entry {
+                title: "table".into(),
+                summary: "navband beside the paper".into(),
+                links: vec![("table.md".into(), "paper/table.md".into()), ("table.json".into(), "paper/table.json".into())],
+            })
+            .chain(table_entries)
+            .collect(),
+        ),
+        (
+            "Global planning".to_string(),
+            vec![Entry {
+                title: "Fig. 1, parking lot".into(),
+                summary: "gradient path vs grid path on the potential".into(),
+                links: vec![("figure".into(), "fig1-parking.svg".into())],
+            }],
+        ),
+        ("Kalman filter experiments".to_string(), kf_entries),
+    ];
+    let index = a.out.join("index.html");
+    write_out(&index, index_html("navband: the paper's experiments", &sections).as_bytes())?;
+    println!();
+    println!("open {}", index.display());
+    let ok = runs.iter().all(|m| m.reached_goal && !m.collision);
+    Ok(if ok { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }

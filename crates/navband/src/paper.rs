@@ -164,3 +164,24 @@ pub fn write_report(dir: &Path, cycles: usize, progress: &mut dyn FnMut(&str)) -
     write_atomic(&dir.join("table.json"), json.as_bytes())?;
     Ok(rows)
 }
+
+/// The paper's motion-planning scenarios driven closed-loop (static, constant velocity,
+/// constant acceleration, then all three and test_optim): each run's files into `dir/NAME/`
+/// (see [`crate::report::run_report::write_run`]); the metrics in order.
+pub fn closed_loop(dir: &Path, progress: &mut dyn FnMut(&str)) -> anyhow::Result<Vec<crate::sim::Metrics>> {
+    let mut out = Vec::new();
+    for (file, text) in SCENARIOS {
+        let sc = Scenario::parse(Path::new(file), text)?;
+        progress(&sc.name);
+        let log = crate::sim::run(&sc, None).map_err(|e| anyhow::anyhow!("{file}: field `{}`: {}", e.field, e.msg))?;
+        crate::report::run_report::write_run(
+            &dir.join(&sc.name),
+            &log,
+            None,
+            sc.vehicle.footprint.bounding_radius(),
+            sc.planner.min_obstacle_dist,
+        )?;
+        out.push(log.metrics);
+    }
+    Ok(out)
+}

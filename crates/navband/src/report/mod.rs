@@ -2,6 +2,7 @@
 
 pub mod band_svg;
 pub mod filter_plot;
+pub mod index;
 pub mod replay;
 pub mod run_report;
 pub mod run_svg;

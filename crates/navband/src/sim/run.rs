@@ -5,7 +5,7 @@
 //! every simulation step checks the footprint against the true obstacles and the walls.
 //!
 //! Defined outcomes: `reached` (within xy_goal_tolerance and yaw_goal_tolerance), `collision`
-//! (ground-truth clearance below zero), and a safe stop with its reason — no feasible band for
+//! (ground-truth clearance zero or below: touching counts), and a safe stop with its reason — no feasible band for
 //! 5 s with the vehicle at rest, or the time limit (sim.max_time_s), after which the vehicle is
 //! brought to rest within its deceleration limit. While no feasible band exists the vehicle
 //! decelerates within acc_lim_x / acc_lim_theta (counted in `safe_stops`).
@@ -158,14 +158,14 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
     let mut truth = world::obstacles(sc);
     let shapes: Vec<Shape> = truth.iter().map(|o| o.shape.clone()).collect();
     let start = sc.start_pose();
-    if clearance(&fp, start, &truth, field.as_ref()) < 0.0 {
+    if clearance(&fp, start, &truth, field.as_ref()) <= 0.0 {
         return Err(SimError {
             field: "start".into(),
             msg: "the footprint at the start overlaps an obstacle or a wall".into(),
         });
     }
     if let Some(f) = &field {
-        if fp.field_clearance(goal, f).0 < 0.0 {
+        if fp.field_clearance(goal, f).0 <= 0.0 {
             return Err(SimError {
                 field: "goal".into(),
                 msg: "the goal is inside a wall of the map".into(),
@@ -412,7 +412,7 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
             class,
             clearance: c,
         });
-        if c < 0.0 {
+        if c <= 0.0 {
             collision = true;
             outcome = (
                 "collision",
@@ -442,7 +442,7 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
                 class: -1,
                 clearance: c,
             });
-            if c < 0.0 {
+            if c <= 0.0 {
                 collision = true;
                 outcome = (
                     "collision",

@@ -83,7 +83,11 @@ pub fn step(s: &VehicleState, cmd: (f64, f64), dt: f64, kin: Kinematics, lim: &L
             };
             let target = target.clamp(-lim.max_steer, lim.max_steer);
             let steer = toward(s.steer, target, lim.max_steer_rate * dt);
+            // The turn rate follows the steering angle, within the turn-rate and angular
+            // acceleration limits; the steering angle is then the one that gives it.
             let w = (v * steer.tan() / wheelbase).clamp(-lim.max_vel_theta, lim.max_vel_theta);
+            let w = toward(s.omega, w, lim.acc_lim_theta * dt);
+            let steer = if v.abs() > 1e-6 { (w * wheelbase / v).atan() } else { steer };
             (w, steer)
         }
     };

@@ -1,0 +1,80 @@
+//! The closed loop on the paper's scenarios: the goal is reached without collision, the driven
+//! motion keeps every limit, the ground-truth clearance holds; the same scenario gives the same
+//! log; tracked noisy centroids work too; bad scenarios are refused naming the field.
+
+use navband::scenario::file::{PerceptionKind, Scenario};
+use navband::sim::run;
+use std::path::Path;
+
+fn scenario(name: &str) -> Scenario {
+    Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name)).unwrap()
+}
+
+#[test]
+fn the_paper_scenarios_are_driven_to_the_goal_within_every_limit() {
+    for name in [
+        "paper-static.toml",
+        "paper-constant-velocity.toml",
+        "paper-constant-acceleration.toml",
+        "paper-all.toml",
+        "test-optim.toml",
+        "car-like.toml",
+    ] {
+        let log = run(&scenario(name), None).unwrap();
+        let m = &log.metrics;
+        eprintln!(
+            "{name}: {} at {:?} s, clearance {:.3} m, path {:.2} m, violation {:.4}, safe stops {}",
+            m.outcome, m.time_to_goal_s, m.min_clearance_m, m.path_length_m, m.limit_violation, m.safe_stops
+        );
+        assert!(m.reached_goal, "{name}: {} ({})", m.outcome, m.reason);
+        assert!(!m.collision, "{name}");
+        assert!(m.min_clearance_m >= 0.49, "{name}: ground-truth clearance {}", m.min_clearance_m);
+        assert!(m.limit_violation <= 0.01, "{name}: {}", m.limit_violation);
+        // The goal within tolerance at the end.
+        let last = log.steps.last().unwrap().state.pose;
+        let sc = scenario(name);
+        assert!(last.pos().dist(sc.goal_pose().pos()) <= sc.planner.xy_goal_tolerance + 0.05);
+    }
+}
+
+#[test]
+fn the_same_scenario_gives_the_same_log() {
+    let sc = scenario("paper-all.toml");
+    let (a, b) = (run(&sc, None).unwrap(), run(&sc, None).unwrap());
+    if a.metrics.deadline_misses == 0 && b.metrics.deadline_misses == 0 {
+        assert_eq!(a.csv(), b.csv());
+    }
+}
+
+#[test]
+fn noisy_centroids_through_the_tracker_reach_the_goal() {
+    for name in ["paper-all.toml", "test-optim.toml"] {
+        let mut sc = scenario(name);
+        sc.sim.perception = PerceptionKind::Centroids;
+        sc.sim.noise_std_m = 0.05;
+        let m = run(&sc, None).unwrap().metrics;
+        eprintln!("{name} (centroids): {} ({}), clearance {:.3} m", m.outcome, m.reason, m.min_clearance_m);
+        assert!(m.reached_goal && !m.collision, "{name}: {} ({})", m.outcome, m.reason);
+        // Tracks are born after a few scans and predicted at constant velocity from noisy
+        // estimates: the margin shrinks (measured 0.27 m on paper-all) but never closes.
+        assert!(m.min_clearance_m > 0.2, "{name}: {}", m.min_clearance_m);
+    }
+}
+
+#[test]
+fn a_blocked_start_and_bad_sim_settings_are_refused_by_name() {
+    let base = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-static.toml"))
+        .unwrap();
+    let blocked = base.replace("position = [-2.0, 0.0]", "position = [-4.0, 0.0]\nshape = { type = \"circle\", radius = 0.3 }");
+    let sc = Scenario::parse(Path::new("blocked.toml"), &blocked).unwrap();
+    match run(&sc, None) {
+        Err(e) => assert_eq!(e.field, "start", "{e}"),
+        Ok(log) => panic!("a blocked start ran: {}", log.metrics.outcome),
+    }
+    let bad = format!("{base}\n[sim]\ncontrol_rate = -1.0\n");
+    let e = Scenario::parse(Path::new("bad.toml"), &bad).unwrap_err().to_string();
+    assert!(e.contains("sim.control_rate"), "{e}");
+    let bad = format!("{base}\n[planner]\nmax_vel_x = -0.4\n");
+    let e = Scenario::parse(Path::new("bad.toml"), &bad).unwrap_err().to_string();
+    assert!(e.contains("max_vel_x"), "{e}");
+}
