@@ -48,7 +48,10 @@ pub fn run(a: Args) -> Outcome {
             for f in files {
                 let text = std::fs::read_to_string(&f).with_context(|| format!("cannot read {}", f.display()))?;
                 // Filter-experiment files (kf-*.toml) have another schema; skip them.
-                if text.lines().any(|l| l.trim_start().starts_with("[filter]") || l.trim_start().starts_with("[truth]")) {
+                if text
+                    .lines()
+                    .any(|l| l.trim_start().starts_with("[filter]") || l.trim_start().starts_with("[truth]"))
+                {
                     continue;
                 }
                 let sc = Scenario::parse(&f, &text)?;
@@ -57,7 +60,9 @@ pub fn run(a: Args) -> Outcome {
             }
             out
         }
-        (None, Some(n)) => (0..n).map(|i| (navband::sim::random::scenario(a.seed, i), None)).collect(),
+        (None, Some(n)) => (0..n)
+            .map(|i| (navband::sim::random::scenario(a.seed, i), None))
+            .collect(),
         _ => anyhow::bail!("give either a folder of scenarios or --random N"),
     };
     let bar = if std::io::stderr().is_terminal() {
@@ -74,8 +79,14 @@ pub fn run(a: Args) -> Outcome {
     bar.finish_and_clear();
     let summary = summarize(&metrics);
     std::fs::create_dir_all(a.out.join("failed")).with_context(|| format!("{}: cannot create", a.out.display()))?;
-    navband::fsio::write_atomic(&a.out.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
-    navband::fsio::write_atomic(&a.out.join("runs.json"), serde_json::to_string_pretty(&metrics)?.as_bytes())?;
+    navband::fsio::write_atomic(
+        &a.out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
+    navband::fsio::write_atomic(
+        &a.out.join("runs.json"),
+        serde_json::to_string_pretty(&metrics)?.as_bytes(),
+    )?;
     if a.keep_all {
         std::fs::create_dir_all(a.out.join("scenarios"))?;
     }

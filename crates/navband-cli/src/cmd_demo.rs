@@ -115,10 +115,17 @@ pub fn run(a: Args) -> Outcome {
                 "{} ({}), min clearance {:.3} m, path {:.2} m",
                 m.outcome, m.reason, m.min_clearance_m, m.path_length_m
             ),
-            links: ["replay.html", "run.svg", "xyt.svg", "timeseries.svg", "metrics.json", "log.csv"]
-                .iter()
-                .map(|f| (f.to_string(), format!("{d}/{f}")))
-                .collect(),
+            links: [
+                "replay.html",
+                "run.svg",
+                "xyt.svg",
+                "timeseries.svg",
+                "metrics.json",
+                "log.csv",
+            ]
+            .iter()
+            .map(|f| (f.to_string(), format!("{d}/{f}")))
+            .collect(),
         });
     }
     let rows = navband::paper::write_report(&a.out.join("paper"), 200, &mut |_| {})?;
@@ -143,7 +150,10 @@ pub fn run(a: Args) -> Outcome {
             std::iter::once(Entry {
                 title: "table".into(),
                 summary: "navband beside the paper".into(),
-                links: vec![("table.md".into(), "paper/table.md".into()), ("table.json".into(), "paper/table.json".into())],
+                links: vec![
+                    ("table.md".into(), "paper/table.md".into()),
+                    ("table.json".into(), "paper/table.json".into()),
+                ],
             })
             .chain(table_entries)
             .collect(),
@@ -159,7 +169,10 @@ pub fn run(a: Args) -> Outcome {
         ("Kalman filter experiments".to_string(), kf_entries),
     ];
     let index = a.out.join("index.html");
-    write_out(&index, index_html("navband: the paper's experiments", &sections).as_bytes())?;
+    write_out(
+        &index,
+        index_html("navband: the paper's experiments", &sections).as_bytes(),
+    )?;
     println!();
     println!("open {}", index.display());
     let ok = runs.iter().all(|m| m.reached_goal && !m.collision);

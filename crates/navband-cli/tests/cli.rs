@@ -366,3 +366,48 @@ fn paper_writes_the_table_and_figures() {
         assert!(d.join(format!("{name}-xyt.svg")).exists());
     }
 }
+
+#[test]
+fn run_writes_metrics_log_figures_and_replay() {
+    let sc = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-static.toml");
+    let d = tmp("run");
+    let o = navband(&["run", sc.to_str().unwrap(), "--out", d.to_str().unwrap(), "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    assert_eq!(v["reached_goal"], true);
+    assert_eq!(v["collision"], false);
+    for k in [
+        "min_clearance_m",
+        "time_to_goal_s",
+        "path_length_m",
+        "cycles",
+        "deadline_misses",
+        "limit_violation",
+        "safe_stops",
+    ] {
+        assert!(v[k].is_number(), "{k}");
+    }
+    for k in ["median", "p90", "max"] {
+        assert!(v["cycle_ms"][k].is_number(), "cycle_ms.{k}");
+    }
+    let file: Value = serde_json::from_str(&std::fs::read_to_string(d.join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(file["path_length_m"], v["path_length_m"]);
+    let csv = std::fs::read_to_string(d.join("log.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert!(lines
+        .next()
+        .unwrap()
+        .starts_with("t,x,y,theta,v,omega,steer,cmd_v,cmd_omega,clearance,obs0_x,obs0_y,class"));
+    assert!(lines.count() > 500, "one row per 0.02 s step over ~21 s");
+    for f in ["run.svg", "timeseries.svg", "xyt.svg"] {
+        assert!(std::fs::read_to_string(d.join(f)).unwrap().starts_with("<svg"), "{f}");
+    }
+    let html = std::fs::read_to_string(d.join("replay.html")).unwrap();
+    assert!(html.contains("<canvas") && !html.contains("http://") && !html.contains("https://"));
+    // Bad settings: exit 2 naming the field.
+    let bad = d.join("bad.toml");
+    std::fs::write(&bad, std::fs::read_to_string(&sc).unwrap() + "\n[sim]\nstep_s = -0.1\n").unwrap();
+    let o = navband(&["run", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("sim.step_s"));
+}

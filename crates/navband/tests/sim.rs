@@ -28,7 +28,11 @@ fn the_paper_scenarios_are_driven_to_the_goal_within_every_limit() {
         );
         assert!(m.reached_goal, "{name}: {} ({})", m.outcome, m.reason);
         assert!(!m.collision, "{name}");
-        assert!(m.min_clearance_m >= 0.49, "{name}: ground-truth clearance {}", m.min_clearance_m);
+        assert!(
+            m.min_clearance_m >= 0.49,
+            "{name}: ground-truth clearance {}",
+            m.min_clearance_m
+        );
         assert!(m.limit_violation <= 0.01, "{name}: {}", m.limit_violation);
         // The goal within tolerance at the end.
         let last = log.steps.last().unwrap().state.pose;
@@ -53,7 +57,10 @@ fn noisy_centroids_through_the_tracker_reach_the_goal() {
         sc.sim.perception = PerceptionKind::Centroids;
         sc.sim.noise_std_m = 0.05;
         let m = run(&sc, None).unwrap().metrics;
-        eprintln!("{name} (centroids): {} ({}), clearance {:.3} m", m.outcome, m.reason, m.min_clearance_m);
+        eprintln!(
+            "{name} (centroids): {} ({}), clearance {:.3} m",
+            m.outcome, m.reason, m.min_clearance_m
+        );
         assert!(m.reached_goal && !m.collision, "{name}: {} ({})", m.outcome, m.reason);
         // Tracks are born after a few scans and predicted at constant velocity from noisy
         // estimates: the margin shrinks (measured 0.27 m on paper-all) but never closes.
@@ -65,7 +72,10 @@ fn noisy_centroids_through_the_tracker_reach_the_goal() {
 fn a_blocked_start_and_bad_sim_settings_are_refused_by_name() {
     let base = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-static.toml"))
         .unwrap();
-    let blocked = base.replace("position = [-2.0, 0.0]", "position = [-4.0, 0.0]\nshape = { type = \"circle\", radius = 0.3 }");
+    let blocked = base.replace(
+        "position = [-2.0, 0.0]",
+        "position = [-4.0, 0.0]\nshape = { type = \"circle\", radius = 0.3 }",
+    );
     let sc = Scenario::parse(Path::new("blocked.toml"), &blocked).unwrap();
     match run(&sc, None) {
         Err(e) => assert_eq!(e.field, "start", "{e}"),

@@ -12,7 +12,10 @@ pub struct Entry {
 }
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// The index page of `sections`: (section title, entries).
@@ -24,7 +27,11 @@ pub fn index_html(title: &str, sections: &[(String, Vec<Entry>)]) -> String {
     for (name, entries) in sections {
         s += &format!("<h2>{}</h2>\n<ul>\n", esc(name));
         for e in entries {
-            s += &format!("<li><b>{}</b> <span class=\"s\">{}</span><br>", esc(&e.title), esc(&e.summary));
+            s += &format!(
+                "<li><b>{}</b> <span class=\"s\">{}</span><br>",
+                esc(&e.title),
+                esc(&e.summary)
+            );
             for (label, href) in &e.links {
                 s += &format!("<a href=\"{}\">{}</a>", esc(href), esc(label));
             }

@@ -7,8 +7,11 @@
 //! Defined outcomes: `reached` (within xy_goal_tolerance and yaw_goal_tolerance), `collision`
 //! (ground-truth clearance zero or below: touching counts), and a safe stop with its reason — no feasible band for
 //! 5 s with the vehicle at rest, or the time limit (sim.max_time_s), after which the vehicle is
-//! brought to rest within its deceleration limit. While no feasible band exists the vehicle
-//! decelerates within acc_lim_x / acc_lim_theta (counted in `safe_stops`).
+//! brought to rest within its deceleration limit. A band infeasible only beyond its first
+//! feasibility_check_no_poses poses is still followed (re-planned next cycle); when no candidate
+//! passes even that, the vehicle decelerates within acc_lim_x / acc_lim_theta (counted in
+//! `safe_stops`) — unless standing still would itself lose the clearance to an obstacle coming
+//! at it, when it follows the candidate that stays farthest away (evasion).
 
 use super::vehicle::{self, Limits, VehicleState};
 use super::world::{self, TrueObstacle};
@@ -18,6 +21,7 @@ use crate::homotopy::HomotopyPlanner;
 use crate::map::{Costmap, DistanceField};
 use crate::obstacle::{ObstacleMotion, Shape};
 use crate::scenario::file::{PerceptionKind, Scenario};
+use crate::teb::check::dense_predicted_clearance;
 use crate::teb::{Request, Status, TebObstacle};
 use crate::track::sensor::CentroidSensor;
 use crate::track::{Tracker, TrackerParams};
@@ -335,7 +339,55 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
             if took > sim.deadline_ms {
                 deadline_misses += 1;
             }
-            let best = out.best();
+            // Follow the selected band when it is feasible; otherwise the cheapest candidate whose
+            // first feasibility_check_no_poses poses keep the limits and the predicted clearance
+            // (a conflict far ahead is re-planned in later cycles, as teb does); otherwise stop.
+            // Predicted clearance of a band's first poses (and the time they span).
+            let head_clearance = |pl: &crate::teb::Plan| {
+                let k = p.feasibility_check_no_poses.clamp(1, pl.band.dts.len());
+                let head = crate::teb::Band {
+                    poses: pl.band.poses[..=k].to_vec(),
+                    dts: pl.band.dts[..k].to_vec(),
+                };
+                let c = dense_predicted_clearance(&head, &perceived, field.as_ref(), &fp, 0.05);
+                (c, head.duration())
+            };
+            let limits_ok = |pl: &crate::teb::Plan| pl.figures.limit_violation <= 0.01;
+            let mut order: Vec<usize> = (0..out.candidates.len()).collect();
+            order.sort_by(|&a, &b| out.candidates[a].cost.total_cmp(&out.candidates[b].cost));
+            let follow = if out.best().status == Status::Ok {
+                Some(out.selected)
+            } else if let Some(k) = order.iter().copied().find(|&k| {
+                let pl = &out.candidates[k].plan;
+                limits_ok(pl) && head_clearance(pl).0 >= 0.99 * p.min_obstacle_dist
+            }) {
+                Some(k)
+            } else {
+                // Nothing keeps the clearance even at its start. Standing still is the safe stop
+                // unless an obstacle is coming at the vehicle: then follow the candidate that
+                // stays farthest from everything over the same horizon (evasion).
+                let horizon = out
+                    .candidates
+                    .iter()
+                    .map(|c| head_clearance(&c.plan).1)
+                    .fold(0.5, f64::max);
+                let still = crate::teb::Band {
+                    poses: vec![state.pose, state.pose],
+                    dts: vec![horizon],
+                };
+                let stay = dense_predicted_clearance(&still, &perceived, field.as_ref(), &fp, 0.05);
+                let evade = order
+                    .iter()
+                    .copied()
+                    .filter(|&k| limits_ok(&out.candidates[k].plan))
+                    .map(|k| (k, head_clearance(&out.candidates[k].plan).0))
+                    .max_by(|a, b| a.1.total_cmp(&b.1));
+                match evade {
+                    Some((k, c)) if stay < 0.99 * p.min_obstacle_dist && c > stay + 0.05 => Some(k),
+                    _ => None,
+                }
+            };
+            let best = &out.candidates[follow.unwrap_or(out.selected)].plan;
             let snap_band = best.band.poses.iter().map(|q| [q.x, q.y, q.theta]).collect();
             let candidates = out
                 .candidates
@@ -348,10 +400,10 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
                 .iter()
                 .map(|o| (0..=5).map(|s| o.at(s as f64)).map(|q| [q.x, q.y]).collect())
                 .collect();
-            if best.status == Status::Ok {
+            if let Some(k) = follow {
                 let (v, w, _) = best.command(kin);
                 cmd = (v, w);
-                class = out.candidates[out.selected].id as i64;
+                class = out.candidates[k].id as i64;
                 in_stop = false;
                 infeasible_since = None;
             } else {

@@ -87,7 +87,11 @@ pub fn step(s: &VehicleState, cmd: (f64, f64), dt: f64, kin: Kinematics, lim: &L
             // acceleration limits; the steering angle is then the one that gives it.
             let w = (v * steer.tan() / wheelbase).clamp(-lim.max_vel_theta, lim.max_vel_theta);
             let w = toward(s.omega, w, lim.acc_lim_theta * dt);
-            let steer = if v.abs() > 1e-6 { (w * wheelbase / v).atan() } else { steer };
+            let steer = if v.abs() > 1e-6 {
+                (w * wheelbase / v).atan()
+            } else {
+                steer
+            };
             (w, steer)
         }
     };

@@ -128,7 +128,10 @@ pub fn dense_predicted_clearance(
         skip.clear();
         skip.extend(obstacles.iter().map(|o| {
             let (p0, p1) = (o.at(t0), o.at(t1));
-            let moves = p0.dist(p1).max(o.velocity(t0).norm() * b.dts[k]).max(o.velocity(t1).norm() * b.dts[k]);
+            let moves = p0
+                .dist(p1)
+                .max(o.velocity(t0).norm() * b.dts[k])
+                .max(o.velocity(t1).norm() * b.dts[k]);
             let d = o.shape.distance(p0, a.pos()).0 - reach;
             best.is_finite() && d - 1.5 * moves - a.pos().dist(c.pos()) > best
         }));

@@ -89,6 +89,9 @@ pub struct TebParams {
     pub weight_viapoint: f64,
     /// Factor applied to weight_obstacle at each outer iteration.
     pub weight_adapt_factor: f64,
+    /// Poses of the band's start whose clearance a controller checks before following a band
+    /// that is not feasible over its whole horizon (teb's feasibility check).
+    pub feasibility_check_no_poses: usize,
     /// Homotopy planner: most candidate bands (classes) kept at once.
     pub max_number_classes: usize,
     /// Homotopy planner: a candidate replaces the selected one only if its cost is below this
@@ -160,6 +163,7 @@ impl Default for TebParams {
             weight_dynamic_obstacle: 50.0,
             weight_dynamic_obstacle_inflation: 0.1,
             include_dynamic_obstacles: true,
+            feasibility_check_no_poses: 5,
             max_number_classes: 5,
             selection_cost_hysteresis: 1.0,
             selection_prefer_initial_plan: 0.95,
