@@ -69,6 +69,22 @@ fn noisy_centroids_through_the_tracker_reach_the_goal() {
 }
 
 #[test]
+fn a_noisy_costmap_through_extraction_and_the_tracker_reaches_the_goal() {
+    for name in ["paper-static.toml", "test-optim.toml"] {
+        let mut sc = scenario(name);
+        sc.sim.perception = PerceptionKind::Costmap;
+        sc.sim.dropout = 0.1;
+        let m = run(&sc, None).unwrap().metrics;
+        eprintln!(
+            "{name} (costmap): {} ({}), clearance {:.3} m",
+            m.outcome, m.reason, m.min_clearance_m
+        );
+        assert!(m.reached_goal && !m.collision, "{name}: {} ({})", m.outcome, m.reason);
+        assert!(m.min_clearance_m > 0.2, "{name}: {}", m.min_clearance_m);
+    }
+}
+
+#[test]
 fn a_blocked_start_and_bad_sim_settings_are_refused_by_name() {
     let base = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-static.toml"))
         .unwrap();

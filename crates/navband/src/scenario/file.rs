@@ -65,6 +65,9 @@ pub enum PerceptionKind {
     GroundTruth,
     /// Noisy centroids (sim.noise_std_m, sim.dropout) through the Kalman tracker.
     Centroids,
+    /// A costmap scan (0.1 m cells over the scenario's area; sim.dropout is the probability that
+    /// an obstacle cell is missed) through cluster extraction and the tracker.
+    Costmap,
 }
 
 /// Closed-loop simulation settings of a scenario.
