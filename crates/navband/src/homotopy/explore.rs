@@ -30,16 +30,6 @@ pub struct Exploration<'a> {
     pub seed: u64,
 }
 
-/// Extent of a shape about its position [m].
-fn extent(s: &Shape) -> f64 {
-    match s {
-        Shape::Point => 0.0,
-        Shape::Circle { radius } => *radius,
-        Shape::Segment { a, b } => a.norm().max(b.norm()),
-        Shape::Polygon { vertices } => vertices.iter().map(|v| v.norm()).fold(0.0, f64::max),
-    }
-}
-
 /// Most depth-first expansions per exploration.
 const MAX_EXPANSIONS: usize = 3_000;
 /// Most complete paths whose signature is computed per exploration.
@@ -105,7 +95,7 @@ pub fn explore(e: &Exploration, p: &TebParams, known: &[Signature], want: usize)
         if !in_area(o.position) {
             continue;
         }
-        let off = clear + extent(&o.shape) + p.penalty_epsilon + p.obstacle_keypoint_offset;
+        let off = clear + o.shape.extent() + p.penalty_epsilon + p.obstacle_keypoint_offset;
         for side in [1.0, -1.0] {
             let k = o.position + nrm * (side * off);
             if in_area(k) && clear_at(k) {

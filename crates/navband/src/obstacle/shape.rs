@@ -29,8 +29,8 @@ pub enum Shape {
     },
 }
 
-/// Distance from `p` to segment [a, b] and its gradient with respect to `p`.
-fn segment(p: Vec2, a: Vec2, b: Vec2) -> (f64, Vec2) {
+/// Distance from `p` to segment [a, b] [m] and its gradient with respect to `p`.
+pub fn segment(p: Vec2, a: Vec2, b: Vec2) -> (f64, Vec2) {
     let ab = b - a;
     let l2 = ab.dot(ab);
     let t = if l2 > 0.0 {
@@ -62,6 +62,16 @@ fn inside_polygon(p: Vec2, v: &[Vec2]) -> bool {
 }
 
 impl Shape {
+    /// Largest distance of the shape's boundary from its reference position [m].
+    pub fn extent(&self) -> f64 {
+        match self {
+            Self::Point => 0.0,
+            Self::Circle { radius } => *radius,
+            Self::Segment { a, b } => a.norm().max(b.norm()),
+            Self::Polygon { vertices } => vertices.iter().map(|v| v.norm()).fold(0.0, f64::max),
+        }
+    }
+
     /// Distance [m] from `p` to the shape placed at `at` (0 inside), and d(distance)/dp.
     pub fn distance(&self, at: Vec2, p: Vec2) -> (f64, Vec2) {
         match self {

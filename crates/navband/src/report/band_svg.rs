@@ -3,10 +3,9 @@
 //! min_obstacle_dist) and, for moving ones, their predicted paths over the band's duration, on a
 //! metric grid.
 
-use super::svg::text;
+use super::svg::{bounds, text, white_document};
 use crate::teb::{Band, TebObstacle};
-use svg::node::element::{Circle, Line, Polygon, Polyline, Rectangle};
-use svg::Document;
+use svg::node::element::{Circle, Line, Polygon, Polyline};
 
 /// An SVG of `band` (arrows), the `alternatives` (lines) and `obstacles` titled `title`.
 pub fn band_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[TebObstacle], safety: f64) -> String {
@@ -24,25 +23,14 @@ pub fn band_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[T
         .chain(obstacles.iter().map(|o| o.position))
         .chain(predicted.iter().flatten().copied())
         .collect::<Vec<_>>();
-    let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
-    for p in &pts {
-        x0 = x0.min(p.x);
-        y0 = y0.min(p.y);
-        x1 = x1.max(p.x);
-        y1 = y1.max(p.y);
-    }
+    let (x0, y0, x1, y1) = bounds(pts);
     let m = safety + 0.5;
     let (x0, y0, x1, y1) = (x0 - m, y0 - m, x1 + m, y1 + m);
     let scale = 800.0 / (x1 - x0).max(1e-6);
     let (w, h) = (800.0, (y1 - y0) * scale + 40.0);
     let tx = |x: f64| (x - x0) * scale;
     let ty = |y: f64| 40.0 + (y1 - y) * scale;
-    let mut doc = Document::new()
-        .set("viewBox", (0.0, 0.0, w, h))
-        .set("width", w)
-        .set("height", h)
-        .set("style", "background:white");
-    doc = doc.add(Rectangle::new().set("width", w).set("height", h).set("fill", "white"));
+    let mut doc = white_document(w, h);
     doc = doc.add(
         text(
             8.0,

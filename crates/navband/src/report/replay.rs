@@ -29,14 +29,7 @@ pub fn replay_html(log: &RunLog, walls: &[[f64; 4]], radius: f64, safety: f64) -
             "stop": c.safe_stop,
         }));
     }
-    let radii: Vec<f64> = log
-        .shapes
-        .iter()
-        .map(|s| match s {
-            crate::obstacle::Shape::Circle { radius } => *radius,
-            _ => 0.0,
-        })
-        .collect();
+    let radii: Vec<f64> = log.shapes.iter().map(crate::obstacle::Shape::extent).collect();
     let data = json!({
         "metrics": log.metrics,
         "frames": frames,

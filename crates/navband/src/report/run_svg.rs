@@ -2,7 +2,7 @@
 //! and safety circles, the selected band and its alternatives at chosen moments, the walls; the
 //! x-y-t view; speed, turn rate, acceleration and clearance over time.
 
-use super::svg::text;
+use super::svg::{bounds, text, white_document};
 use super::timeseries::{grid_svg, Series, TimePanel};
 use crate::geom::{Pose2, Vec2};
 use crate::map::Costmap;
@@ -10,7 +10,6 @@ use crate::obstacle::ObstacleMotion;
 use crate::sim::RunLog;
 use crate::teb::{Band, TebObstacle};
 use svg::node::element::{Circle, Line, Polyline, Rectangle};
-use svg::Document;
 
 /// Lethal cells of `cm` merged into runs along each row: [x, y, width, height] [m].
 pub fn wall_rects(cm: &Costmap) -> Vec<[f64; 4]> {
@@ -79,27 +78,14 @@ pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize])
             pts.extend(c.band.iter().map(|b| Vec2::new(b[0], b[1])));
         }
     }
-    let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
-    for p in &pts {
-        x0 = x0.min(p.x);
-        y0 = y0.min(p.y);
-        x1 = x1.max(p.x);
-        y1 = y1.max(p.y);
-    }
-    if !x0.is_finite() {
-        (x0, y0, x1, y1) = (-1.0, -1.0, 1.0, 1.0);
-    }
+    let (x0, y0, x1, y1) = bounds(pts);
     let pad = safety + 0.5;
     let (x0, y0, x1, y1) = (x0 - pad, y0 - pad, x1 + pad, y1 + pad);
     let sc = 900.0 / (x1 - x0).max(1e-6);
     let (w, h) = (900.0, (y1 - y0) * sc + 50.0);
     let tx = |x: f64| (x - x0) * sc;
     let ty = |y: f64| 50.0 + (y1 - y) * sc;
-    let mut doc = Document::new()
-        .set("viewBox", (0.0, 0.0, w, h))
-        .set("width", w)
-        .set("height", h);
-    doc = doc.add(Rectangle::new().set("width", w).set("height", h).set("fill", "white"));
+    let mut doc = white_document(w, h);
     doc = doc.add(
         text(
             8.0,

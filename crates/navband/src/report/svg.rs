@@ -7,6 +7,31 @@ use base64::Engine;
 use svg::node::element::{Circle, Group, Image, Line, Polyline, Rectangle, Text};
 use svg::Document;
 
+/// The bounding box (x0, y0, x1, y1) of `points` [m], or (-1, -1, 1, 1) when there are none.
+pub fn bounds(points: impl IntoIterator<Item = Vec2>) -> (f64, f64, f64, f64) {
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for p in points {
+        x0 = x0.min(p.x);
+        y0 = y0.min(p.y);
+        x1 = x1.max(p.x);
+        y1 = y1.max(p.y);
+    }
+    if x0.is_finite() {
+        (x0, y0, x1, y1)
+    } else {
+        (-1.0, -1.0, 1.0, 1.0)
+    }
+}
+
+/// An empty `w` x `h` document on a white background.
+pub fn white_document(w: f64, h: f64) -> Document {
+    Document::new()
+        .set("viewBox", (0.0, 0.0, w, h))
+        .set("width", w)
+        .set("height", h)
+        .add(Rectangle::new().set("width", w).set("height", h).set("fill", "white"))
+}
+
 /// One path drawn in a panel.
 #[derive(Debug, Clone)]
 pub struct PathLayer<'a> {

@@ -3,10 +3,9 @@
 //! from the top (x-y), the front (x-t) and the left (y-t). A static obstacle is a vertical line;
 //! the band must not come within the safety radius of an obstacle's curve at equal t.
 
-use super::svg::text;
+use super::svg::{bounds, text, white_document};
 use crate::teb::{Band, TebObstacle};
-use svg::node::element::{Line, Polyline, Rectangle};
-use svg::Document;
+use svg::node::element::{Line, Polyline};
 
 type P3 = [f64; 3];
 /// A view: its name, its projection to the page plane, and its axis labels.
@@ -74,11 +73,7 @@ pub fn xyt_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[Te
     ];
     let (pw, ph) = (460.0, 330.0);
     let (w, h) = (2.0 * pw, 2.0 * ph + 36.0);
-    let mut doc = Document::new()
-        .set("viewBox", (0.0, 0.0, w, h))
-        .set("width", w)
-        .set("height", h);
-    doc = doc.add(Rectangle::new().set("width", w).set("height", h).set("fill", "white"));
+    let mut doc = white_document(w, h);
     doc = doc.add(
         text(
             8.0,
@@ -94,14 +89,10 @@ pub fn xyt_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[Te
     for (vi, (name, proj, xl, yl)) in views.iter().enumerate() {
         let (ox, oy) = ((vi % 2) as f64 * pw, 36.0 + (vi / 2) as f64 * ph);
         let all = main.iter().chain(alts.iter().flatten()).chain(obs.iter().flatten());
-        let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
-        for p in all {
+        let (x0, y0, x1, y1) = bounds(all.map(|p| {
             let (a, b) = proj(p);
-            x0 = x0.min(a);
-            x1 = x1.max(a);
-            y0 = y0.min(b);
-            y1 = y1.max(b);
-        }
+            crate::geom::Vec2::new(a, b)
+        }));
         let (mx, my) = (0.05 * (x1 - x0).max(1e-6), 0.05 * (y1 - y0).max(1e-6));
         let (x0, x1, y0, y1) = (x0 - mx, x1 + mx, y0 - my, y1 + my);
         let sc = ((pw - 50.0) / (x1 - x0)).min((ph - 60.0) / (y1 - y0));

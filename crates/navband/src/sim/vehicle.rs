@@ -151,11 +151,12 @@ mod tests {
             kin,
             &lim,
         );
-        assert!(
-            (b.steer - 0.1).abs() < 1e-12,
-            "steering rate 1 rad/s over 0.1 s: {}",
-            b.steer
-        );
-        assert!((b.omega - 0.4 * 0.1f64.tan() / 0.5).abs() < 1e-12);
+        // The steering rate (1 rad/s) would allow 0.1 rad and ω = 0.4 tan(0.1) / 0.5 = 0.080
+        // rad/s; the angular acceleration limit (0.5 rad/s² over 0.1 s) holds ω to 0.05 rad/s,
+        // and the steering angle is the one that gives it.
+        assert!(0.4 * 0.1f64.tan() / 0.5 > 0.05);
+        assert!((b.omega - 0.05).abs() < 1e-12, "{}", b.omega);
+        assert!((b.steer - (0.05f64 * 0.5 / 0.4).atan()).abs() < 1e-12, "{}", b.steer);
+        assert!(b.steer <= 0.1);
     }
 }

@@ -27,12 +27,7 @@ pub struct TrueObstacle {
 impl TrueObstacle {
     /// Bounding radius of the shape [m].
     pub fn radius(&self) -> f64 {
-        match &self.shape {
-            Shape::Point => 0.0,
-            Shape::Circle { radius } => *radius,
-            Shape::Segment { a, b } => a.norm().max(b.norm()),
-            Shape::Polygon { vertices } => vertices.iter().map(|v| v.norm()).fold(0.0, f64::max),
-        }
+        self.shape.extent()
     }
 
     /// Whether it moves now.

@@ -7,17 +7,6 @@
 use super::optimizer::TebObstacle;
 use super::terms::obstacle::clearance;
 use crate::geom::Vec2;
-use crate::obstacle::Shape;
-
-/// Extent of a shape about its position [m], for placing a waypoint beside it.
-fn extent(s: &Shape) -> f64 {
-    match s {
-        Shape::Point => 0.0,
-        Shape::Circle { radius } => *radius,
-        Shape::Segment { a, b } => a.norm().max(b.norm()),
-        Shape::Polygon { vertices } => vertices.iter().map(|v| v.norm()).fold(0.0, f64::max),
-    }
-}
 
 /// The smallest clearance of the polyline, sampled every 5 cm, with the obstacle and segment.
 fn worst(path: &[Vec2], obstacles: &[TebObstacle], radius: f64) -> Option<(f64, usize, usize)> {
@@ -62,7 +51,7 @@ pub fn detour(start: Vec2, goal: Vec2, obstacles: &[TebObstacle], radius: f64, c
         // Pass on the side the segment already is; exactly on the line, pass left.
         let side = if lateral > 1e-9 { -1.0 } else { 1.0 };
         let along = (o - a).dot(u).clamp(0.0, len);
-        let offset = 1.3 * (clear + radius + extent(&obstacles[j].shape));
+        let offset = 1.3 * (clear + radius + obstacles[j].shape.extent());
         // The point beside the obstacle, `offset` from it across the segment.
         let w = a + u * along + nrm * (lateral + side * offset);
         path.insert(s + 1, w);
@@ -126,6 +115,7 @@ pub fn push_out(band: &mut super::Band, field: &crate::map::DistanceField, radiu
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::obstacle::Shape;
 
     #[test]
     fn goes_around_an_obstacle_on_the_line() {
