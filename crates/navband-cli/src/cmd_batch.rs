@@ -32,6 +32,10 @@ pub struct Args {
     /// Also write every scenario (not only the failing ones) into OUT/scenarios/.
     #[arg(long)]
     keep_all: bool,
+    /// Override every scenario's compute deadline per cycle [ms] (a long one makes runs
+    /// reproducible on a loaded machine).
+    #[arg(long)]
+    deadline_ms: Option<f64>,
 }
 
 /// Runs the subcommand; exit code 1 when a run collided or a scenario was rejected.
@@ -65,6 +69,16 @@ pub fn run(a: Args) -> Outcome {
             .collect(),
         _ => anyhow::bail!("give either a folder of scenarios or --random N"),
     };
+    let mut jobs = jobs;
+    if let Some(d) = a.deadline_ms {
+        anyhow::ensure!(
+            d.is_finite() && d > 0.0,
+            "--deadline-ms: expected a positive number of milliseconds"
+        );
+        for (sc, _) in &mut jobs {
+            sc.sim.deadline_ms = d;
+        }
+    }
     let bar = if std::io::stderr().is_terminal() {
         let b = indicatif::ProgressBar::new(jobs.len() as u64);
         b.set_style(

@@ -1,25 +1,18 @@
 //! `navband batch --random 200 --seed 1`: zero collisions, every run that misses the goal ends in
 //! a safe stop with a reason, failing scenarios replay exactly, and the same seed gives the same
-//! results with one worker as with two (timing fields aside; runs where a compute deadline hit
-//! are compared only when neither hit it, since the deadline is wall-clock).
+//! results with one worker as with two (timing fields aside), compared with a deadline long enough
+//! never to cut work short: with the 50 ms default a loaded machine may stop optimisations
+//! earlier than a quiet one (counted in `deadline_stops`).
 
 use serde_json::Value;
 use std::process::Command;
 
-fn batch(n: &str, jobs: &str, out: &std::path::Path) -> (Value, Vec<Value>) {
+fn batch(n: &str, jobs: &str, out: &std::path::Path, extra: &[&str]) -> (Value, Vec<Value>) {
     let o = Command::new(env!("CARGO_BIN_EXE_navband"))
-        .args([
-            "batch",
-            "--random",
-            n,
-            "--seed",
-            "1",
-            "--jobs",
-            jobs,
-            "--out",
-            out.to_str().unwrap(),
-            "--json",
-        ])
+        .args(["batch", "--random", n, "--seed", "1", "--jobs", jobs, "--json"])
+        .arg("--out")
+        .arg(out)
+        .args(extra)
         .output()
         .unwrap();
     assert!(o.status.code() == Some(0), "{}", String::from_utf8_lossy(&o.stderr));
@@ -37,7 +30,7 @@ fn without_timing(mut v: Value) -> Value {
 fn two_hundred_random_runs_without_a_collision() {
     let d = std::env::temp_dir().join(format!("navband-batch-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
-    let (summary, runs) = batch("200", "2", &d.join("two"));
+    let (summary, runs) = batch("200", "2", &d.join("two"), &[]);
     eprintln!("{summary}");
     assert_eq!(summary["runs"], 200);
     assert_eq!(summary["collisions"], 0, "{summary}");
@@ -69,15 +62,21 @@ fn two_hundred_random_runs_without_a_collision() {
             .unwrap();
         let m: Value = serde_json::from_slice(&o.stdout).unwrap();
         let orig = runs.iter().find(|r| r["scenario"] == name).unwrap();
-        if m["deadline_misses"] == 0 && orig["deadline_misses"] == 0 {
+        if m["deadline_stops"] == 0 && orig["deadline_stops"] == 0 {
             assert_eq!(without_timing(m), without_timing(orig.clone()));
         }
     }
-    // Same seed, one worker: the same results for the first 20.
-    let (_, one) = batch("20", "1", &d.join("one"));
-    for (a, b) in one.iter().zip(&runs) {
-        if a["deadline_misses"] == 0 && b["deadline_misses"] == 0 {
+    // Same seed, one worker and two, with a deadline long enough never to cut work short on a
+    // loaded machine: the same results, bit for bit (timing aside).
+    let (_, one) = batch("20", "1", &d.join("one"), &["--deadline-ms", "5000"]);
+    let (_, two) = batch("20", "2", &d.join("two20"), &["--deadline-ms", "5000"]);
+    let mut compared = 0;
+    for (a, b) in one.iter().zip(&two) {
+        if a["deadline_stops"] == 0 && b["deadline_stops"] == 0 {
             assert_eq!(without_timing(a.clone()), without_timing(b.clone()));
+            compared += 1;
         }
     }
+    eprintln!("{compared} of 20 runs compared (no deadline stop in either)");
+    assert_eq!(compared, 20, "a 5 s deadline cut work short");
 }

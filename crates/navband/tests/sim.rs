@@ -45,7 +45,7 @@ fn the_paper_scenarios_are_driven_to_the_goal_within_every_limit() {
 fn the_same_scenario_gives_the_same_log() {
     let sc = scenario("paper-all.toml");
     let (a, b) = (run(&sc, None).unwrap(), run(&sc, None).unwrap());
-    if a.metrics.deadline_misses == 0 && b.metrics.deadline_misses == 0 {
+    if a.metrics.deadline_stops == 0 && b.metrics.deadline_stops == 0 {
         assert_eq!(a.csv(), b.csv());
     }
 }

@@ -62,6 +62,7 @@ fn failed(sc: &Scenario, reason: &str) -> Metrics {
         cycles: 0,
         cycle_ms: Default::default(),
         deadline_misses: 0,
+        deadline_stops: 0,
         limit_violation: 0.0,
         safe_stops: 0,
         oscillation_recoveries: 0,

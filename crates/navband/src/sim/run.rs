@@ -42,7 +42,8 @@ pub struct CycleMs {
 }
 
 /// The figures of a run (`metrics.json`). Every field but `cycle_ms` is a function of the
-/// scenario alone: the same scenario gives the same values (cycle_ms is measured wall time).
+/// scenario alone — the same scenario gives the same values — as long as `deadline_stops` is 0
+/// (cycle_ms is measured wall time; a deadline cuts work at a wall-clock instant).
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct Metrics {
     /// Scenario name.
@@ -67,6 +68,9 @@ pub struct Metrics {
     pub cycle_ms: CycleMs,
     /// Cycles whose planning ran past sim.deadline_ms.
     pub deadline_misses: usize,
+    /// Cycles in which the compute deadline cut an optimisation short (such a run depends on the
+    /// machine's speed and is not reproducible).
+    pub deadline_stops: usize,
     /// Largest relative excess of the driven speeds and accelerations over the limits.
     pub limit_violation: f64,
     /// Times the vehicle entered a safe stop (no feasible band, or the end of time).
@@ -262,7 +266,7 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
     let mut steps = Vec::with_capacity(max_steps.min(100_000));
     let mut snaps = Vec::new();
     let mut ms = Vec::new();
-    let (mut deadline_misses, mut safe_stops, mut recoveries) = (0, 0, 0);
+    let (mut deadline_misses, mut deadline_stops, mut safe_stops, mut recoveries) = (0, 0, 0, 0);
     let mut in_stop = false;
     let mut infeasible_since: Option<f64> = None;
     let mut min_clear = clearance(&fp, start, &truth, field.as_ref());
@@ -409,6 +413,9 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
             ms.push(took);
             if took > sim.deadline_ms {
                 deadline_misses += 1;
+            }
+            if out.candidates.iter().any(|c| c.plan.stats.deadline_hit) {
+                deadline_stops += 1;
             }
             // Follow the selected band when it is feasible; otherwise the cheapest candidate whose
             // first feasibility_check_no_poses poses keep the limits and the predicted clearance
@@ -596,6 +603,7 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
             max: ms.last().copied().unwrap_or(0.0),
         },
         deadline_misses,
+        deadline_stops,
         limit_violation: violation,
         safe_stops,
         oscillation_recoveries: recoveries,

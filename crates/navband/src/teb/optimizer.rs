@@ -104,6 +104,8 @@ pub struct OptStats {
     pub accepted: usize,
     /// Linear solves.
     pub solves: usize,
+    /// Whether the deadline cut the optimisation short.
+    pub deadline_hit: bool,
 }
 
 /// The weights and margins in force during one outer iteration.
@@ -392,6 +394,7 @@ fn inner_loop(
     }
     for _inner in 0..p.no_inner_iterations {
         if ctx.deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+            stats.deadline_hit = true;
             return true;
         }
         ws.h.reset(dim);
