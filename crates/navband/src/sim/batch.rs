@@ -66,6 +66,7 @@ fn failed(sc: &Scenario, reason: &str) -> Metrics {
         limit_violation: 0.0,
         safe_stops: 0,
         oscillation_recoveries: 0,
+        shrink_horizon_backups: 0,
     }
 }
 

@@ -77,6 +77,8 @@ pub struct Metrics {
     pub safe_stops: usize,
     /// Times the oscillation recovery reset the candidates.
     pub oscillation_recoveries: usize,
+    /// Times the shrink-horizon backup set a nearer goal.
+    pub shrink_horizon_backups: usize,
 }
 
 /// One simulation step of the log.
@@ -269,6 +271,9 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
     let (mut deadline_misses, mut deadline_stops, mut safe_stops, mut recoveries) = (0, 0, 0, 0);
     let mut in_stop = false;
     let mut infeasible_since: Option<f64> = None;
+    // Shrink-horizon backup: a nearer goal on the last band, and until when it holds.
+    let mut local_goal: Option<(Pose2, f64)> = None;
+    let mut backups = 0;
     let mut min_clear = clearance(&fp, start, &truth, field.as_ref());
     let mut path_len = 0.0;
     let mut last_global = 0.0;
@@ -394,15 +399,21 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
                 v.extend_from_slice(&pp[(k + 1).min(pp.len() - 1)..]);
                 v
             });
+            if let Some((g, until)) = local_goal {
+                if t >= until || state.pose.pos().dist(g.pos()) <= 2.0 * p.xy_goal_tolerance {
+                    local_goal = None;
+                }
+            }
+            let plan_goal = local_goal.map_or(goal, |g| g.0);
             let t0 = Instant::now();
             let req = Request {
                 start: state.pose,
-                goal,
+                goal: plan_goal,
                 start_vel: (state.v, state.omega),
                 obstacles: &perceived,
                 kinematics: kin,
                 footprint: fp.clone(),
-                initial_path: rest.as_deref(),
+                initial_path: if local_goal.is_some() { None } else { rest.as_deref() },
                 field: field.as_ref(),
                 via_points: &[],
                 // The optimisation stops at 80% of the budget; the checks of the bands take the rest.
@@ -490,6 +501,15 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
                 if !in_stop {
                     safe_stops += 1;
                     in_stop = true;
+                }
+                // Shrink the horizon: plan for a while to the pose halfway along the band.
+                let n = best.band.len();
+                if p.shrink_horizon_backup && local_goal.is_none() && n >= 6 {
+                    let mid = best.band.poses[n / 2];
+                    if mid.pos().dist(state.pose.pos()) > 0.5 {
+                        local_goal = Some((mid, t + p.shrink_horizon_min_duration));
+                        backups += 1;
+                    }
                 }
                 let since = *infeasible_since.get_or_insert(t);
                 if t - since >= 5.0 && state.v.abs() < 1e-3 {
@@ -607,6 +627,7 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
         limit_violation: violation,
         safe_stops,
         oscillation_recoveries: recoveries,
+        shrink_horizon_backups: backups,
     };
     Ok(RunLog {
         metrics,

@@ -92,6 +92,11 @@ pub struct TebParams {
     /// Poses of the band's start whose clearance a controller checks before following a band
     /// that is not feasible over its whole horizon (teb's feasibility check).
     pub feasibility_check_no_poses: usize,
+    /// Closed loop: when no band is feasible, plan for a while to a nearer goal on the band
+    /// (teb's shrink-horizon backup).
+    pub shrink_horizon_backup: bool,
+    /// Closed loop: how long the shrunk horizon is kept at least [s].
+    pub shrink_horizon_min_duration: f64,
     /// Homotopy planner: most candidate bands (classes) kept at once.
     pub max_number_classes: usize,
     /// Homotopy planner: a candidate replaces the selected one only if its cost is below this
@@ -164,6 +169,8 @@ impl Default for TebParams {
             weight_dynamic_obstacle_inflation: 0.1,
             include_dynamic_obstacles: true,
             feasibility_check_no_poses: 5,
+            shrink_horizon_backup: true,
+            shrink_horizon_min_duration: 10.0,
             max_number_classes: 5,
             selection_cost_hysteresis: 1.0,
             selection_prefer_initial_plan: 0.95,
