@@ -3,9 +3,9 @@
 //! min_obstacle_dist) and, for moving ones, their predicted paths over the band's duration, on a
 //! metric grid.
 
-use super::svg::{bounds, text, white_document};
+use super::svg::{bounds, polyline, text, white_document};
 use crate::teb::{Band, TebObstacle};
-use svg::node::element::{Circle, Line, Polygon, Polyline};
+use svg::node::element::{Circle, Line, Polygon};
 
 /// An SVG of `band` (arrows), the `alternatives` (lines) and `obstacles` titled `title`.
 pub fn band_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[TebObstacle], safety: f64) -> String {
@@ -70,30 +70,15 @@ pub fn band_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[T
         );
     }
     for b in alternatives {
-        let line: Vec<String> = b
-            .poses
-            .iter()
-            .map(|p| format!("{:.1},{:.1}", tx(p.x), ty(p.y)))
-            .collect();
-        doc = doc.add(
-            Polyline::new()
-                .set("points", line.join(" "))
-                .set("fill", "none")
-                .set("stroke", "#7f7f7f")
-                .set("stroke-width", 1.4)
-                .set("stroke-dasharray", "5 3"),
-        );
+        doc = doc.add(polyline(
+            b.poses.iter().map(|p| (tx(p.x), ty(p.y))),
+            "#7f7f7f",
+            1.4,
+            "5 3",
+        ));
     }
     for path in &predicted {
-        let line: Vec<String> = path.iter().map(|p| format!("{:.1},{:.1}", tx(p.x), ty(p.y))).collect();
-        doc = doc.add(
-            Polyline::new()
-                .set("points", line.join(" "))
-                .set("fill", "none")
-                .set("stroke", "#2b83ba")
-                .set("stroke-width", 1.2)
-                .set("stroke-dasharray", "2 3"),
-        );
+        doc = doc.add(polyline(path.iter().map(|p| (tx(p.x), ty(p.y))), "#2b83ba", 1.2, "2 3"));
         if let Some(end) = path.last() {
             doc = doc.add(
                 Circle::new()

@@ -2,14 +2,14 @@
 //! and safety circles, the selected band and its alternatives at chosen moments, the walls; the
 //! x-y-t view; speed, turn rate, acceleration and clearance over time.
 
-use super::svg::{bounds, text, white_document};
+use super::svg::{bounds, polyline, text, white_document};
 use super::timeseries::{grid_svg, Series, TimePanel};
 use crate::geom::{Pose2, Vec2};
 use crate::map::Costmap;
 use crate::obstacle::ObstacleMotion;
 use crate::sim::RunLog;
 use crate::teb::{Band, TebObstacle};
-use svg::node::element::{Circle, Line, Polyline, Rectangle};
+use svg::node::element::{Circle, Line, Rectangle};
 
 /// Lethal cells of `cm` merged into runs along each row: [x, y, width, height] [m].
 pub fn wall_rects(cm: &Costmap) -> Vec<[f64; 4]> {
@@ -118,13 +118,7 @@ pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize])
         );
     }
     let poly = |p: &[Vec2], color: &str, width: f64, dash: &str| {
-        let s: Vec<String> = p.iter().map(|q| format!("{:.1},{:.1}", tx(q.x), ty(q.y))).collect();
-        Polyline::new()
-            .set("points", s.join(" "))
-            .set("fill", "none")
-            .set("stroke", color.to_string())
-            .set("stroke-width", width)
-            .set("stroke-dasharray", dash.to_string())
+        polyline(p.iter().map(|q| (tx(q.x), ty(q.y))), color, width, dash)
     };
     for j in 0..log.shapes.len() {
         let p: Vec<Vec2> = log.steps.iter().step_by(5).map(|r| r.obstacles[j]).collect();

@@ -23,6 +23,18 @@ pub fn bounds(points: impl IntoIterator<Item = Vec2>) -> (f64, f64, f64, f64) {
     }
 }
 
+/// A polyline through page points `pts` [px] in `color`, `width` [px] wide, dashed by `dash`
+/// (an SVG dash array, `"none"` for solid).
+pub fn polyline(pts: impl IntoIterator<Item = (f64, f64)>, color: &str, width: f64, dash: &str) -> Polyline {
+    let pts: Vec<String> = pts.into_iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
+    Polyline::new()
+        .set("points", pts.join(" "))
+        .set("fill", "none")
+        .set("stroke", color.to_string())
+        .set("stroke-width", width)
+        .set("stroke-dasharray", dash.to_string())
+}
+
 /// An empty `w` x `h` document on a white background.
 pub fn white_document(w: f64, h: f64) -> Document {
     Document::new()

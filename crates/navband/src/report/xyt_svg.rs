@@ -3,9 +3,9 @@
 //! from the top (x-y), the front (x-t) and the left (y-t). A static obstacle is a vertical line;
 //! the band must not come within the safety radius of an obstacle's curve at equal t.
 
-use super::svg::{bounds, text, white_document};
+use super::svg::{bounds, polyline, text, white_document};
 use crate::teb::{Band, TebObstacle};
-use svg::node::element::{Line, Polyline};
+use svg::node::element::Line;
 
 type P3 = [f64; 3];
 /// A view: its name, its projection to the page plane, and its axis labels.
@@ -115,19 +115,15 @@ pub fn xyt_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[Te
             }
         }
         let line = |c: &[P3], color: &str, width: f64, dash: &str| {
-            let pts: Vec<String> = c
-                .iter()
-                .map(|p| {
+            polyline(
+                c.iter().map(|p| {
                     let (a, b) = proj(p);
-                    format!("{:.1},{:.1}", tx(a), ty(b))
-                })
-                .collect();
-            Polyline::new()
-                .set("points", pts.join(" "))
-                .set("fill", "none")
-                .set("stroke", color.to_string())
-                .set("stroke-width", width)
-                .set("stroke-dasharray", dash.to_string())
+                    (tx(a), ty(b))
+                }),
+                color,
+                width,
+                dash,
+            )
         };
         for c in &obs {
             doc = doc.add(line(c, "#2b83ba", 2.0, "none"));

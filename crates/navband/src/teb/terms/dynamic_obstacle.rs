@@ -119,10 +119,9 @@ mod tests {
             w_inf: 0.1,
         };
         // z = (x, y, θ, ΔT_0, ΔT_1); pose k = 2.
-        let cost = |z: &[f64; 5]| {
-            let mut s = Sink { cost: 0.0, lin: None };
+        let put = |s: &mut Sink, z: &[f64; 5]| {
             add(
-                &mut s,
+                s,
                 &fp,
                 Pose2::new(z[0], z[1], z[2]),
                 2,
@@ -132,6 +131,10 @@ mod tests {
                 &spec,
                 true,
             );
+        };
+        let cost = |z: &[f64; 5]| {
+            let mut s = Sink { cost: 0.0, lin: None };
+            put(&mut s, z);
             s.cost
         };
         let z = [0.6, 0.1, 0.4, 0.7, 0.9];
@@ -142,17 +145,7 @@ mod tests {
             cost: 0.0,
             lin: Some((&mut h, &mut g)),
         };
-        add(
-            &mut s,
-            &fp,
-            Pose2::new(z[0], z[1], z[2]),
-            2,
-            &o,
-            z[3] + z[4],
-            [8, 9, 10],
-            &spec,
-            true,
-        );
+        put(&mut s, &z);
         assert!(s.cost > 0.0, "the obstacle is close enough to matter");
         // ∂cost/∂z = 2 Jᵀr.
         let grad = [2.0 * g[8], 2.0 * g[9], 2.0 * g[10], 2.0 * g[pdt(0)], 2.0 * g[pdt(1)]];
