@@ -113,6 +113,13 @@ pub fn xyt_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[Te
                         .set("stroke", "#999"),
                 );
             }
+            // The axis ends in their units (time axes drawn at `ts` m per second).
+            let unit = |v: f64, is_t: bool| if is_t { v / ts } else { v };
+            let y_is_t = yl.starts_with('t');
+            doc = doc.add(text(tx(x0), oy + ph - 18.0, 10.0, &format!("{:.1}", x0)));
+            doc = doc.add(text(tx(x1) - 24.0, oy + ph - 18.0, 10.0, &format!("{:.1}", x1)));
+            doc = doc.add(text(ox + 4.0, ty(y0), 10.0, &format!("{:.1}", unit(y0, y_is_t))));
+            doc = doc.add(text(ox + 4.0, ty(y1) + 10.0, 10.0, &format!("{:.1}", unit(y1, y_is_t))));
         }
         let line = |c: &[P3], color: &str, width: f64, dash: &str| {
             polyline(
