@@ -13,18 +13,17 @@
 //! `safe_stops`) — unless standing still would itself lose the clearance to an obstacle coming
 //! at it, when it follows the candidate that stays farthest away (evasion).
 
+use super::perceive::Perceiver;
 use super::vehicle::{self, Limits, VehicleState};
 use super::world::{self, TrueObstacle};
 use crate::geom::{normalize_angle, Pose2, Vec2};
 use crate::global::{GlobalPlanner, GlobalPlannerParams};
 use crate::homotopy::HomotopyPlanner;
 use crate::map::{Costmap, DistanceField};
-use crate::obstacle::{ObstacleMotion, Shape};
-use crate::scenario::file::{PerceptionKind, Scenario};
+use crate::obstacle::Shape;
+use crate::scenario::file::Scenario;
 use crate::teb::check::dense_predicted_clearance;
-use crate::teb::{Request, Status, TebObstacle};
-use crate::track::sensor::CentroidSensor;
-use crate::track::{Tracker, TrackerParams};
+use crate::teb::{Request, Status};
 use serde::Serialize;
 use std::time::{Duration, Instant};
 
@@ -209,50 +208,7 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
         field: "planner".into(),
         msg: e.to_string(),
     })?;
-    let mut sensor = CentroidSensor::new(sim.noise_std_m, sim.dropout, sim.seed);
-    let mut tracker = Tracker::new(TrackerParams {
-        measurement_std: sim.noise_std_m.max(1e-3),
-        ..TrackerParams::default()
-    });
-    // Costmap perception: a grid over the area of the start, goal and obstacles (6 m margin).
-    let mut cm_perception = None;
-    if sim.perception == PerceptionKind::Costmap {
-        let pts: Vec<Vec2> = [start.pos(), goal.pos()]
-            .into_iter()
-            .chain(truth.iter().map(|o| o.position))
-            .collect();
-        let (lo, hi) = pts.iter().fold(
-            (
-                Vec2::new(f64::INFINITY, f64::INFINITY),
-                Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
-            ),
-            |(a, b), p| {
-                (
-                    Vec2::new(a.x.min(p.x), a.y.min(p.y)),
-                    Vec2::new(b.x.max(p.x), b.y.max(p.y)),
-                )
-            },
-        );
-        let res = 0.1;
-        let info = crate::map::GridInfo {
-            width: ((hi.x - lo.x + 12.0) / res).ceil() as usize,
-            height: ((hi.y - lo.y + 12.0) / res).ceil() as usize,
-            resolution: res,
-            origin: Vec2::new(lo.x - 6.0, lo.y - 6.0),
-            origin_yaw: 0.0,
-        };
-        cm_perception = Some((
-            Costmap::free(info),
-            crate::track::sensor::CostmapSensor::new(sim.dropout, 0.0, sim.seed),
-            crate::track::perception::CostmapPerception::new(
-                crate::obstacle::extract::ExtractParams::default(),
-                TrackerParams {
-                    measurement_std: res,
-                    ..TrackerParams::default()
-                },
-            ),
-        ));
-    }
+    let mut perception = Perceiver::new(sim, &[start.pos(), goal.pos()], &truth);
     let dt = sim.step_s;
     let per_cycle = ((1.0 / sim.control_rate) / dt).round().max(1.0) as usize;
     let ctrl_dt = per_cycle as f64 * dt;
@@ -302,86 +258,7 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
                 );
                 break 'run;
             }
-            // Perception.
-            let perceived: Vec<TebObstacle> = match sim.perception {
-                PerceptionKind::GroundTruth => truth
-                    .iter()
-                    .map(|o| {
-                        if o.moving() {
-                            TebObstacle::moving(
-                                o.shape.clone(),
-                                if o.acceleration.norm() > 1e-12 {
-                                    ObstacleMotion::ConstantAcceleration {
-                                        position: o.position,
-                                        velocity: o.velocity,
-                                        acceleration: o.acceleration,
-                                    }
-                                } else {
-                                    ObstacleMotion::ConstantVelocity {
-                                        position: o.position,
-                                        velocity: o.velocity,
-                                    }
-                                },
-                            )
-                        } else {
-                            TebObstacle::fixed(o.shape.clone(), o.position)
-                        }
-                    })
-                    .collect(),
-                PerceptionKind::Centroids => {
-                    let circles: Vec<(Vec2, f64)> = truth.iter().map(|o| (o.position, o.radius())).collect();
-                    let scan = sensor.scan(&circles);
-                    tracker.update(ctrl_dt, &scan);
-                    tracker
-                        .confirmed()
-                        .map(|tr| {
-                            let shape = Shape::Circle { radius: tr.radius };
-                            if tr.moving {
-                                TebObstacle::moving(
-                                    shape,
-                                    ObstacleMotion::ConstantVelocity {
-                                        position: tr.position(),
-                                        velocity: tr.velocity(),
-                                    },
-                                )
-                            } else {
-                                TebObstacle::fixed(shape, tr.position())
-                            }
-                        })
-                        .collect()
-                }
-                PerceptionKind::Costmap => {
-                    let (base, sensor, perception) = cm_perception.as_mut().expect("built for costmap perception");
-                    // A point obstacle still covers a few cells of the scan.
-                    let circles: Vec<(Vec2, f64)> = truth.iter().map(|o| (o.position, o.radius().max(0.1))).collect();
-                    let scan = sensor.scan(base, &circles);
-                    perception
-                        .update(ctrl_dt, &scan)
-                        .into_iter()
-                        .map(|po| match po.shape {
-                            crate::track::perception::PerceivedShape::Circle(_, r) => match po.motion {
-                                ObstacleMotion::Static { position } => {
-                                    TebObstacle::fixed(Shape::Circle { radius: r }, position)
-                                }
-                                ObstacleMotion::ConstantAcceleration { position, velocity, .. } => TebObstacle::moving(
-                                    Shape::Circle { radius: r },
-                                    ObstacleMotion::ConstantVelocity { position, velocity },
-                                ),
-                                m => TebObstacle::moving(Shape::Circle { radius: r }, m),
-                            },
-                            crate::track::perception::PerceivedShape::Polygon(v) => {
-                                let c = v.iter().fold(Vec2::default(), |a, &p| a + p) * (1.0 / v.len().max(1) as f64);
-                                TebObstacle::fixed(
-                                    Shape::Polygon {
-                                        vertices: v.iter().map(|&p| p - c).collect(),
-                                    },
-                                    c,
-                                )
-                            }
-                        })
-                        .collect()
-                }
-            };
+            let perceived = perception.perceive(&truth, ctrl_dt);
             if let Some(g) = global.as_mut() {
                 if sim.global_rate > 0.0 && t - last_global >= 1.0 / sim.global_rate {
                     last_global = t;
