@@ -155,6 +155,30 @@ fn clearance(fp: &crate::vehicle::Footprint, pose: Pose2, obs: &[TrueObstacle], 
     c
 }
 
+/// Appends the step at `t` [s] to the log with its ground-truth clearance, which it returns [m].
+#[allow(clippy::too_many_arguments)]
+fn record(
+    steps: &mut Vec<StepRow>,
+    t: f64,
+    state: VehicleState,
+    cmd: (f64, f64),
+    class: i64,
+    truth: &[TrueObstacle],
+    fp: &crate::vehicle::Footprint,
+    field: Option<&DistanceField>,
+) -> f64 {
+    let c = clearance(fp, state.pose, truth, field);
+    steps.push(StepRow {
+        t,
+        state,
+        cmd,
+        obstacles: truth.iter().map(|o| o.position).collect(),
+        class,
+        clearance: c,
+    });
+    c
+}
+
 /// Runs `sc` closed-loop; `costmap` is the scenario's map (walls), if any.
 pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError> {
     let p = sc.planner.clone();
@@ -429,16 +453,17 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
         state = next;
         world::step(&mut truth, t, dt);
         i += 1;
-        let c = clearance(&fp, state.pose, &truth, field.as_ref());
-        min_clear = min_clear.min(c);
-        steps.push(StepRow {
-            t: i as f64 * dt,
+        let c = record(
+            &mut steps,
+            i as f64 * dt,
             state,
             cmd,
-            obstacles: truth.iter().map(|o| o.position).collect(),
             class,
-            clearance: c,
-        });
+            &truth,
+            &fp,
+            field.as_ref(),
+        );
+        min_clear = min_clear.min(c);
         if c <= 0.0 {
             collision = true;
             outcome = (
@@ -459,16 +484,17 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
             world::step(&mut truth, i as f64 * dt, dt);
             i += 1;
             n += 1;
-            let c = clearance(&fp, state.pose, &truth, field.as_ref());
-            min_clear = min_clear.min(c);
-            steps.push(StepRow {
-                t: i as f64 * dt,
+            let c = record(
+                &mut steps,
+                i as f64 * dt,
                 state,
-                cmd: (0.0, 0.0),
-                obstacles: truth.iter().map(|o| o.position).collect(),
-                class: -1,
-                clearance: c,
-            });
+                (0.0, 0.0),
+                -1,
+                &truth,
+                &fp,
+                field.as_ref(),
+            );
+            min_clear = min_clear.min(c);
             if c <= 0.0 {
                 collision = true;
                 outcome = (
