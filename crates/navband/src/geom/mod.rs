@@ -18,7 +18,7 @@ impl Vec2 {
     }
     /// Euclidean norm [m].
     pub fn norm(self) -> f64 {
-        self.x.hypot(self.y)
+        (self.x * self.x + self.y * self.y).sqrt()
     }
     /// Distance to another point [m].
     pub fn dist(self, o: Vec2) -> f64 {
@@ -81,6 +81,11 @@ impl Pose2 {
 
 /// Wraps an angle into (-pi, pi] [rad].
 pub fn normalize_angle(a: f64) -> f64 {
+    use std::f64::consts::PI;
+    // Angles the planner produces are almost always within one turn: skip the division then.
+    if a > -PI && a <= PI {
+        return a;
+    }
     let mut r = a.rem_euclid(std::f64::consts::TAU);
     if r > std::f64::consts::PI {
         r -= std::f64::consts::TAU;

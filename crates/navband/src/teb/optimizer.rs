@@ -81,9 +81,29 @@ pub struct Context<'a> {
     pub deadline: Option<std::time::Instant>,
 }
 
+impl Workspace {
+    /// Forgets what a warm start carries over (damping, adapted weights): for a cold band.
+    pub fn forget(&mut self) {
+        self.lambda0 = 0.0;
+        self.w_turn = 0.0;
+    }
+}
+
+/// Per-evaluation buffers: each pose's (sin θ, cos θ) and each interval's rates.
+#[derive(Debug, Default)]
+struct Scratch {
+    trig: Vec<(f64, f64)>,
+    rates: Vec<terms::velocity::Rates>,
+}
+
 /// Reusable buffers.
 #[derive(Debug, Default)]
 pub struct Workspace {
+    scratch: Scratch,
+    /// Damping carried to the next inner loop (0: none yet).
+    lambda0: f64,
+    /// Turning-radius weight reached by the last optimisation (0: none yet).
+    w_turn: f64,
     h: BandMatrix,
     hf: BandMatrix,
     diag: Vec<f64>,
@@ -144,6 +164,7 @@ fn evaluate(
     weights: &[f64],
     stage: &Stage,
     frozen_t: Option<&[f64]>,
+    scratch: &mut Scratch,
     lin: Option<(&mut BandMatrix, &mut [f64])>,
 ) -> f64 {
     let p = ctx.params;
@@ -152,9 +173,19 @@ fn evaluate(
     let mut sink = Sink { cost: 0.0, lin };
     let n = band.len();
     let pose = |k: usize| band.poses[k];
+    // Each pose's sin/cos and each interval's speed and turn rate, once per evaluation.
+    scratch.trig.clear();
+    scratch.trig.extend(band.poses.iter().map(|q| q.theta.sin_cos()));
+    scratch.rates.clear();
     for k in 0..n - 1 {
         let (a, b, dt) = (pose(k), pose(k + 1), band.dts[k]);
-        let z7 = [a.x, a.y, a.theta, b.x, b.y, b.theta, dt];
+        let (s0, c0) = scratch.trig[k];
+        let r = terms::velocity::rates(&[a.x, a.y, a.theta, b.x, b.y, b.theta, dt], c0, s0);
+        scratch.rates.push(r);
+    }
+    let (trig, rates) = (&scratch.trig, &scratch.rates);
+    for k in 0..n - 1 {
+        let (a, b, dt) = (pose(k), pose(k + 1), band.dts[k]);
         let i7 = [
             px(k),
             px(k) + 1,
@@ -164,9 +195,10 @@ fn evaluate(
             px(k + 1) + 2,
             pdt(k),
         ];
-        terms::velocity::add(
+        let r = &rates[k];
+        terms::velocity::add_rates(
             &mut sink,
-            &z7,
+            r,
             i7,
             p.max_vel_x,
             p.max_vel_x_backwards,
@@ -177,9 +209,11 @@ fn evaluate(
         );
         let z6 = [a.x, a.y, a.theta, b.x, b.y, b.theta];
         let i6 = [i7[0], i7[1], i7[2], i7[3], i7[4], i7[5]];
-        terms::kinematics::add(
+        let ((s0, c0), (s1, c1)) = (trig[k], trig[k + 1]);
+        terms::kinematics::add_sc(
             &mut sink,
             &z6,
+            [s0, c0, s1, c1],
             i6,
             ctx.r_min,
             p.weight_kinematics_nh,
@@ -188,9 +222,10 @@ fn evaluate(
         );
         terms::time_optimal::add(&mut sink, dt, pdt(k), p.weight_optimaltime, weights[k]);
         if k == 0 {
-            terms::acceleration::add_boundary(
+            terms::acceleration::add_boundary_rates(
                 &mut sink,
-                &z7,
+                r,
+                dt,
                 i7,
                 ctx.start_vel.0,
                 ctx.start_vel.1,
@@ -203,9 +238,10 @@ fn evaluate(
             );
         }
         if k == n - 2 && !p.free_goal_vel {
-            terms::acceleration::add_boundary(
+            terms::acceleration::add_boundary_rates(
                 &mut sink,
-                &z7,
+                r,
+                dt,
                 i7,
                 0.0,
                 0.0,
@@ -218,20 +254,6 @@ fn evaluate(
             );
         }
         if k + 2 < n {
-            let c = pose(k + 2);
-            let z11 = [
-                a.x,
-                a.y,
-                a.theta,
-                dt,
-                b.x,
-                b.y,
-                b.theta,
-                band.dts[k + 1],
-                c.x,
-                c.y,
-                c.theta,
-            ];
             let b0 = px(k);
             let i11 = [
                 b0,
@@ -246,9 +268,12 @@ fn evaluate(
                 b0 + 9,
                 b0 + 10,
             ];
-            terms::acceleration::add(
+            terms::acceleration::add_rates(
                 &mut sink,
-                &z11,
+                r,
+                &rates[k + 1],
+                dt,
+                band.dts[k + 1],
                 i11,
                 p.acc_lim_x,
                 p.acc_lim_theta,
@@ -327,11 +352,16 @@ fn turning_excess(band: &Band, r_min: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
+const LAMBDA_LO: f64 = 1e-5;
+const LAMBDA_HI: f64 = 1.0;
+
 /// Runs teb's outer loop on `band` in place.
 pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats {
     let p = ctx.params;
     let mut stats = OptStats::default();
     let mut stage = Stage::teb(p);
+    // A warm band keeps the turning-radius weight its predecessor needed.
+    stage.w_turn = stage.w_turn.max(ws.w_turn);
     let mut converged = false;
     for _outer in 0..p.no_outer_iterations {
         let resized = p.teb_autosize
@@ -348,20 +378,22 @@ pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats 
             break;
         }
         // Each outer iteration re-linearises a (possibly resized) band from light damping.
-        let mut lambda = 1e-4;
+        let mut lambda = if ws.lambda0 > 0.0 { ws.lambda0 } else { 1e-4 };
         converged = inner_loop(band, ctx, ws, &stage, &mut lambda, &mut stats);
+        ws.lambda0 = lambda.clamp(LAMBDA_LO, LAMBDA_HI);
         if !converged {
             stage.w_obst *= p.weight_adapt_factor;
             stage.w_dyn *= p.weight_adapt_factor;
         }
         // The turning radius is a length residual that teb's weight (1) barely feels; like an
         // augmented-Lagrangian update, its weight grows tenfold after each outer iteration that
-        // ends with the radius violated by more than 1%.
-        if ctx.r_min > 0.0 && turning_excess(band, ctx.r_min) > 0.01 {
+        // ends with the radius violated by more than 0.5% (half the tolerance of the status).
+        if ctx.r_min > 0.0 && turning_excess(band, ctx.r_min) > 0.005 {
             stage.w_turn = (stage.w_turn * 10.0).min(1e6);
             converged = false;
         }
     }
+    ws.w_turn = stage.w_turn;
     stats
 }
 
@@ -401,7 +433,15 @@ fn inner_loop(
         ws.g.clear();
         ws.g.resize(dim, 0.0);
         let ft = frozen.then_some(&ws.frozen_t[..]);
-        let cost = evaluate(band, ctx, &ws.weights, stage, ft, Some((&mut ws.h, &mut ws.g)));
+        let cost = evaluate(
+            band,
+            ctx,
+            &ws.weights,
+            stage,
+            ft,
+            &mut ws.scratch,
+            Some((&mut ws.h, &mut ws.g)),
+        );
         stats.cost = cost;
         for fixed in [0, 1, 2, px(n - 1), px(n - 1) + 1, px(n - 1) + 2] {
             ws.h.fix(fixed);
@@ -433,7 +473,7 @@ fn inner_loop(
                 }
             }
             let ft = frozen.then_some(&ws.frozen_t[..]);
-            let c = evaluate(&ws.trial, ctx, &ws.weights, stage, ft, None);
+            let c = evaluate(&ws.trial, ctx, &ws.weights, stage, ft, &mut ws.scratch, None);
             if c < cost {
                 std::mem::swap(band, &mut ws.trial);
                 stats.cost = c;
@@ -511,7 +551,8 @@ mod tests {
         let mut h = BandMatrix::default();
         h.reset(dim);
         let mut g = vec![0.0; dim];
-        evaluate(&band, &ctx, &weights, &stage, None, Some((&mut h, &mut g)));
+        let mut sc = Scratch::default();
+        evaluate(&band, &ctx, &weights, &stage, None, &mut sc, Some((&mut h, &mut g)));
         let get = |b: &Band, i: usize| {
             if i % 4 == 3 {
                 b.dts[i / 4]
@@ -538,8 +579,8 @@ mod tests {
             set(&mut b1, i, x + eps);
             let mut b2 = band.clone();
             set(&mut b2, i, x - eps);
-            let num = (evaluate(&b1, &ctx, &weights, &stage, None, None)
-                - evaluate(&b2, &ctx, &weights, &stage, None, None))
+            let num = (evaluate(&b1, &ctx, &weights, &stage, None, &mut sc, None)
+                - evaluate(&b2, &ctx, &weights, &stage, None, &mut sc, None))
                 / (2.0 * eps);
             assert!(
                 (2.0 * g[i] - num).abs() <= 1e-4 * (1.0 + num.abs()),

@@ -176,7 +176,10 @@ impl TebPlanner {
                 b.poses[last] = req.goal;
                 b
             }
-            None => self.initial_band(req),
+            None => {
+                self.ws.forget();
+                self.initial_band(req)
+            }
         };
         let ctx = Context {
             params: p,

@@ -9,16 +9,16 @@ pub const BANDWIDTH: usize = 10;
 #[derive(Debug, Clone, Default)]
 pub struct BandMatrix {
     n: usize,
-    /// Row i, column j <= i, at i * (B + 1) + (i - j).
-    data: Vec<f64>,
+    /// Row i holds columns i - t, t = 0..=B, at rows[i][t].
+    rows: Vec<[f64; BANDWIDTH + 1]>,
 }
 
 impl BandMatrix {
     /// Resizes to n x n and zeroes, keeping the allocation.
     pub fn reset(&mut self, n: usize) {
         self.n = n;
-        self.data.clear();
-        self.data.resize(n * (BANDWIDTH + 1), 0.0);
+        self.rows.clear();
+        self.rows.resize(n, [0.0; BANDWIDTH + 1]);
     }
 
     /// Dimension.
@@ -30,7 +30,7 @@ impl BandMatrix {
     #[inline]
     pub fn add(&mut self, i: usize, j: usize, v: f64) {
         debug_assert!(j <= i && i - j <= BANDWIDTH);
-        self.data[i * (BANDWIDTH + 1) + (i - j)] += v;
+        self.rows[i][i - j] += v;
     }
 
     /// Entry (i, j), j <= i.
@@ -39,20 +39,20 @@ impl BandMatrix {
         if i - j > BANDWIDTH {
             0.0
         } else {
-            self.data[i * (BANDWIDTH + 1) + (i - j)]
+            self.rows[i][i - j]
         }
     }
 
     #[inline]
     fn set(&mut self, i: usize, j: usize, v: f64) {
-        self.data[i * (BANDWIDTH + 1) + (i - j)] = v;
+        self.rows[i][i - j] = v;
     }
 
     /// Copies `other` into `self`, reusing the allocation.
     pub fn copy_from(&mut self, other: &BandMatrix) {
         self.n = other.n;
-        self.data.clear();
-        self.data.extend_from_slice(&other.data);
+        self.rows.clear();
+        self.rows.extend_from_slice(&other.rows);
     }
 
     /// Sets the diagonal to `base · (1 + λ) + λ · 1e-6` (Levenberg-Marquardt damping of the
@@ -78,13 +78,13 @@ impl BandMatrix {
     pub fn cholesky(&mut self) -> bool {
         const W: usize = BANDWIDTH + 1;
         let n = self.n;
-        // Row r holds L[r][r - t] at data[r * W + t], t = 0..=BANDWIDTH; the dot products below
-        // run over contiguous slices of two rows.
+        // Row r holds L[r][r - t] at rows[r][t]. Entries left of column 0 stay zero (nothing
+        // writes them), so every dot product runs over the full, fixed width: the loops unroll.
+        let rows = &mut self.rows[..];
         for j in 0..n {
-            let (head, tail) = self.data.split_at_mut((j + 1) * W);
-            let row_j = &mut head[j * W..];
-            let cnt = BANDWIDTH.min(j);
-            let diag = row_j[0] - row_j[1..=cnt].iter().map(|l| l * l).sum::<f64>();
+            let (head, tail) = rows.split_at_mut(j + 1);
+            let row_j = &mut head[j];
+            let diag = row_j[0] - row_j[1..].iter().map(|l| l * l).sum::<f64>();
             if !(diag > 0.0) {
                 return false;
             }
@@ -92,14 +92,13 @@ impl BandMatrix {
             row_j[0] = diag;
             let inv = 1.0 / diag;
             let row_j = &*row_j;
-            for m in 1..W.min(n - j) {
-                let row_i = &mut tail[(m - 1) * W..m * W];
-                let cnt = (BANDWIDTH - m).min(j);
-                let dot: f64 = row_i[m + 1..=m + cnt]
-                    .iter()
-                    .zip(&row_j[1..=cnt])
-                    .map(|(a, b)| a * b)
-                    .sum();
+            let below = BANDWIDTH.min(n - 1 - j);
+            for (m, row_i) in tail[..below].iter_mut().enumerate() {
+                let m = m + 1;
+                let mut dot = 0.0;
+                for t in 1..W - m {
+                    dot += row_i[m + t] * row_j[t];
+                }
                 row_i[m] = (row_i[m] - dot) * inv;
             }
         }
@@ -110,24 +109,35 @@ impl BandMatrix {
     pub fn solve(&self, x: &mut [f64]) {
         const W: usize = BANDWIDTH + 1;
         let n = self.n;
-        let d = &self.data;
+        let rows = &self.rows[..];
         for i in 0..n {
-            let row = &d[i * W..(i + 1) * W];
-            let cnt = BANDWIDTH.min(i);
-            let dot: f64 = row[1..=cnt]
-                .iter()
-                .zip(x[i - cnt..i].iter().rev())
-                .map(|(a, b)| a * b)
-                .sum();
-            x[i] = (x[i] - dot) / row[0];
+            let row = &rows[i];
+            let mut s = x[i];
+            if i >= BANDWIDTH {
+                let prev: &[f64; BANDWIDTH] = x[i - BANDWIDTH..i].try_into().unwrap_or(&[0.0; BANDWIDTH]);
+                for t in 1..W {
+                    s -= row[t] * prev[BANDWIDTH - t];
+                }
+            } else {
+                for t in 1..=i {
+                    s -= row[t] * x[i - t];
+                }
+            }
+            x[i] = s / row[0];
         }
         for i in (0..n).rev() {
-            let cnt = BANDWIDTH.min(n - 1 - i);
             let mut s = x[i];
-            for m in 1..=cnt {
-                s -= d[(i + m) * W + m] * x[i + m];
+            if i + BANDWIDTH < n {
+                let next: &[f64; BANDWIDTH] = x[i + 1..=i + BANDWIDTH].try_into().unwrap_or(&[0.0; BANDWIDTH]);
+                for m in 1..W {
+                    s -= rows[i + m][m] * next[m - 1];
+                }
+            } else {
+                for m in 1..n - i {
+                    s -= rows[i + m][m] * x[i + m];
+                }
             }
-            x[i] = s / d[i * W];
+            x[i] = s / rows[i][0];
         }
     }
 }

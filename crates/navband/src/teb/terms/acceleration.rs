@@ -3,19 +3,30 @@
 //! a = (v_0 − v_start) / ΔT_0; at the goal a = (v_goal − v_last) / ΔT_last with v_goal = 0
 //! unless free_goal_vel. Residuals √w · pen(a; ±acc_lim), margin penalty_epsilon.
 
-use super::velocity::{speed, turn_rate};
+use super::velocity::{rates, turn_rate, Rates};
 use super::Sink;
 use crate::teb::penalty::interval;
 
 /// Acceleration [m/s²] over two intervals and its partials over
 /// (x0, y0, θ0, ΔT0, x1, y1, θ1, ΔT1, x2, y2, θ2) — the variable order of the band.
 pub fn linear(z: &[f64; 11]) -> (f64, [f64; 11]) {
+    let (r1, r2) = pair_rates(z);
+    linear_from(&r1, &r2, z[3], z[7])
+}
+
+/// The [`Rates`] of the two intervals of `z` (the variable order of [`linear`]).
+fn pair_rates(z: &[f64; 11]) -> (Rates, Rates) {
     let a7 = [z[0], z[1], z[2], z[4], z[5], z[6], z[3]];
     let b7 = [z[4], z[5], z[6], z[8], z[9], z[10], z[7]];
-    let (v1, d1) = speed(&a7);
-    let (v2, d2) = speed(&b7);
-    let sum = z[3] + z[7];
-    let a = 2.0 * (v2 - v1) / sum;
+    (rates(&a7, z[2].cos(), z[2].sin()), rates(&b7, z[6].cos(), z[6].sin()))
+}
+
+/// [`linear`] from the two intervals' [`Rates`] and lengths ΔT0, ΔT1 [s].
+#[inline]
+pub fn linear_from(r1: &Rates, r2: &Rates, dt0: f64, dt1: f64) -> (f64, [f64; 11]) {
+    let (d1, d2) = (&r1.dv, &r2.dv);
+    let sum = dt0 + dt1;
+    let a = 2.0 * (r2.v - r1.v) / sum;
     let k = 2.0 / sum;
     let mut j = [0.0; 11];
     // v1 over (x0 y0 θ0 x1 y1 θ1 ΔT0) -> indices 0 1 2 4 5 6 3.
@@ -34,8 +45,25 @@ pub fn linear(z: &[f64; 11]) -> (f64, [f64; 11]) {
 pub fn angular(z: &[f64; 5]) -> (f64, [f64; 5]) {
     let (w1, d1) = turn_rate(z[0], z[2], z[1]);
     let (w2, d2) = turn_rate(z[2], z[4], z[3]);
-    let sum = z[1] + z[3];
-    let a = 2.0 * (w2 - w1) / sum;
+    let r1 = Rates {
+        w: w1,
+        dw: d1,
+        ..Rates::default()
+    };
+    let r2 = Rates {
+        w: w2,
+        dw: d2,
+        ..Rates::default()
+    };
+    angular_from(&r1, &r2, z[1], z[3])
+}
+
+/// [`angular`] from the two intervals' [`Rates`] and lengths ΔT0, ΔT1 [s].
+#[inline]
+pub fn angular_from(r1: &Rates, r2: &Rates, dt0: f64, dt1: f64) -> (f64, [f64; 5]) {
+    let (d1, d2) = (&r1.dw, &r2.dw);
+    let sum = dt0 + dt1;
+    let a = 2.0 * (r2.w - r1.w) / sum;
     let k = 2.0 / sum;
     let j = [
         -k * d1[0],
@@ -50,14 +78,40 @@ pub fn angular(z: &[f64; 5]) -> (f64, [f64; 5]) {
 /// Adds the interior acceleration residuals for variables `z` at `idx` (the 11 of `linear`).
 #[allow(clippy::too_many_arguments)]
 pub fn add(sink: &mut Sink, z: &[f64; 11], idx: [usize; 11], acc: f64, acc_th: f64, eps: f64, w_a: f64, w_th: f64) {
-    let (a, j) = linear(z);
-    let (p, dp) = interval(a, -acc, acc, eps);
-    let s = w_a.sqrt();
-    sink.add(s * p, idx, j.map(|d| s * dp * d));
-    let (al, ja) = angular(&[z[2], z[3], z[6], z[7], z[10]]);
-    let (p, dp) = interval(al, -acc_th, acc_th, eps);
-    let s = w_th.sqrt();
-    sink.add(s * p, [idx[2], idx[3], idx[6], idx[7], idx[10]], ja.map(|d| s * dp * d));
+    let (r1, r2) = pair_rates(z);
+    add_rates(sink, &r1, &r2, z[3], z[7], idx, acc, acc_th, eps, w_a, w_th);
+}
+
+/// [`add`] from the two intervals' precomputed [`Rates`] and lengths ΔT0, ΔT1 [s].
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn add_rates(
+    sink: &mut Sink,
+    r1: &Rates,
+    r2: &Rates,
+    dt0: f64,
+    dt1: f64,
+    idx: [usize; 11],
+    acc: f64,
+    acc_th: f64,
+    eps: f64,
+    w_a: f64,
+    w_th: f64,
+) {
+    // The accelerations are cheap; their Jacobians are built only for an active penalty.
+    let sum = dt0 + dt1;
+    let (p, dp) = interval(2.0 * (r2.v - r1.v) / sum, -acc, acc, eps);
+    if p != 0.0 {
+        let (_, j) = linear_from(r1, r2, dt0, dt1);
+        let s = w_a.sqrt();
+        sink.add(s * p, idx, j.map(|d| s * dp * d));
+    }
+    let (p, dp) = interval(2.0 * (r2.w - r1.w) / sum, -acc_th, acc_th, eps);
+    if p != 0.0 {
+        let (_, ja) = angular_from(r1, r2, dt0, dt1);
+        let s = w_th.sqrt();
+        sink.add(s * p, [idx[2], idx[3], idx[6], idx[7], idx[10]], ja.map(|d| s * dp * d));
+    }
 }
 
 /// Adds a boundary acceleration residual: the interval `z` (x0 y0 θ0 x1 y1 θ1 ΔT) against a
@@ -77,17 +131,37 @@ pub fn add_boundary(
     w_a: f64,
     w_th: f64,
 ) {
+    let r = rates(z, z[2].cos(), z[2].sin());
+    add_boundary_rates(
+        sink, &r, z[6], idx, v_fixed, w_fixed, at_start, acc, acc_th, eps, w_a, w_th,
+    );
+}
+
+/// [`add_boundary`] from the interval's precomputed [`Rates`] and length ΔT [s].
+#[allow(clippy::too_many_arguments)]
+pub fn add_boundary_rates(
+    sink: &mut Sink,
+    r: &Rates,
+    dt: f64,
+    idx: [usize; 7],
+    v_fixed: f64,
+    w_fixed: f64,
+    at_start: bool,
+    acc: f64,
+    acc_th: f64,
+    eps: f64,
+    w_a: f64,
+    w_th: f64,
+) {
     let sgn = if at_start { 1.0 } else { -1.0 };
-    let (v, dv) = speed(z);
-    let dt = z[6];
-    let a = sgn * (v - v_fixed) / dt;
-    let mut j = dv.map(|d| sgn * d / dt);
+    let a = sgn * (r.v - v_fixed) / dt;
+    let mut j = r.dv.map(|d| sgn * d / dt);
     j[6] -= a / dt;
     let (p, dp) = interval(a, -acc, acc, eps);
     let s = w_a.sqrt();
     sink.add(s * p, idx, j.map(|d| s * dp * d));
-    let (w, dw) = turn_rate(z[2], z[5], dt);
-    let al = sgn * (w - w_fixed) / dt;
+    let dw = r.dw;
+    let al = sgn * (r.w - w_fixed) / dt;
     let ja = [sgn * dw[0] / dt, sgn * dw[1] / dt, sgn * dw[2] / dt - al / dt];
     let (p, dp) = interval(al, -acc_th, acc_th, eps);
     let s = w_th.sqrt();

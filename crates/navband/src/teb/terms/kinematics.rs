@@ -10,9 +10,16 @@ use crate::geom::normalize_angle;
 
 /// The non-holonomic residual (unweighted) and its partials over (x0, y0, θ0, x1, y1, θ1).
 pub fn nh(z: &[f64; 6]) -> (f64, [f64; 6]) {
-    let [x0, y0, t0, x1, y1, t1] = *z;
+    let ((s0, c0), (s1, c1)) = (z[2].sin_cos(), z[5].sin_cos());
+    nh_sc(z, [s0, c0, s1, c1])
+}
+
+/// [`nh`] with [sin θ0, cos θ0, sin θ1, cos θ1] given.
+#[inline]
+pub fn nh_sc(z: &[f64; 6], trig: [f64; 4]) -> (f64, [f64; 6]) {
+    let [x0, y0, _, x1, y1, _] = *z;
     let (dx, dy) = (x1 - x0, y1 - y0);
-    let (s0, c0, s1, c1) = (t0.sin(), t0.cos(), t1.sin(), t1.cos());
+    let [s0, c0, s1, c1] = trig;
     let r = (c0 + c1) * dy - (s0 + s1) * dx;
     (
         r,
@@ -29,9 +36,15 @@ pub fn nh(z: &[f64; 6]) -> (f64, [f64; 6]) {
 
 /// Backward travel along the heading of pose k, max(0, −d·h_k), and its partials.
 pub fn backward(z: &[f64; 6]) -> (f64, [f64; 6]) {
-    let [x0, y0, t0, x1, y1, _] = *z;
+    let (s, c) = z[2].sin_cos();
+    backward_sc(z, s, c)
+}
+
+/// [`backward`] with sin θ0 and cos θ0 given.
+#[inline]
+pub fn backward_sc(z: &[f64; 6], s: f64, c: f64) -> (f64, [f64; 6]) {
+    let [x0, y0, _, x1, y1, _] = *z;
     let (dx, dy) = (x1 - x0, y1 - y0);
-    let (s, c) = t0.sin_cos();
     let proj = dx * c + dy * s;
     if proj >= 0.0 {
         return (0.0, [0.0; 6]);
@@ -43,7 +56,7 @@ pub fn backward(z: &[f64; 6]) -> (f64, [f64; 6]) {
 pub fn turning(z: &[f64; 6], r_min: f64) -> (f64, [f64; 6]) {
     let [x0, y0, t0, x1, y1, t1] = *z;
     let (dx, dy) = (x1 - x0, y1 - y0);
-    let dist = dx.hypot(dy).max(1e-12);
+    let dist = (dx * dx + dy * dy).sqrt().max(1e-12);
     let dth = normalize_angle(t1 - t0);
     let v = dth.abs() * r_min - dist;
     if v <= 0.0 {
@@ -56,17 +69,34 @@ pub fn turning(z: &[f64; 6], r_min: f64) -> (f64, [f64; 6]) {
 /// Adds the kinematic residuals of an interval; `r_min` > 0 selects the car-like turning term,
 /// otherwise the differential-drive forward preference.
 pub fn add(sink: &mut Sink, z: &[f64; 6], idx: [usize; 6], r_min: f64, w_nh: f64, w_fd: f64, w_tr: f64) {
-    let (r, j) = nh(z);
+    let ((s0, c0), (s1, c1)) = (z[2].sin_cos(), z[5].sin_cos());
+    add_sc(sink, z, [s0, c0, s1, c1], idx, r_min, w_nh, w_fd, w_tr);
+}
+
+/// [`add`] with [sin θ0, cos θ0, sin θ1, cos θ1] given.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn add_sc(
+    sink: &mut Sink,
+    z: &[f64; 6],
+    trig: [f64; 4],
+    idx: [usize; 6],
+    r_min: f64,
+    w_nh: f64,
+    w_fd: f64,
+    w_tr: f64,
+) {
+    let (r, j) = nh_sc(z, trig);
     let s = w_nh.sqrt();
     sink.add(s * r, idx, j.map(|d| s * d));
-    if r_min > 0.0 {
-        let (r, j) = turning(z, r_min);
-        let s = w_tr.sqrt();
-        sink.add(s * r, idx, j.map(|d| s * d));
+    let ((r, jac), w) = if r_min > 0.0 {
+        (turning(z, r_min), w_tr)
     } else {
-        let (r, j) = backward(z);
-        let s = w_fd.sqrt();
-        sink.add(s * r, idx, j.map(|d| s * d));
+        (backward_sc(z, trig[0], trig[1]), w_fd)
+    };
+    if r != 0.0 {
+        let s = w.sqrt();
+        sink.add(s * r, idx, jac.map(|d| s * d));
     }
 }
 

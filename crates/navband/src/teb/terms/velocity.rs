@@ -9,17 +9,46 @@ use crate::teb::penalty::interval;
 
 /// Signed speed [m/s] of an interval and its partials over (x0, y0, θ0, x1, y1, θ1, ΔT).
 pub fn speed(z: &[f64; 7]) -> (f64, [f64; 7]) {
-    let [x0, y0, t0, x1, y1, _t1, dt] = *z;
+    speed_sc(z, z[2].cos(), z[2].sin())
+}
+
+/// [`speed`] with cos θ0 and sin θ0 given.
+#[inline]
+pub fn speed_sc(z: &[f64; 7], c0: f64, s0: f64) -> (f64, [f64; 7]) {
+    let [x0, y0, _t0, x1, y1, _t1, dt] = *z;
     let (dx, dy) = (x1 - x0, y1 - y0);
-    let dist = dx.hypot(dy);
+    let dist = (dx * dx + dy * dy).sqrt();
     if dist < 1e-9 {
         return (0.0, [0.0; 7]);
     }
-    let proj = dx * t0.cos() + dy * t0.sin();
+    let proj = dx * c0 + dy * s0;
     let s = if proj < 0.0 { -1.0 } else { 1.0 };
     let v = s * dist / dt;
     let (ux, uy) = (s * dx / (dist * dt), s * dy / (dist * dt));
     (v, [-ux, -uy, 0.0, ux, uy, 0.0, -v / dt])
+}
+
+/// An interval's speed v [m/s] over (x0, y0, θ0, x1, y1, θ1, ΔT) and turn rate ω [rad/s] over
+/// (θ0, θ1, ΔT), with partials: computed once per evaluation and shared by the velocity and
+/// acceleration terms.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Rates {
+    /// Speed [m/s].
+    pub v: f64,
+    /// ∂v over (x0, y0, θ0, x1, y1, θ1, ΔT).
+    pub dv: [f64; 7],
+    /// Turn rate [rad/s].
+    pub w: f64,
+    /// ∂ω over (θ0, θ1, ΔT).
+    pub dw: [f64; 3],
+}
+
+/// The [`Rates`] of interval `z` given cos θ0 and sin θ0.
+#[inline]
+pub fn rates(z: &[f64; 7], c0: f64, s0: f64) -> Rates {
+    let (v, dv) = speed_sc(z, c0, s0);
+    let (w, dw) = turn_rate(z[2], z[5], z[6]);
+    Rates { v, dv, w, dw }
 }
 
 /// Turn rate [rad/s] of an interval and its partials over (θ0, θ1, ΔT).
@@ -41,14 +70,34 @@ pub fn add(
     w_v: f64,
     w_w: f64,
 ) {
-    let (v, dv) = speed(z);
-    let (pv, dp) = interval(v, -max_back, max_fwd, eps);
-    let s = w_v.sqrt();
-    sink.add(s * pv, idx, dv.map(|d| s * dp * d));
-    let (w, dw) = turn_rate(z[2], z[5], z[6]);
-    let (pw, dpw) = interval(w, -max_w, max_w, eps);
-    let s = w_w.sqrt();
-    sink.add(s * pw, [idx[2], idx[5], idx[6]], dw.map(|d| s * dpw * d));
+    let r = rates(z, z[2].cos(), z[2].sin());
+    add_rates(sink, &r, idx, max_fwd, max_back, max_w, eps, w_v, w_w);
+}
+
+/// [`add`] from the interval's precomputed [`Rates`].
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn add_rates(
+    sink: &mut Sink,
+    r: &Rates,
+    idx: [usize; 7],
+    max_fwd: f64,
+    max_back: f64,
+    max_w: f64,
+    eps: f64,
+    w_v: f64,
+    w_w: f64,
+) {
+    let (pv, dp) = interval(r.v, -max_back, max_fwd, eps);
+    if pv != 0.0 {
+        let s = w_v.sqrt();
+        sink.add(s * pv, idx, r.dv.map(|d| s * dp * d));
+    }
+    let (pw, dpw) = interval(r.w, -max_w, max_w, eps);
+    if pw != 0.0 {
+        let s = w_w.sqrt();
+        sink.add(s * pw, [idx[2], idx[5], idx[6]], r.dw.map(|d| s * dpw * d));
+    }
 }
 
 #[cfg(test)]
