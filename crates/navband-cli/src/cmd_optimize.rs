@@ -100,7 +100,7 @@ pub fn run(a: Args) -> Outcome {
                 out = Some(p);
             }
             let out = out.unwrap_or_else(|| unreachable!("at least one cycle"));
-            let classes = out.candidates.len();
+            let classes = out.classes();
             let best = out.best().clone();
             let alts: Vec<_> = out
                 .candidates

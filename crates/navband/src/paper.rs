@@ -84,7 +84,7 @@ pub fn run_one(sc: &Scenario, cycles: usize) -> Result<(Row, HomotopyPlan), crat
     let row = Row {
         scenario: sc.name.clone(),
         status: best.status.as_str().into(),
-        classes: out.candidates.len(),
+        classes: out.classes(),
         states: best.band.len(),
         duration_s: best.band.duration(),
         cycle_ms_median: q(0.5),

@@ -46,17 +46,14 @@ fn the_selected_band_holds_every_limit_and_the_predicted_clearance() {
         let f = best.figures;
         eprintln!(
             "{name}: {} classes, selected {} poses {:.2} s, predicted clearance {:.3} m, violation {:.4}",
-            out.candidates.len(),
+            out.classes(),
             best.band.len(),
             best.band.duration(),
             f.min_predicted_clearance_m,
             f.limit_violation
         );
-        assert!(
-            out.candidates.len() >= min_classes,
-            "{name}: {} classes",
-            out.candidates.len()
-        );
+        // Parked (persistently infeasible) candidates still hold their classes.
+        assert!(out.classes() >= min_classes, "{name}: {} classes", out.classes());
         assert_eq!(best.status, Status::Ok, "{name}: {:?}", best.status);
         assert!(f.limit_violation <= 0.01, "{name}: {}", f.limit_violation);
         assert!(

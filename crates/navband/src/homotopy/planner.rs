@@ -22,7 +22,13 @@ struct Slot {
     initial: bool,
     plan: Option<Plan>,
     signature: Signature,
+    /// The signature of the path the exploration proposed it with.
+    explored: Signature,
     cost: f64,
+    /// Consecutive optimisations that ended infeasible.
+    infeasible_cycles: usize,
+    /// Whether the last cycle skipped this (parked) candidate: its plan is from an earlier cycle.
+    stale: bool,
 }
 
 /// A candidate as reported.
@@ -46,8 +52,18 @@ pub struct Candidate {
 pub struct HomotopyPlan {
     /// Index of the selected candidate in `candidates`.
     pub selected: usize,
-    /// Every candidate of this cycle, selected one included.
+    /// Every candidate optimised this cycle, selected one included.
     pub candidates: Vec<Candidate>,
+    /// Parked candidates skipped this cycle (classes held but not optimised; see
+    /// park_infeasible_after_cycles).
+    pub parked: usize,
+}
+
+impl HomotopyPlan {
+    /// Number of classes the planner holds: the candidates and the parked ones.
+    pub fn classes(&self) -> usize {
+        self.candidates.len() + self.parked
+    }
 }
 
 impl HomotopyPlan {
@@ -68,6 +84,12 @@ pub struct HomotopyPlanner {
     last_switch_s: f64,
     goal: Option<Pose2>,
     cycle: u64,
+    /// Classes proposed by the exploration whose candidates were dropped, each blocked until
+    /// the given cycle.
+    blocked: Vec<(Signature, u64)>,
+    /// Cycles the next exploration waits after fruitless ones, and the cycle it may run.
+    explore_backoff: u64,
+    next_explore: u64,
 }
 
 /// Penalty added to the cost of an infeasible candidate [s].
@@ -85,6 +107,9 @@ impl HomotopyPlanner {
             last_switch_s: f64::NEG_INFINITY,
             goal: None,
             cycle: 0,
+            blocked: Vec::new(),
+            explore_backoff: 0,
+            next_explore: 0,
         })
     }
 
@@ -93,6 +118,9 @@ impl HomotopyPlanner {
         self.slots.clear();
         self.selected = None;
         self.goal = None;
+        self.blocked.clear();
+        self.explore_backoff = 0;
+        self.next_explore = 0;
     }
 
     fn add_slot(&mut self, path: Option<Vec<Vec2>>, initial: bool, signature: Signature) {
@@ -103,8 +131,11 @@ impl HomotopyPlanner {
             path,
             initial,
             plan: None,
+            explored: signature.clone(),
             signature,
             cost: f64::INFINITY,
+            infeasible_cycles: 0,
+            stale: false,
         });
         self.next_id += 1;
     }
@@ -121,7 +152,7 @@ impl HomotopyPlanner {
             self.add_slot(req.initial_path.map(<[Vec2]>::to_vec), true, Signature::default());
         }
         // New classes from the exploration while some are missing.
-        if self.slots.len() < p.max_number_classes {
+        if self.slots.len() < p.max_number_classes && self.cycle >= self.next_explore {
             let e = Exploration {
                 start: req.start.pos(),
                 goal: req.goal.pos(),
@@ -131,19 +162,48 @@ impl HomotopyPlanner {
                 speed: 0.9 * p.max_vel_x,
                 seed: p.roadmap_seed.wrapping_add(self.cycle),
             };
+            let cycle = self.cycle;
+            self.blocked.retain(|(_, until)| *until > cycle);
             let known: Vec<Signature> = self
                 .slots
                 .iter()
                 .filter(|s| s.plan.is_some())
                 .map(|s| s.signature.clone())
+                .chain(self.blocked.iter().map(|(sig, _)| sig.clone()))
                 .collect();
             let want = p.max_number_classes - self.slots.len();
-            for (path, sig) in explore(&e, &p, &known, want) {
+            let found = explore(&e, &p, &known, want);
+            // Fruitless explorations back off exponentially; a new class resets the wait.
+            self.explore_backoff = if found.is_empty() {
+                (2 * self.explore_backoff).clamp(1, p.max_exploration_backoff_cycles.max(1) as u64)
+            } else {
+                0
+            };
+            if p.max_exploration_backoff_cycles == 0 {
+                self.explore_backoff = 0;
+            }
+            self.next_explore = self.cycle + self.explore_backoff;
+            for (path, sig) in found {
                 self.add_slot(Some(path), false, sig);
             }
         }
+        // A detour that stayed infeasible park_infeasible_after_cycles cycles is parked: it keeps
+        // its class (so exploration does not find it again) but is re-optimised only every
+        // parked_replan_period cycles; meanwhile it is neither reported nor selectable.
+        let cycle = self.cycle;
+        let selected = self.selected;
+        for s in &mut self.slots {
+            let parked = p.park_infeasible_after_cycles > 0
+                && !s.initial
+                && Some(s.id) != selected
+                && s.infeasible_cycles >= p.park_infeasible_after_cycles;
+            s.stale = parked && (cycle - s.id) % p.parked_replan_period.max(1) as u64 != 0;
+        }
         // Optimise every candidate (in parallel when enabled); each is independent.
         let run = |s: &mut Slot| {
+            if s.stale {
+                return;
+            }
             let r = Request {
                 initial_path: s.path.as_deref().or(req.initial_path),
                 ..req.clone()
@@ -156,6 +216,11 @@ impl HomotopyPlanner {
                 } else {
                     1.0
                 };
+            s.infeasible_cycles = if plan.status == Status::Ok {
+                0
+            } else {
+                s.infeasible_cycles + 1
+            };
             s.plan = Some(plan);
         };
         if p.enable_multithreading {
@@ -165,9 +230,12 @@ impl HomotopyPlanner {
         }
         self.prune(&p);
         let best = self.select(&p, now_s);
+        let parked = self.slots.iter().filter(|s| s.stale).count();
+        let selected = self.slots[..best].iter().filter(|s| !s.stale).count();
         let candidates: Vec<Candidate> = self
             .slots
             .iter()
+            .filter(|s| !s.stale)
             .map(|s| Candidate {
                 id: s.id,
                 plan: s.plan.clone().expect("planned above"),
@@ -177,8 +245,9 @@ impl HomotopyPlanner {
             })
             .collect();
         HomotopyPlan {
-            selected: best,
+            selected,
             candidates,
+            parked,
         }
     }
 
@@ -212,6 +281,12 @@ impl HomotopyPlanner {
                 keep[i] = false;
             }
         }
+        // A dropped detour's class is not proposed again for a while: the exploration would
+        // find the same path, and its band would merge or lose the same way.
+        let until = self.cycle + p.dropped_class_block_cycles as u64;
+        for (s, _) in self.slots.iter().zip(&keep).filter(|(s, k)| !**k && !s.initial) {
+            self.blocked.push((s.explored.clone(), until));
+        }
         let mut i = 0;
         self.slots.retain(|_| {
             i += 1;
@@ -222,9 +297,12 @@ impl HomotopyPlanner {
     /// Index of the selected slot.
     fn select(&mut self, p: &TebParams, now_s: f64) -> usize {
         let cheapest = (0..self.slots.len())
+            .filter(|&i| !self.slots[i].stale)
             .min_by(|&a, &b| self.slots[a].cost.total_cmp(&self.slots[b].cost))
             .expect("the initial candidate always exists");
-        let previous = self.selected.and_then(|id| self.slots.iter().position(|s| s.id == id));
+        let previous = self
+            .selected
+            .and_then(|id| self.slots.iter().position(|s| s.id == id && !s.stale));
         let pick = match previous {
             Some(prev) if prev != cheapest => {
                 let blocked = now_s - self.last_switch_s < p.switching_blocking_period;

@@ -11,6 +11,8 @@
 //! moving obstacle's relative vector are not exactly shared).
 
 use crate::geom::{normalize_angle, Vec2};
+use crate::obstacle::shape::segment;
+use crate::obstacle::ObstacleMotion;
 use crate::teb::{Band, TebObstacle};
 use std::f64::consts::PI;
 
@@ -19,23 +21,47 @@ use std::f64::consts::PI;
 pub struct Signature(pub Vec<f64>);
 
 impl Signature {
-    /// The signature of timed samples (t [s], position [m]), subdivided so that consecutive
-    /// samples are at most `step` [m] apart (the vector to an obstacle must turn by less than π
-    /// between samples: `step` well below twice the clearance).
+    /// The signature of timed samples (t [s], position [m]). Between two samples the vector
+    /// from an obstacle to the vehicle must turn by less than π per sub-step: the stretch is cut
+    /// into pieces at most `step` [m] long, or longer where the relative path stays far from the
+    /// obstacle (half its distance, less the bow an accelerating obstacle adds) — the far
+    /// obstacles of a band then cost one angle per sample.
     pub fn of_samples(samples: &[(f64, Vec2)], obstacles: &[TebObstacle], step: f64) -> Self {
         let mut out = vec![0.0; obstacles.len()];
-        for w in samples.windows(2) {
-            let ((t0, p0), (t1, p1)) = (w[0], w[1]);
-            let m = ((p0.dist(p1) / step).ceil() as usize).max(1);
-            for (j, o) in obstacles.iter().enumerate() {
-                let mut prev = angle(p0 - o.at(t0));
-                for i in 1..=m {
+        let Some(&(t_first, p_first)) = samples.first() else {
+            return Self(out);
+        };
+        for (j, o) in obstacles.iter().enumerate() {
+            // Static and constant-velocity obstacles leave the relative path straight.
+            let straight = matches!(
+                o.motion,
+                None | Some(ObstacleMotion::Static { .. } | ObstacleMotion::ConstantVelocity { .. })
+            );
+            let mut r0 = p_first - o.at(t_first);
+            let mut prev = angle(r0);
+            for w in samples.windows(2) {
+                let ((t0, p0), (t1, p1)) = (w[0], w[1]);
+                let r1 = p1 - o.at(t1);
+                // The relative path is the chord r0 -> r1 bent by at most |Δv| (t1 - t0) / 8.
+                let bow = if !straight {
+                    (o.velocity(t1) - o.velocity(t0)).norm() * (t1 - t0) / 8.0
+                } else {
+                    0.0
+                };
+                let clear = (segment(Vec2::default(), r0, r1).0 - bow).max(0.0);
+                let piece = step.max(0.5 * clear);
+                let m = (((r1 - r0).norm() + 8.0 * bow) / piece).ceil().clamp(1.0, 1e5) as usize;
+                for i in 1..m {
                     let f = i as f64 / m as f64;
                     let t = t0 + (t1 - t0) * f;
                     let a = angle(p0 + (p1 - p0) * f - o.at(t));
                     out[j] += normalize_angle(a - prev);
                     prev = a;
                 }
+                let a = angle(r1);
+                out[j] += normalize_angle(a - prev);
+                prev = a;
+                r0 = r1;
             }
         }
         Self(out)
@@ -81,7 +107,7 @@ fn angle(v: Vec2) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::obstacle::{ObstacleMotion, Shape};
+    use crate::obstacle::Shape;
 
     #[test]
     fn left_and_right_of_a_static_obstacle_differ_by_a_full_turn() {

@@ -48,11 +48,30 @@ pub fn segment(p: Vec2, a: Vec2, b: Vec2) -> (f64, Vec2) {
     }
 }
 
-fn inside_polygon(p: Vec2, v: &[Vec2]) -> bool {
+/// Distance [m] from `p` to the polygon with `n` vertices `v(i)` (0 inside) and its gradient
+/// over p; no allocation (it runs per pose per obstacle).
+pub fn polygon_distance(p: Vec2, n: usize, v: impl Fn(usize) -> Vec2) -> (f64, Vec2) {
+    if n == 0 {
+        return segment(p, Vec2::default(), Vec2::default());
+    }
+    if n >= 3 && inside_polygon(p, n, &v) {
+        return (0.0, Vec2::default());
+    }
+    let mut best = (f64::INFINITY, Vec2::default());
+    for i in 0..n {
+        let s = segment(p, v(i), v((i + 1) % n));
+        if s.0 < best.0 {
+            best = s;
+        }
+    }
+    best
+}
+
+fn inside_polygon(p: Vec2, n: usize, v: &impl Fn(usize) -> Vec2) -> bool {
     let mut inside = false;
-    let mut j = v.len() - 1;
-    for i in 0..v.len() {
-        let (a, b) = (v[i], v[j]);
+    let mut j = n - 1;
+    for i in 0..n {
+        let (a, b) = (v(i), v(j));
         if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
             inside = !inside;
         }
@@ -85,23 +104,7 @@ impl Shape {
                 }
             }
             Self::Segment { a, b } => segment(p, at + *a, at + *b),
-            Self::Polygon { vertices } => {
-                if vertices.is_empty() {
-                    return segment(p, at, at);
-                }
-                let w: Vec<Vec2> = vertices.iter().map(|&v| at + v).collect();
-                if w.len() >= 3 && inside_polygon(p, &w) {
-                    return (0.0, Vec2::default());
-                }
-                let mut best = (f64::INFINITY, Vec2::default());
-                for i in 0..w.len() {
-                    let s = segment(p, w[i], w[(i + 1) % w.len()]);
-                    if s.0 < best.0 {
-                        best = s;
-                    }
-                }
-                best
-            }
+            Self::Polygon { vertices } => polygon_distance(p - at, vertices.len(), |i| vertices[i]),
         }
     }
 }

@@ -44,8 +44,7 @@ fn speeds(b: &Band) -> Vec<(f64, f64)> {
 
 /// Accelerations (linear, angular) at each junction, with the start (from `v0`) and the goal
 /// (to rest unless `free_goal_vel`).
-fn accelerations(b: &Band, v0: (f64, f64), free_goal_vel: bool) -> Vec<(f64, f64)> {
-    let vw = speeds(b);
+fn accelerations(b: &Band, vw: &[(f64, f64)], v0: (f64, f64), free_goal_vel: bool) -> Vec<(f64, f64)> {
     let mut out = Vec::with_capacity(vw.len() + 1);
     out.push(((vw[0].0 - v0.0) / b.dts[0], (vw[0].1 - v0.1) / b.dts[0]));
     for k in 0..vw.len().saturating_sub(1) {
@@ -113,7 +112,19 @@ pub fn dense_predicted_clearance(
     footprint: &Footprint,
     dt: f64,
 ) -> f64 {
-    let mut best = f64::INFINITY;
+    dense_clearances(b, obstacles, field, footprint, dt).1
+}
+
+/// [`dense_predicted_clearance`] and, from the same samples, the clearance from the static
+/// obstacles and walls alone [m]: (static, all).
+pub fn dense_clearances(
+    b: &Band,
+    obstacles: &[TebObstacle],
+    field: Option<&crate::map::DistanceField>,
+    footprint: &Footprint,
+    dt: f64,
+) -> (f64, f64) {
+    let (mut fixed, mut all) = (f64::INFINITY, f64::INFINITY);
     let mut t0 = 0.0;
     let reach = footprint.bounding_radius();
     let mut skip: Vec<bool> = Vec::with_capacity(obstacles.len());
@@ -123,7 +134,8 @@ pub fn dense_predicted_clearance(
         let turn = if footprint.is_round() { 0.0 } else { dth.abs() / 0.05 };
         let m = ((b.dts[k] / dt).max(a.pos().dist(c.pos()) / 0.05).max(turn).ceil() as usize).max(1);
         // An obstacle whose distance at the interval's start exceeds the best clearance so far
-        // by more than both can move during the interval cannot lower it: skip its samples.
+        // (of the figures it counts in) by more than both can move during the interval cannot
+        // lower it: skip its samples.
         let t1 = t0 + b.dts[k];
         skip.clear();
         skip.extend(obstacles.iter().map(|o| {
@@ -133,6 +145,7 @@ pub fn dense_predicted_clearance(
                 .max(o.velocity(t0).norm() * b.dts[k])
                 .max(o.velocity(t1).norm() * b.dts[k]);
             let d = o.shape.distance(p0, a.pos()).0 - reach;
+            let best = if o.is_dynamic() { all } else { fixed };
             best.is_finite() && d - 1.5 * moves - a.pos().dist(c.pos()) > best
         }));
         for i in 0..=m {
@@ -142,16 +155,22 @@ pub fn dense_predicted_clearance(
             let t = t0 + f * b.dts[k];
             for (o, far) in obstacles.iter().zip(&skip) {
                 if !far {
-                    best = best.min(footprint.clearance(pose, &o.shape, o.at(t)).0);
+                    let d = footprint.clearance(pose, &o.shape, o.at(t)).0;
+                    all = all.min(d);
+                    if !o.is_dynamic() {
+                        fixed = fixed.min(d);
+                    }
                 }
             }
             if let Some(fl) = field {
-                best = best.min(footprint.field_clearance(pose, fl).0);
+                let d = footprint.field_clearance(pose, fl).0;
+                fixed = fixed.min(d);
+                all = all.min(d);
             }
         }
         t0 += b.dts[k];
     }
-    best
+    (fixed, all)
 }
 
 /// Dense clearance [m] of a point (or circle of `radius`) moving along the band from the
@@ -165,17 +184,19 @@ pub fn dense_clearance(b: &Band, obstacles: &[TebObstacle], radius: f64, step: f
     dense_clearance_with(b, obstacles, None, &fp, step)
 }
 
-/// The figures of `b`, clearance including the walls of `field`.
-pub fn figures(
-    b: &Band,
-    p: &TebParams,
-    v0: (f64, f64),
-    obstacles: &[TebObstacle],
-    field: Option<&crate::map::DistanceField>,
-    footprint: &Footprint,
-) -> Figures {
+/// The limit figures of a band: largest |v| [m/s], |ω| [rad/s], |a| [m/s²], |α| [rad/s²] and the
+/// largest relative excess over a limit.
+struct Limits {
+    max_speed: f64,
+    max_w: f64,
+    max_a: f64,
+    max_al: f64,
+    violation: f64,
+}
+
+fn limits(b: &Band, p: &TebParams, v0: (f64, f64)) -> Limits {
     let vw = speeds(b);
-    let acc = accelerations(b, v0, p.free_goal_vel);
+    let acc = accelerations(b, &vw, v0, p.free_goal_vel);
     let max_speed = vw.iter().map(|v| v.0.abs()).fold(0.0, f64::max);
     let max_fwd = vw.iter().map(|v| v.0).fold(0.0, f64::max);
     let max_back = vw.iter().map(|v| -v.0).fold(0.0, f64::max);
@@ -201,19 +222,40 @@ pub fn figures(
             }
         }
     }
+    Limits {
+        max_speed,
+        max_w,
+        max_a,
+        max_al,
+        violation: viol,
+    }
+}
+
+/// The figures of `b`, clearance including the walls of `field`.
+pub fn figures(
+    b: &Band,
+    p: &TebParams,
+    v0: (f64, f64),
+    obstacles: &[TebObstacle],
+    field: Option<&crate::map::DistanceField>,
+    footprint: &Footprint,
+) -> Figures {
+    let lim = limits(b, p, v0);
+    // One pass over time gives both clearances; frozen moving obstacles need their own.
+    let (fixed, min_predicted_clearance_m) = dense_clearances(b, obstacles, field, footprint, 0.05);
+    let min_clearance_m = if obstacles.iter().any(TebObstacle::is_dynamic) && !p.include_dynamic_obstacles {
+        dense_clearance_with(b, obstacles, field, footprint, 0.05)
+    } else {
+        fixed
+    };
     Figures {
-        max_speed_mps: max_speed,
-        max_abs_omega: max_w,
-        max_abs_acc: max_a,
-        max_abs_alpha: max_al,
-        limit_violation: viol,
-        min_clearance_m: if obstacles.iter().any(TebObstacle::is_dynamic) && p.include_dynamic_obstacles {
-            let fixed: Vec<TebObstacle> = obstacles.iter().filter(|o| !o.is_dynamic()).cloned().collect();
-            dense_clearance_with(b, &fixed, field, footprint, 0.05)
-        } else {
-            dense_clearance_with(b, obstacles, field, footprint, 0.05)
-        },
-        min_predicted_clearance_m: dense_predicted_clearance(b, obstacles, field, footprint, 0.05),
+        max_speed_mps: lim.max_speed,
+        max_abs_omega: lim.max_w,
+        max_abs_acc: lim.max_a,
+        max_abs_alpha: lim.max_al,
+        limit_violation: lim.violation,
+        min_clearance_m,
+        min_predicted_clearance_m,
     }
 }
 
@@ -242,7 +284,7 @@ pub fn stretch(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) -> f6
                 changed = true;
             }
         }
-        let acc = accelerations(b, v0, p.free_goal_vel);
+        let acc = accelerations(b, &speeds(b), v0, p.free_goal_vel);
         let n = b.dts.len();
         for (j, &(a, al)) in acc.iter().enumerate() {
             let r = (a.abs() / (tight * p.acc_lim_x)).max(al.abs() / (tight * p.acc_lim_theta));
@@ -264,7 +306,7 @@ pub fn stretch(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) -> f6
             break;
         }
     }
-    figures(b, p, v0, &[], None, &Footprint::Point).limit_violation
+    limits(b, p, v0).violation
 }
 
 /// Re-times a forward-driving band along its fixed path: the fastest interval speeds that keep

@@ -363,7 +363,10 @@ pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats 
     // A warm band keeps the turning-radius weight its predecessor needed.
     stage.w_turn = stage.w_turn.max(ws.w_turn);
     let mut converged = false;
-    for _outer in 0..p.no_outer_iterations {
+    // Every outer iteration starts from the damping the previous cycle's first one ended with
+    // (light damping for a cold band): a warm band then needs few rejected steps.
+    let lambda_start = if ws.lambda0 > 0.0 { ws.lambda0 } else { 1e-4 };
+    for outer in 0..p.no_outer_iterations {
         let resized = p.teb_autosize
             && band.resize(
                 p.dt_ref,
@@ -377,10 +380,11 @@ pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats 
         if converged && !resized {
             break;
         }
-        // Each outer iteration re-linearises a (possibly resized) band from light damping.
-        let mut lambda = if ws.lambda0 > 0.0 { ws.lambda0 } else { 1e-4 };
+        let mut lambda = lambda_start;
         converged = inner_loop(band, ctx, ws, &stage, &mut lambda, &mut stats);
-        ws.lambda0 = lambda.clamp(LAMBDA_LO, LAMBDA_HI);
+        if outer == 0 {
+            ws.lambda0 = lambda.clamp(LAMBDA_LO, LAMBDA_HI);
+        }
         if !converged {
             stage.w_obst *= p.weight_adapt_factor;
             stage.w_dyn *= p.weight_adapt_factor;

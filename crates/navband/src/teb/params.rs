@@ -122,6 +122,18 @@ pub struct TebParams {
     pub enable_multithreading: bool,
     /// navband: seed of the roadmap samples (each exploration draws from seed + cycle number).
     pub roadmap_seed: u64,
+    /// navband, homotopy planner: a detour candidate infeasible this many consecutive cycles is
+    /// parked — kept as its class, but re-optimised only every parked_replan_period cycles
+    /// (0: never parked).
+    pub park_infeasible_after_cycles: usize,
+    /// navband, homotopy planner: cycles between re-optimisations of a parked candidate.
+    pub parked_replan_period: usize,
+    /// navband, homotopy planner: cycles during which the exploration does not propose again a
+    /// class whose candidate was dropped (merged into another class, or too slow a detour).
+    pub dropped_class_block_cycles: usize,
+    /// navband, homotopy planner: after an exploration that finds no new class the next one
+    /// waits 1, 2, 4, ... cycles, at most this many (0: explore every cycle, as teb does).
+    pub max_exploration_backoff_cycles: usize,
     /// navband: the paper's trajectory density (eq. 2-4); false is the plain eq. 1.
     pub trajectory_density: bool,
     /// navband: curvature gain of the density weight w_k = 1 + gain · |Δβ_k| / ‖d_k‖ [m].
@@ -183,6 +195,10 @@ impl Default for TebParams {
             max_ratio_detours_duration_best_duration: 3.0,
             enable_multithreading: true,
             roadmap_seed: 1,
+            park_infeasible_after_cycles: 3,
+            parked_replan_period: 5,
+            dropped_class_block_cycles: 10,
+            max_exploration_backoff_cycles: 8,
             dynamic_obstacle_time_derivative: true,
             weight_viapoint: 1.0,
             weight_adapt_factor: 2.0,

@@ -99,8 +99,30 @@ impl Plan {
     }
 }
 
-/// Clearance of a warm band for `req`: over time when obstacles move, else along the path [m].
+/// Clearance of a warm band's poses for `req` [m]: each pose from every obstacle at the pose's
+/// time (or frozen), and from the walls. Only decides whether the warm band is kept; the returned
+/// band is checked densely.
 fn warm_clearance(b: &Band, req: &Request, p: &TebParams) -> f64 {
+    let predict = p.include_dynamic_obstacles;
+    let mut t = 0.0;
+    let mut best = f64::INFINITY;
+    for (k, q) in b.poses.iter().enumerate() {
+        for o in req.obstacles {
+            let at = if predict { o.at(t) } else { o.position };
+            best = best.min(req.footprint.clearance(*q, &o.shape, at).0);
+        }
+        if let Some(f) = req.field {
+            best = best.min(req.footprint.field_clearance(*q, f).0);
+        }
+        if k < b.dts.len() {
+            t += b.dts[k];
+        }
+    }
+    best
+}
+
+/// Dense clearance of a warm band for `req`: over time when obstacles move, else along the path [m].
+fn dense_warm_clearance(b: &Band, req: &Request, p: &TebParams) -> f64 {
     if p.include_dynamic_obstacles && req.obstacles.iter().any(TebObstacle::is_dynamic) {
         dense_predicted_clearance(b, req.obstacles, req.field, &req.footprint, 0.05)
     } else {
@@ -114,6 +136,8 @@ pub struct TebPlanner {
     /// Parameters in force.
     pub params: TebParams,
     band: Option<Band>,
+    /// Whether the last plan was ok (its warm band then gets only the cheap check by poses).
+    last_ok: bool,
     ws: Workspace,
 }
 
@@ -124,6 +148,7 @@ impl TebPlanner {
         Ok(Self {
             params,
             band: None,
+            last_ok: false,
             ws: Workspace::default(),
         })
     }
@@ -131,6 +156,7 @@ impl TebPlanner {
     /// Forgets the warm-start band.
     pub fn reset(&mut self) {
         self.band = None;
+        self.last_ok = false;
     }
 
     /// The cold-start band for `req`: the initial path (or a polyline around blocking obstacles)
@@ -167,7 +193,11 @@ impl TebPlanner {
         };
         let warm = self.band.take().filter(|b| {
             b.poses.last().is_some_and(|g| g.pos().dist(req.goal.pos()) < 1e-9)
-                && warm_clearance(b, req, p) >= 0.99 * p.min_obstacle_dist
+                && if self.last_ok {
+                    warm_clearance(b, req, p)
+                } else {
+                    dense_warm_clearance(b, req, p)
+                } >= 0.99 * p.min_obstacle_dist
         });
         let mut band = match warm {
             Some(mut b) => {
@@ -219,6 +249,7 @@ impl TebPlanner {
         } else {
             Status::Ok
         };
+        self.last_ok = status == Status::Ok;
         Plan {
             status,
             band: out,

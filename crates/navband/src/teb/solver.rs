@@ -92,14 +92,23 @@ impl BandMatrix {
             row_j[0] = diag;
             let inv = 1.0 / diag;
             let row_j = &*row_j;
-            let below = BANDWIDTH.min(n - 1 - j);
-            for (m, row_i) in tail[..below].iter_mut().enumerate() {
-                let m = m + 1;
-                let mut dot = 0.0;
-                for t in 1..W - m {
-                    dot += row_i[m + t] * row_j[t];
+            if let Some(block) = tail.first_chunk_mut::<BANDWIDTH>() {
+                // All BANDWIDTH rows below exist: constant trip counts, fully unrolled.
+                for (m, row_i) in (1..W).zip(block.iter_mut()) {
+                    let mut dot = 0.0;
+                    for t in 1..W - m {
+                        dot += row_i[m + t] * row_j[t];
+                    }
+                    row_i[m] = (row_i[m] - dot) * inv;
                 }
-                row_i[m] = (row_i[m] - dot) * inv;
+            } else {
+                for (m, row_i) in (1..W).zip(tail.iter_mut()) {
+                    let mut dot = 0.0;
+                    for t in 1..W - m {
+                        dot += row_i[m + t] * row_j[t];
+                    }
+                    row_i[m] = (row_i[m] - dot) * inv;
+                }
             }
         }
         true
@@ -114,7 +123,7 @@ impl BandMatrix {
             let row = &rows[i];
             let mut s = x[i];
             if i >= BANDWIDTH {
-                let prev: &[f64; BANDWIDTH] = x[i - BANDWIDTH..i].try_into().unwrap_or(&[0.0; BANDWIDTH]);
+                let prev = x[..i].last_chunk::<BANDWIDTH>().unwrap_or(&[0.0; BANDWIDTH]);
                 for t in 1..W {
                     s -= row[t] * prev[BANDWIDTH - t];
                 }
@@ -127,10 +136,12 @@ impl BandMatrix {
         }
         for i in (0..n).rev() {
             let mut s = x[i];
-            if i + BANDWIDTH < n {
-                let next: &[f64; BANDWIDTH] = x[i + 1..=i + BANDWIDTH].try_into().unwrap_or(&[0.0; BANDWIDTH]);
+            if let (Some(next), Some(block)) = (
+                x[i + 1..].first_chunk::<BANDWIDTH>(),
+                rows[i + 1..].first_chunk::<BANDWIDTH>(),
+            ) {
                 for m in 1..W {
-                    s -= rows[i + m][m] * next[m - 1];
+                    s -= block[m - 1][m] * next[m - 1];
                 }
             } else {
                 for m in 1..n - i {

@@ -10,6 +10,7 @@
 use super::Footprint;
 use crate::geom::{Pose2, Vec2};
 use crate::map::DistanceField;
+use crate::obstacle::shape::{polygon_distance, segment};
 use crate::obstacle::Shape;
 
 fn rot(t: f64, v: Vec2) -> Vec2 {
@@ -47,16 +48,18 @@ impl Footprint {
         }
     }
 
-    /// The outline in the robot frame as a shape at the origin (line and polygon footprints).
-    fn outline(&self) -> Option<Shape> {
+    /// Distance [m] from the outline (line and polygon footprints, robot frame) to the point
+    /// `rel` in the robot frame, with its gradient over `rel`; None for circle footprints.
+    fn outline_distance(&self, rel: Vec2) -> Option<(f64, Vec2)> {
         match self {
-            Self::Line { line_start, line_end } => Some(Shape::Segment {
-                a: Vec2::new(line_start[0], line_start[1]),
-                b: Vec2::new(line_end[0], line_end[1]),
-            }),
-            Self::Polygon { vertices } => Some(Shape::Polygon {
-                vertices: vertices.iter().map(|v| Vec2::new(v[0], v[1])).collect(),
-            }),
+            Self::Line { line_start, line_end } => Some(segment(
+                rel,
+                Vec2::new(line_start[0], line_start[1]),
+                Vec2::new(line_end[0], line_end[1]),
+            )),
+            Self::Polygon { vertices } => Some(polygon_distance(rel, vertices.len(), |i| {
+                Vec2::new(vertices[i][0], vertices[i][1])
+            })),
             _ => None,
         }
     }
@@ -64,7 +67,7 @@ impl Footprint {
     /// Clearance [m] of the footprint at `pose` from `shape` placed at `at`, and d/d(x, y, θ).
     pub fn clearance(&self, pose: Pose2, shape: &Shape, at: Vec2) -> (f64, [f64; 3]) {
         let p = pose.pos();
-        if let Some(outline) = self.outline() {
+        if matches!(self, Self::Line { .. } | Self::Polygon { .. }) {
             // The obstacle as a point (and radius) measured in the robot frame.
             let (q, r) = match shape {
                 Shape::Point => (at, 0.0),
@@ -75,19 +78,26 @@ impl Footprint {
                 }
             };
             let rel = rot(-pose.theta, q - p);
-            let (d, g) = outline.distance(Vec2::default(), rel);
+            let (d, g) = self.outline_distance(rel).unwrap_or((f64::INFINITY, Vec2::default()));
             // d(rel)/dp = -R(-θ); d(rel)/dθ = drot(-θ, q - p) · (-1).
             let gw = rot(pose.theta, g);
             let dth = -g.dot(drot(-pose.theta, q - p));
             return (d - r, [-gw.x, -gw.y, dth]);
         }
-        let mut best = (f64::INFINITY, [0.0; 3]);
         let (circles, n) = self.circles();
+        if n == 1 && circles[0].0 == Vec2::default() {
+            // A circle about the pose: no rotation, no dependence on θ.
+            let (d, g) = shape.distance(at, p);
+            return (d - circles[0].1, [g.x, g.y, 0.0]);
+        }
+        let (s, c) = pose.theta.sin_cos();
+        let mut best = (f64::INFINITY, [0.0; 3]);
         for &(o, r) in &circles[..n] {
-            let c = p + rot(pose.theta, o);
-            let (d, g) = shape.distance(at, c);
+            let ro = Vec2::new(c * o.x - s * o.y, s * o.x + c * o.y);
+            let dro = Vec2::new(-s * o.x - c * o.y, c * o.x - s * o.y);
+            let (d, g) = shape.distance(at, p + ro);
             if d - r < best.0 {
-                best = (d - r, [g.x, g.y, g.dot(drot(pose.theta, o))]);
+                best = (d - r, [g.x, g.y, g.dot(dro)]);
             }
         }
         best
