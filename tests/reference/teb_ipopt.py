@@ -2,13 +2,19 @@
 
 Reads one JSON object on stdin: {"poses": [[x, y, th], ...], "dts": [...] (the initial band),
 "start_vel": v0, "limits": {"max_vel_x", "max_vel_theta", "acc_lim_x", "acc_lim_theta"},
-"min_obstacle_dist": d, "radius": r, "obstacles": [[x, y], ...]} and prints
+"min_obstacle_dist": d, "radius": r, "obstacles": [[x, y], ...], "max_dt": optional upper bound
+of every interval [s], default 2.0} and prints
 {"status": str, "duration_s": float, "poses": [...], "dts": [...]}.
 
 The problem: minimise the total time sum(dt) over poses (x, y, th) and intervals dt with the first
 and last pose fixed, subject to the non-holonomic constraint, forward speed <= max_vel_x, turn
 rate <= max_vel_theta, translational and angular acceleration limits (start from v0, stop at the
 goal), and the clearance of every pose and every interval midpoint from every point obstacle.
+
+Intervals lie in [0.01, max_dt] s. With the loose default the optimum exploits the discrete
+accelerations: a first interval of 2 s reaches full speed from rest (v0 / dt0 <= acc_lim_x), and
+0.01 s intervals separate 2 s ones. A band resized as teb does never has an interval longer than
+dt_ref + dt_hysteresis; passing that as max_dt gives the optimum of the band's own problem.
 """
 import json
 import sys
@@ -32,7 +38,7 @@ def main():
     for j in range(3):
         opti.subject_to(X[j, 0] == p0[0][j])
         opti.subject_to(X[j, n - 1] == p0[n - 1][j])
-    opti.subject_to(opti.bounded(0.01, T, 2.0))
+    opti.subject_to(opti.bounded(0.01, T, req.get("max_dt", 2.0)))
     v, w = [], []
     for k in range(n - 1):
         dx = X[0, k + 1] - X[0, k]

@@ -197,7 +197,7 @@ impl HomotopyPlanner {
                 && !s.initial
                 && Some(s.id) != selected
                 && s.infeasible_cycles >= p.park_infeasible_after_cycles;
-            s.stale = parked && (cycle - s.id) % p.parked_replan_period.max(1) as u64 != 0;
+            s.stale = parked && cycle.wrapping_add(s.id) % p.parked_replan_period as u64 != 0;
         }
         // Optimise every candidate (in parallel when enabled); each is independent.
         let run = |s: &mut Slot| {

@@ -292,6 +292,9 @@ impl TebParams {
         if self.max_number_classes == 0 {
             return bad("max_number_classes", "at least 1", 0.0);
         }
+        if self.parked_replan_period == 0 {
+            return bad("parked_replan_period", "at least 1", 0.0);
+        }
         if self.dt_hysteresis >= self.dt_ref {
             return bad("dt_hysteresis", "less than dt_ref", self.dt_hysteresis);
         }
