@@ -16,11 +16,22 @@ pub struct Args {
     /// Also print metrics.json.
     #[arg(long)]
     json: bool,
+    /// Override the scenario's compute deadline per cycle [ms] (a long one makes the run
+    /// reproducible on a loaded machine or under a profiler).
+    #[arg(long)]
+    deadline_ms: Option<f64>,
 }
 
 /// Runs the subcommand; exit code 1 when the goal is not reached or a collision happened.
 pub fn run(a: Args) -> Outcome {
-    let sc = Scenario::load(&a.scenario)?;
+    let mut sc = Scenario::load(&a.scenario)?;
+    if let Some(d) = a.deadline_ms {
+        anyhow::ensure!(
+            d.is_finite() && d > 0.0,
+            "--deadline-ms: expected a positive number of milliseconds"
+        );
+        sc.sim.deadline_ms = d;
+    }
     let cm = sc.costmap(&a.scenario)?;
     let log = navband::sim::run(&sc, cm.as_ref())
         .map_err(|e| anyhow::anyhow!("{}: field `{}`: {}", a.scenario.display(), e.field, e.msg))?;

@@ -410,4 +410,7 @@ fn run_writes_metrics_log_figures_and_replay() {
     let o = navband(&["run", bad.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("sim.step_s"));
+    let o = navband(&["run", sc.to_str().unwrap(), "--deadline-ms", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--deadline-ms"));
 }

@@ -200,10 +200,19 @@ impl HomotopyPlanner {
             s.stale = parked && cycle.wrapping_add(s.id) % p.parked_replan_period as u64 != 0;
         }
         // Optimise every candidate (in parallel when enabled); each is independent.
+        let outer = |s: &Slot| {
+            if Some(s.id) == selected || p.alternative_outer_iterations == 0 {
+                p.no_outer_iterations
+            } else {
+                p.alternative_outer_iterations.min(p.no_outer_iterations)
+            }
+        };
         let run = |s: &mut Slot| {
             if s.stale {
                 return;
             }
+            // The selected candidate gets teb's whole budget, the alternatives a share of it.
+            s.planner.params.no_outer_iterations = outer(s);
             let r = Request {
                 initial_path: s.path.as_deref().or(req.initial_path),
                 ..req.clone()

@@ -90,11 +90,15 @@ impl Band {
         self.dts.iter().sum()
     }
 
-    /// Curvature of interval k, |Δθ_k| / ‖d_k‖ [1/m] (‖d_k‖ floored at 1 mm): the paper's
-    /// 1/ρ_k of eq. 3.
+    /// Curvature of interval k, |Δθ_k| / ‖d_k‖ [1/m]: the paper's 1/ρ_k of eq. 3. An interval
+    /// shorter than 1 cm is a turn on the spot, not a bend of the path: 0 (else heading noise
+    /// between coincident poses makes their weights huge and the resize never merges them).
     pub fn curvature(&self, k: usize) -> f64 {
         let (a, b) = (self.poses[k], self.poses[k + 1]);
-        let d = a.pos().dist(b.pos()).max(1e-3);
+        let d = a.pos().dist(b.pos());
+        if d < 0.01 {
+            return 0.0;
+        }
         normalize_angle(b.theta - a.theta).abs() / d
     }
 
@@ -191,5 +195,26 @@ mod tests {
                 .count()
         };
         assert!(near(&bend) > near(&plain), "{} vs {}", near(&bend), near(&plain));
+    }
+
+    /// Poses bunched at one spot with a little heading noise (a band stalled while turning on the
+    /// spot) are merged by the density resize instead of being kept as sharp bends.
+    #[test]
+    fn coincident_poses_with_heading_noise_are_merged() {
+        let mut b = Band::straight(Pose2::new(0.0, 0.0, 0.0), Pose2::new(2.0, 0.0, 0.0), 0.1, 0.3, 3);
+        let (n0, at) = (b.len(), b.poses[0]);
+        for (k, q) in b.poses.iter_mut().enumerate().take(8).skip(1) {
+            *q = Pose2::new(at.x, at.y, 0.006 * k as f64);
+        }
+        for dt in b.dts.iter_mut().take(8) {
+            *dt = 0.12;
+        }
+        b.resize(0.3, 0.1, 3, 500, true, 1.0);
+        let bunched = b.poses.iter().filter(|q| q.pos().dist(at.pos()) < 1e-9).count();
+        assert!(
+            bunched <= 4,
+            "{bunched} poses still at the start (of {n0} -> {})",
+            b.len()
+        );
     }
 }

@@ -466,6 +466,13 @@ fn inner_loop(
             ws.delta.clear();
             ws.delta.extend(ws.g.iter().map(|v| -v));
             ws.hf.solve(&mut ws.delta);
+            // The step's first-order decrease of Σr² is −2 gᵀδ; once even that is below the
+            // convergence threshold, more damping cannot find a worthwhile step.
+            let first_order = -2.0 * ws.g.iter().zip(&ws.delta).map(|(g, d)| g * d).sum::<f64>();
+            if first_order <= 1e-4 * cost.max(1e-12) {
+                converged = true;
+                break;
+            }
             ws.trial.clone_from(band);
             for k in 0..n {
                 let q = &mut ws.trial.poses[k];
