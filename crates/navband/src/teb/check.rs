@@ -270,21 +270,29 @@ pub fn time_scale(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) ->
 /// violation. Keeps the optimiser's timing where it is feasible, which moving obstacles need.
 pub fn stretch(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) -> f64 {
     let tight = 0.995;
+    // The path stays: each interval's signed length and turn are computed once, and every
+    // round's speeds follow from the intervals alone.
+    let geo: Vec<(f64, f64)> = (0..b.dts.len())
+        .map(|k| {
+            let (a, c) = (b.poses[k], b.poses[k + 1]);
+            let (v, _) = speed(&[a.x, a.y, a.theta, c.x, c.y, c.theta, 1.0]);
+            (v, normalize_angle(c.theta - a.theta))
+        })
+        .collect();
+    let mut vw = Vec::with_capacity(geo.len());
     for _r in 0..rounds {
         let mut changed = false;
-        for k in 0..b.dts.len() {
-            let (a, c) = (b.poses[k], b.poses[k + 1]);
-            let dist = a.pos().dist(c.pos());
-            let dth = normalize_angle(c.theta - a.theta).abs();
-            let (v, _) = speed(&[a.x, a.y, a.theta, c.x, c.y, c.theta, b.dts[k]]);
-            let vmax = if v < 0.0 { p.max_vel_x_backwards } else { p.max_vel_x };
-            let need = (dist / (tight * vmax)).max(dth / (tight * p.max_vel_theta));
+        for (k, &(len, dth)) in geo.iter().enumerate() {
+            let vmax = if len < 0.0 { p.max_vel_x_backwards } else { p.max_vel_x };
+            let need = (len.abs() / (tight * vmax)).max(dth.abs() / (tight * p.max_vel_theta));
             if b.dts[k] < need {
                 b.dts[k] = need;
                 changed = true;
             }
         }
-        let acc = accelerations(b, &speeds(b), v0, p.free_goal_vel);
+        vw.clear();
+        vw.extend(geo.iter().zip(&b.dts).map(|(&(len, dth), &dt)| (len / dt, dth / dt)));
+        let acc = accelerations(b, &vw, v0, p.free_goal_vel);
         let n = b.dts.len();
         for (j, &(a, al)) in acc.iter().enumerate() {
             let r = (a.abs() / (tight * p.acc_lim_x)).max(al.abs() / (tight * p.acc_lim_theta));
