@@ -199,20 +199,26 @@ impl HomotopyPlanner {
                 && s.infeasible_cycles >= p.park_infeasible_after_cycles;
             s.stale = parked && cycle.wrapping_add(s.id) % p.parked_replan_period as u64 != 0;
         }
-        // Optimise every candidate (in parallel when enabled); each is independent.
-        let outer = |s: &Slot| {
-            if Some(s.id) == selected || p.alternative_outer_iterations == 0 {
-                p.no_outer_iterations
-            } else {
-                p.alternative_outer_iterations.min(p.no_outer_iterations)
-            }
-        };
+        // Optimise every candidate (in parallel when enabled); each is independent. The selected
+        // candidate (before the first selection: the initial plan's), and a new one in its first
+        // cycle, get teb's whole budget; the other alternatives alternative_outer_iterations ×
+        // alternative_inner_iterations, warm-started every cycle (0: the whole budget).
+        let full = |s: &Slot| Some(s.id) == selected || (selected.is_none() && s.initial) || s.plan.is_none();
+        let share = |want: usize, all: usize| if want == 0 { all } else { want.min(all) };
         let run = |s: &mut Slot| {
             if s.stale {
                 return;
             }
-            // The selected candidate gets teb's whole budget, the alternatives a share of it.
-            s.planner.params.no_outer_iterations = outer(s);
+            let (outer, inner) = if full(s) {
+                (p.no_outer_iterations, p.no_inner_iterations)
+            } else {
+                (
+                    share(p.alternative_outer_iterations, p.no_outer_iterations),
+                    share(p.alternative_inner_iterations, p.no_inner_iterations),
+                )
+            };
+            s.planner.params.no_outer_iterations = outer;
+            s.planner.params.no_inner_iterations = inner;
             let r = Request {
                 initial_path: s.path.as_deref().or(req.initial_path),
                 ..req.clone()

@@ -137,6 +137,9 @@ pub struct TebParams {
     /// navband, homotopy planner: outer iterations per cycle for the candidates other than the
     /// selected one (warm-started every cycle, they converge over cycles; 0: no_outer_iterations).
     pub alternative_outer_iterations: usize,
+    /// navband, homotopy planner: inner iterations per outer iteration for the candidates other
+    /// than the selected one (0: no_inner_iterations).
+    pub alternative_inner_iterations: usize,
     /// navband: the paper's trajectory density (eq. 2-4); false is the plain eq. 1.
     pub trajectory_density: bool,
     /// navband: curvature gain of the density weight w_k = 1 + gain · |Δβ_k| / ‖d_k‖ [m].
@@ -203,6 +206,7 @@ impl Default for TebParams {
             dropped_class_block_cycles: 10,
             max_exploration_backoff_cycles: 8,
             alternative_outer_iterations: 1,
+            alternative_inner_iterations: 2,
             dynamic_obstacle_time_derivative: true,
             weight_viapoint: 1.0,
             weight_adapt_factor: 2.0,
