@@ -28,6 +28,8 @@ pub struct Exploration<'a> {
     pub speed: f64,
     /// Seed of this exploration's roadmap samples.
     pub seed: u64,
+    /// Wall-clock time at which the exploration stops with the paths found so far (None: none).
+    pub deadline: Option<std::time::Instant>,
 }
 
 /// Most depth-first expansions per exploration.
@@ -145,6 +147,10 @@ pub fn explore(e: &Exploration, p: &TebParams, known: &[Signature], want: usize)
         let mut stack = vec![0usize];
         let mut expansions = 0;
         let mut complete = 0;
+        let late = || e.deadline.is_some_and(|d| std::time::Instant::now() >= d);
+        if late() {
+            break;
+        }
         dfs(&adj, goal, &mut stack, &mut expansions, &mut |path| {
             complete += 1;
             let poly: Vec<Vec2> = path.iter().map(|&i| nodes[i]).collect();
@@ -156,7 +162,7 @@ pub fn explore(e: &Exploration, p: &TebParams, known: &[Signature], want: usize)
             {
                 found.push((poly, sig));
             }
-            found.len() < want && complete < MAX_PATHS
+            found.len() < want && complete < MAX_PATHS && !late()
         });
         if found.len() >= want {
             break;
@@ -210,8 +216,12 @@ mod tests {
             radius: 0.0,
             speed: 0.36,
             seed: 1,
+            deadline: None,
         };
         assert_eq!(explore(&e, &p, &[], 5).len(), 2);
+        // A deadline already passed: nothing explored.
+        let past = Some(std::time::Instant::now());
+        assert!(explore(&Exploration { deadline: past, ..e }, &p, &[], 5).is_empty());
         let two = [
             TebObstacle::fixed(Shape::Point, Vec2::new(-1.5, 0.0)),
             TebObstacle::fixed(Shape::Point, Vec2::new(1.5, 0.0)),

@@ -161,6 +161,11 @@ impl HomotopyPlanner {
                 radius: req.footprint.bounding_radius(),
                 speed: 0.9 * p.max_vel_x,
                 seed: p.roadmap_seed.wrapping_add(self.cycle),
+                // Exploring may take at most half the optimiser's budget.
+                deadline: req.deadline.map(|d| {
+                    let now = std::time::Instant::now();
+                    now + d.saturating_duration_since(now) / 2
+                }),
             };
             let cycle = self.cycle;
             self.blocked.retain(|(_, until)| *until > cycle);
