@@ -30,13 +30,18 @@ pub type Job = (Scenario, Option<Costmap>);
 
 /// Runs every job on a pool of `jobs` threads (0: rayon's default); `tick` is called after
 /// each run. A scenario the simulator rejects counts as failed with its error as the reason.
+/// The runs are the parallel unit: each run optimises its candidates in turn
+/// (enable_multithreading off), since a planning cycle that waited on the pool could pick up
+/// another whole run meanwhile and miss its deadline; the results do not depend on it.
 pub fn run_all(jobs: &[Job], threads: usize, tick: &(dyn Fn() + Sync)) -> Vec<Metrics> {
     let work = || {
         jobs.par_iter()
             .map(|(sc, cm)| {
-                let m = match run(sc, cm.as_ref()) {
+                let mut sc = sc.clone();
+                sc.planner.enable_multithreading = false;
+                let m = match run(&sc, cm.as_ref()) {
                     Ok(log) => log.metrics,
-                    Err(e) => failed(sc, &format!("{}: {}", e.field, e.msg)),
+                    Err(e) => failed(&sc, &format!("{}: {}", e.field, e.msg)),
                 };
                 tick();
                 m
