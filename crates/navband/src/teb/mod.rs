@@ -2,6 +2,7 @@
 //! sparse (banded) nonlinear least-squares problem with velocity, acceleration, non-holonomic
 //! and clearance terms and a time-optimal objective weighted by the paper's trajectory density.
 
+mod assemble;
 mod band;
 pub mod check;
 pub mod init;

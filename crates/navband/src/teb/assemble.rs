@@ -1,0 +1,332 @@
+//! The band's cost: every term of teb_local_planner evaluated on a band and handed to a [`Sink`],
+//! which sums the cost and, when asked, assembles the gradient Jᵀr and the banded Gauss-Newton
+//! matrix JᵀJ — what the optimiser's Levenberg-Marquardt iterations solve with.
+
+use super::band::Band;
+use super::optimizer::Context;
+use super::params::TebParams;
+use super::solver::BandMatrix;
+use super::terms::{self, pdt, px, Sink};
+
+/// Per-evaluation buffers: each pose's (sin θ, cos θ) and each interval's rates.
+#[derive(Debug, Default)]
+pub(crate) struct Scratch {
+    trig: Vec<(f64, f64)>,
+    rates: Vec<terms::velocity::Rates>,
+}
+
+/// The weights and margins in force during one outer iteration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Stage {
+    /// Clearance weight (teb's weight_obstacle, adapted).
+    pub w_obst: f64,
+    /// Turning-radius weight.
+    pub w_turn: f64,
+    /// Margin of the velocity and acceleration limits [m/s, rad/s, m/s², rad/s²].
+    pub eps: f64,
+    /// Margin of the clearance over min_obstacle_dist [m].
+    pub eps_obst: f64,
+    /// Moving-obstacle clearance weight (weight_dynamic_obstacle, adapted).
+    pub w_dyn: f64,
+}
+
+impl Stage {
+    /// teb's stage: penalty_epsilon on every limit, the teb weights.
+    pub fn teb(p: &TebParams) -> Self {
+        Self {
+            w_obst: p.weight_obstacle,
+            w_turn: p.weight_kinematics_turning_radius,
+            eps: p.penalty_epsilon,
+            eps_obst: p.penalty_epsilon,
+            w_dyn: p.weight_dynamic_obstacle,
+        }
+    }
+}
+
+/// Evaluates the cost of `band`; with `lin`, also fills the gradient and the normal matrix.
+#[allow(clippy::needless_range_loop)] // k indexes poses, intervals and weights together
+pub(crate) fn evaluate(
+    band: &Band,
+    ctx: &Context,
+    weights: &[f64],
+    stage: &Stage,
+    frozen_t: Option<&[f64]>,
+    scratch: &mut Scratch,
+    lin: Option<(&mut BandMatrix, &mut [f64])>,
+) -> f64 {
+    let p = ctx.params;
+    let eps = stage.eps;
+    let (w_obst, w_turn) = (stage.w_obst, stage.w_turn);
+    let mut sink = Sink { cost: 0.0, lin };
+    let n = band.len();
+    let pose = |k: usize| band.poses[k];
+    // Each pose's sin/cos and each interval's speed and turn rate, once per evaluation.
+    scratch.trig.clear();
+    scratch.trig.extend(band.poses.iter().map(|q| q.theta.sin_cos()));
+    scratch.rates.clear();
+    for k in 0..n - 1 {
+        let (a, b, dt) = (pose(k), pose(k + 1), band.dts[k]);
+        let (s0, c0) = scratch.trig[k];
+        let r = terms::velocity::rates(&[a.x, a.y, a.theta, b.x, b.y, b.theta, dt], c0, s0);
+        scratch.rates.push(r);
+    }
+    let (trig, rates) = (&scratch.trig, &scratch.rates);
+    for k in 0..n - 1 {
+        let (a, b, dt) = (pose(k), pose(k + 1), band.dts[k]);
+        let i7 = [
+            px(k),
+            px(k) + 1,
+            px(k) + 2,
+            px(k + 1),
+            px(k + 1) + 1,
+            px(k + 1) + 2,
+            pdt(k),
+        ];
+        let r = &rates[k];
+        terms::velocity::add_rates(
+            &mut sink,
+            r,
+            i7,
+            p.max_vel_x,
+            p.max_vel_x_backwards,
+            p.max_vel_theta,
+            eps,
+            p.weight_max_vel_x,
+            p.weight_max_vel_theta,
+        );
+        let z6 = [a.x, a.y, a.theta, b.x, b.y, b.theta];
+        let i6 = [i7[0], i7[1], i7[2], i7[3], i7[4], i7[5]];
+        let ((s0, c0), (s1, c1)) = (trig[k], trig[k + 1]);
+        terms::kinematics::add_sc(
+            &mut sink,
+            &z6,
+            [s0, c0, s1, c1],
+            i6,
+            ctx.r_min,
+            p.weight_kinematics_nh,
+            p.weight_kinematics_forward_drive,
+            w_turn,
+        );
+        terms::time_optimal::add(&mut sink, dt, pdt(k), p.weight_optimaltime, weights[k]);
+        if k == 0 {
+            terms::acceleration::add_boundary_rates(
+                &mut sink,
+                r,
+                dt,
+                i7,
+                ctx.start_vel.0,
+                ctx.start_vel.1,
+                true,
+                p.acc_lim_x,
+                p.acc_lim_theta,
+                eps,
+                p.weight_acc_lim_x,
+                p.weight_acc_lim_theta,
+            );
+        }
+        if k == n - 2 && !p.free_goal_vel {
+            terms::acceleration::add_boundary_rates(
+                &mut sink,
+                r,
+                dt,
+                i7,
+                0.0,
+                0.0,
+                false,
+                p.acc_lim_x,
+                p.acc_lim_theta,
+                eps,
+                p.weight_acc_lim_x,
+                p.weight_acc_lim_theta,
+            );
+        }
+        if k + 2 < n {
+            let b0 = px(k);
+            let i11 = [
+                b0,
+                b0 + 1,
+                b0 + 2,
+                b0 + 3,
+                b0 + 4,
+                b0 + 5,
+                b0 + 6,
+                b0 + 7,
+                b0 + 8,
+                b0 + 9,
+                b0 + 10,
+            ];
+            terms::acceleration::add_rates(
+                &mut sink,
+                r,
+                &rates[k + 1],
+                dt,
+                band.dts[k + 1],
+                i11,
+                p.acc_lim_x,
+                p.acc_lim_theta,
+                eps,
+                p.weight_acc_lim_x,
+                p.weight_acc_lim_theta,
+            );
+        }
+    }
+    let cutoff = p.obstacle_association_cutoff_factor * p.min_obstacle_dist;
+    let spec = terms::obstacle::ClearanceSpec {
+        min_dist: p.min_obstacle_dist,
+        inflation: p.inflation_dist,
+        eps: stage.eps_obst,
+        w_o: w_obst,
+        w_inf: p.weight_inflation,
+    };
+    let dyn_spec = terms::obstacle::ClearanceSpec {
+        inflation: p.dynamic_obstacle_inflation_dist,
+        w_o: stage.w_dyn,
+        w_inf: p.weight_dynamic_obstacle_inflation,
+        ..spec
+    };
+    let predict = p.include_dynamic_obstacles;
+    let mut t_k = 0.0;
+    for k in 1..n - 1 {
+        t_k += band.dts[k - 1];
+        let q = pose(k);
+        let idx = [px(k), px(k) + 1, px(k) + 2];
+        let reach = cutoff + ctx.footprint.bounding_radius();
+        for o in ctx.obstacles {
+            if predict && o.is_dynamic() {
+                let t = frozen_t.map_or(t_k, |f| f[k]);
+                if o.shape.distance(o.at(t), q.pos()).0 <= reach {
+                    let with_time = frozen_t.is_none();
+                    terms::dynamic_obstacle::add(&mut sink, ctx.footprint, q, k, o, t, idx, &dyn_spec, with_time);
+                }
+            } else if o.shape.distance(o.position, q.pos()).0 <= reach {
+                terms::obstacle::add(&mut sink, ctx.footprint, q, &o.shape, o.position, idx, &spec);
+            }
+        }
+        if let Some(f) = ctx.field {
+            terms::costmap::add(&mut sink, ctx.footprint, f, q, idx, &spec);
+        }
+    }
+    if p.weight_shortest_path > 0.0 {
+        for k in 0..n - 1 {
+            let i = [px(k), px(k) + 1, px(k + 1), px(k + 1) + 1];
+            terms::path::add_length(&mut sink, pose(k).pos(), pose(k + 1).pos(), i, p.weight_shortest_path);
+        }
+    }
+    // Each via-point pulls its nearest interior pose (teb's association, redone per evaluation).
+    if n > 2 {
+        for &v in ctx.via_points {
+            let k = (1..n - 1)
+                .min_by(|&a, &b| pose(a).pos().dist(v).total_cmp(&pose(b).pos().dist(v)))
+                .unwrap_or(1);
+            terms::path::add_via(&mut sink, pose(k).pos(), v, [px(k), px(k) + 1], p.weight_viapoint);
+        }
+    }
+    sink.cost
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::Pose2;
+    use crate::geom::Vec2;
+    use crate::obstacle::{ObstacleMotion, Shape};
+    use crate::teb::optimizer::TebObstacle;
+    use rand::{Rng, SeedableRng};
+
+    #[allow(clippy::needless_range_loop)]
+    /// The assembled gradient 2 Jᵀr equals the finite-difference gradient of the cost, and JᵀJ is
+    /// symmetric positive semi-definite: every term's Jacobian is wired to the right variables.
+    #[test]
+    fn assembled_gradient_matches_finite_differences() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(31);
+        let mut band = Band::straight(Pose2::new(-1.0, 0.0, 0.2), Pose2::new(1.5, 0.3, -0.1), 0.2, 0.3, 3);
+        for q in band.poses.iter_mut().skip(1).rev().skip(1) {
+            q.x += rng.random_range(-0.05..0.05);
+            q.y += rng.random_range(-0.05..0.05);
+            q.theta += rng.random_range(-0.3..0.3);
+        }
+        for dt in &mut band.dts {
+            *dt = rng.random_range(0.2..0.5);
+        }
+        let params = TebParams {
+            max_vel_x: 0.3,
+            weight_shortest_path: 0.5,
+            ..TebParams::default()
+        };
+        let obstacles = [
+            TebObstacle::fixed(Shape::Circle { radius: 0.1 }, Vec2::new(0.2, 0.45)),
+            TebObstacle::moving(
+                Shape::Point,
+                ObstacleMotion::ConstantAcceleration {
+                    position: Vec2::new(1.0, -0.5),
+                    velocity: Vec2::new(-0.1, 0.3),
+                    acceleration: Vec2::new(0.05, 0.0),
+                },
+            ),
+        ];
+        let ctx = Context {
+            params: &params,
+            obstacles: &obstacles,
+            footprint: &crate::vehicle::Footprint::TwoCircles {
+                front_offset: 0.2,
+                front_radius: 0.1,
+                rear_offset: 0.1,
+                rear_radius: 0.1,
+            },
+            start_vel: (0.1, 0.0),
+            r_min: 0.0,
+            field: None,
+            via_points: &[Vec2::new(0.5, 0.1)],
+            deadline: None,
+        };
+        let weights: Vec<f64> = (0..band.dts.len()).map(|k| band.density_weight(k, true, 1.0)).collect();
+        let stage = Stage::teb(&params);
+        let n = band.len();
+        let dim = 4 * n - 1;
+        let mut h = BandMatrix::default();
+        h.reset(dim);
+        let mut g = vec![0.0; dim];
+        let mut sc = Scratch::default();
+        evaluate(&band, &ctx, &weights, &stage, None, &mut sc, Some((&mut h, &mut g)));
+        let get = |b: &Band, i: usize| {
+            if i % 4 == 3 {
+                b.dts[i / 4]
+            } else {
+                [b.poses[i / 4].x, b.poses[i / 4].y, b.poses[i / 4].theta][i % 4]
+            }
+        };
+        let set = |b: &mut Band, i: usize, v: f64| {
+            if i % 4 == 3 {
+                b.dts[i / 4] = v;
+            } else {
+                let q = &mut b.poses[i / 4];
+                match i % 4 {
+                    0 => q.x = v,
+                    1 => q.y = v,
+                    _ => q.theta = v,
+                }
+            }
+        };
+        let eps = 1e-6;
+        for i in 0..dim {
+            let x = get(&band, i);
+            let mut b1 = band.clone();
+            set(&mut b1, i, x + eps);
+            let mut b2 = band.clone();
+            set(&mut b2, i, x - eps);
+            let num = (evaluate(&b1, &ctx, &weights, &stage, None, &mut sc, None)
+                - evaluate(&b2, &ctx, &weights, &stage, None, &mut sc, None))
+                / (2.0 * eps);
+            assert!(
+                (2.0 * g[i] - num).abs() <= 1e-4 * (1.0 + num.abs()),
+                "variable {i}: 2Jᵀr {} vs numeric {num}",
+                2.0 * g[i]
+            );
+        }
+        let mut f = h.clone();
+        for i in 0..dim {
+            f.add(i, i, 1e-9);
+        }
+        assert!(f.cholesky(), "JᵀJ + εI is positive definite");
+    }
+}
