@@ -75,14 +75,8 @@ pub fn angular_from(r1: &Rates, r2: &Rates, dt0: f64, dt1: f64) -> (f64, [f64; 5
     (a, j)
 }
 
-/// Adds the interior acceleration residuals for variables `z` at `idx` (the 11 of `linear`).
-#[allow(clippy::too_many_arguments)]
-pub fn add(sink: &mut Sink, z: &[f64; 11], idx: [usize; 11], acc: f64, acc_th: f64, eps: f64, w_a: f64, w_th: f64) {
-    let (r1, r2) = pair_rates(z);
-    add_rates(sink, &r1, &r2, z[3], z[7], idx, acc, acc_th, eps, w_a, w_th);
-}
-
-/// [`add`] from the two intervals' precomputed [`Rates`] and lengths ΔT0, ΔT1 [s].
+/// Adds the interior acceleration residuals (variables at `idx`, the 11 of [`linear`]) from the
+/// two intervals' precomputed [`Rates`] and lengths ΔT0, ΔT1 [s].
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn add_rates(
@@ -114,30 +108,10 @@ pub fn add_rates(
     }
 }
 
-/// Adds a boundary acceleration residual: the interval `z` (x0 y0 θ0 x1 y1 θ1 ΔT) against a
-/// fixed velocity `v_fixed` [m/s] and turn rate `w_fixed` [rad/s]; `at_start` orders the
-/// difference (start: interval − fixed; goal: fixed − interval).
-#[allow(clippy::too_many_arguments)]
-pub fn add_boundary(
-    sink: &mut Sink,
-    z: &[f64; 7],
-    idx: [usize; 7],
-    v_fixed: f64,
-    w_fixed: f64,
-    at_start: bool,
-    acc: f64,
-    acc_th: f64,
-    eps: f64,
-    w_a: f64,
-    w_th: f64,
-) {
-    let r = rates(z, z[2].cos(), z[2].sin());
-    add_boundary_rates(
-        sink, &r, z[6], idx, v_fixed, w_fixed, at_start, acc, acc_th, eps, w_a, w_th,
-    );
-}
-
-/// [`add_boundary`] from the interval's precomputed [`Rates`] and length ΔT [s].
+/// Adds a boundary acceleration residual of an interval (variables at `idx`: x0 y0 θ0 x1 y1 θ1 ΔT)
+/// from its precomputed [`Rates`] and length ΔT [s], against a fixed velocity `v_fixed` [m/s] and
+/// turn rate `w_fixed` [rad/s]; `at_start` orders the difference (start: interval − fixed; goal:
+/// fixed − interval).
 #[allow(clippy::too_many_arguments)]
 pub fn add_boundary_rates(
     sink: &mut Sink,

@@ -66,14 +66,8 @@ pub fn turning(z: &[f64; 6], r_min: f64) -> (f64, [f64; 6]) {
     (v, [dx / dist, dy / dist, -sg, -dx / dist, -dy / dist, sg])
 }
 
-/// Adds the kinematic residuals of an interval; `r_min` > 0 selects the car-like turning term,
-/// otherwise the differential-drive forward preference.
-pub fn add(sink: &mut Sink, z: &[f64; 6], idx: [usize; 6], r_min: f64, w_nh: f64, w_fd: f64, w_tr: f64) {
-    let ((s0, c0), (s1, c1)) = (z[2].sin_cos(), z[5].sin_cos());
-    add_sc(sink, z, [s0, c0, s1, c1], idx, r_min, w_nh, w_fd, w_tr);
-}
-
-/// [`add`] with [sin θ0, cos θ0, sin θ1, cos θ1] given.
+/// Adds the kinematic residuals of an interval given [sin θ0, cos θ0, sin θ1, cos θ1]; `r_min` > 0
+/// selects the car-like turning term, otherwise the differential-drive forward preference.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn add_sc(

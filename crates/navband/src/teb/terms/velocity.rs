@@ -57,24 +57,7 @@ pub fn turn_rate(t0: f64, t1: f64, dt: f64) -> (f64, [f64; 3]) {
     (w, [-1.0 / dt, 1.0 / dt, -w / dt])
 }
 
-/// Adds the velocity residuals of the interval with variables `z` at indices `idx`.
-#[allow(clippy::too_many_arguments)]
-pub fn add(
-    sink: &mut Sink,
-    z: &[f64; 7],
-    idx: [usize; 7],
-    max_fwd: f64,
-    max_back: f64,
-    max_w: f64,
-    eps: f64,
-    w_v: f64,
-    w_w: f64,
-) {
-    let r = rates(z, z[2].cos(), z[2].sin());
-    add_rates(sink, &r, idx, max_fwd, max_back, max_w, eps, w_v, w_w);
-}
-
-/// [`add`] from the interval's precomputed [`Rates`].
+/// Adds the velocity residuals of an interval (its variables at `idx`) from its precomputed [`Rates`].
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn add_rates(
