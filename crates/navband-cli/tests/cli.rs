@@ -296,11 +296,12 @@ fn optimize_prints_the_documented_json() {
     let d = tmp("tebparams");
     let f = d.join("teb.yaml");
     std::fs::write(&f, "TebLocalPlannerROS:\n  max_vel_x: 0.5\n  odom_topic: odom\n").unwrap();
+    // (At 0.5 m/s the cold band meets a moving obstacle: feasible from the 5th warm cycle.)
     let o = navband(&[
         "optimize",
         sc.to_str().unwrap(),
         "--cycles",
-        "1",
+        "10",
         "--json",
         "--params",
         f.to_str().unwrap(),

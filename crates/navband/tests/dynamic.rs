@@ -27,10 +27,13 @@ fn corridor(dir: &Path) {
     .unwrap();
 }
 
-fn crossing(dir: &Path, time_derivative: bool) -> (Plan, Scenario) {
+/// Plans 10 warm cycles on the corridor with a point obstacle crossing it from (0, `y0`) at
+/// 0.3 m/s; the band starts on the corridor's axis (what a global plan gives), so both variants
+/// start alike and only the handling of the pose times differs.
+fn crossing(dir: &Path, time_derivative: bool, y0: f64) -> Plan {
     let text = format!(
         "name = \"crossing\"\nstart = [-4.0, 0.0, 0.0]\ngoal = [4.0, 0.0, 0.0]\nmap = \"corridor.yaml\"\n\
-         [[obstacles]]\nposition = [0.0, -3.24]\nvelocity = [0.0, 0.3]\n\
+         [[obstacles]]\nposition = [0.0, {y0}]\nvelocity = [0.0, 0.3]\n\
          [planner]\ndynamic_obstacle_time_derivative = {time_derivative}\n"
     );
     let path = dir.join("crossing.toml");
@@ -38,48 +41,55 @@ fn crossing(dir: &Path, time_derivative: bool) -> (Plan, Scenario) {
     let sc = Scenario::load(&path).unwrap();
     let field = sc.distance_field(&path).unwrap();
     let obstacles = sc.predicted_obstacles();
-    let req = sc.request(&obstacles, field.as_ref(), &[]);
+    let mut req = sc.request(&obstacles, field.as_ref(), &[]);
+    let axis = [req.start.pos(), req.goal.pos()];
+    req.initial_path = Some(&axis);
     let mut planner = TebPlanner::new(sc.planner.clone()).unwrap();
     let mut plan = planner.plan(&req);
     for _ in 0..9 {
         plan = planner.plan(&req);
     }
-    (plan, sc)
+    plan
 }
 
-/// The obstacle crosses the corridor at x = 0 at t = 10.8 s, when a band at full speed would be
-/// there (it is within 0.5 m of the axis from 9.1 s to 12.5 s); the corridor leaves no
-/// room beside it, and 4 m in 9.1 s would need 0.44 m/s (max_vel_x 0.4): the band must wait.
+/// From y0 = -3 the obstacle crosses x = 0 at t = 10 s, when a band at full speed would be
+/// there (it is within 0.5 m of the axis from 8.3 s to 11.7 s, and 4 m in 8.3 s would need
+/// 0.48 m/s against max_vel_x 0.4): the band must wait. With the derivative of the clearance with
+/// respect to every interval it does; with teb's frozen pose times it does not. Two neighbouring
+/// phases are reported beside it (from y0 = -3.5 both variants try to hurry and fail).
 #[test]
 fn a_crossing_obstacle_is_cleared_by_waiting_only_with_the_time_derivative() {
     let dir = common::temp_dir("crossing");
     corridor(&dir);
-    let (ours, _) = crossing(&dir, true);
-    let (frozen, _) = crossing(&dir, false);
-    let f = ours.figures;
-    eprintln!(
-        "with dT derivative: {} {:.2} s, predicted clearance {:.3} m; teb's frozen times: {} {:.2} s, {:.3} m",
-        ours.status.as_str(),
-        ours.band.duration(),
-        f.min_predicted_clearance_m,
-        frozen.status.as_str(),
-        frozen.band.duration(),
-        frozen.figures.min_predicted_clearance_m
-    );
-    assert_eq!(ours.status, Status::Ok, "{:?}", ours.status);
-    assert!(
-        f.min_predicted_clearance_m >= 0.99 * 0.5,
-        "{}",
-        f.min_predicted_clearance_m
-    );
-    // It waited: x = 0 is passed after the obstacle has gone by (t >= 12 s less the clearance).
-    let traj = ours.trajectory();
-    let at0 = traj.iter().find(|r| r[1] >= 0.0).unwrap();
-    assert!(at0[0] > 10.0, "passes x = 0 at {:.2} s", at0[0]);
-    assert!(
-        frozen.status != Status::Ok
-            || frozen.figures.min_predicted_clearance_m < f.min_predicted_clearance_m
-            || frozen.band.duration() > ours.band.duration() + 0.5,
-        "teb's frozen pose times did as well"
-    );
+    let mut ours_only = 0;
+    for y0 in [-2.5, -3.0, -3.5] {
+        let ours = crossing(&dir, true, y0);
+        let frozen = crossing(&dir, false, y0);
+        let ok = |p: &Plan| p.status == Status::Ok;
+        eprintln!(
+            "y0 {y0}: with dT derivative: {} {:.2} s, predicted clearance {:.3} m; teb's frozen times: {} {:.2} s, {:.3} m",
+            ours.status.as_str(),
+            ours.band.duration(),
+            ours.figures.min_predicted_clearance_m,
+            frozen.status.as_str(),
+            frozen.band.duration(),
+            frozen.figures.min_predicted_clearance_m
+        );
+        assert!(
+            ok(&ours) || !ok(&frozen),
+            "y0 {y0}: teb's frozen times found a band, ours did not"
+        );
+        if ok(&ours) && !ok(&frozen) {
+            ours_only += 1;
+        }
+        if y0 == -3.0 {
+            assert_eq!(ours.status, Status::Ok, "{:?}", ours.status);
+            assert!(ours.figures.min_predicted_clearance_m >= 0.99 * 0.5);
+            // It waited: x = 0 is passed after the obstacle has gone by (11.7 s less the clearance).
+            let traj = ours.trajectory();
+            let at0 = traj.iter().find(|r| r[1] >= 0.0).unwrap();
+            assert!(at0[0] > 10.0, "passes x = 0 at {:.2} s", at0[0]);
+        }
+    }
+    assert!(ours_only >= 1, "teb's frozen pose times did as well on every phase");
 }

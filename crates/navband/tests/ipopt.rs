@@ -59,10 +59,10 @@ fn duration_against_ipopt_is_reported() {
             100.0 * gap
         );
         // Both feasible; navband never beats the optimum of its own problem by more than
-        // rounding, and stays within 4.5% of it (measured 2.9-3.2%; the target is 2%).
+        // rounding, and stays within 2% of it (measured 1.7-1.8%).
         assert!(gap > -0.01, "{name}: navband {ours} s is below the optimum {ipopt} s");
         assert!(
-            gap < 0.045,
+            gap < 0.02,
             "{name}: navband {ours} s is {:.1}% above IPOPT's {ipopt} s",
             100.0 * gap
         );

@@ -11,7 +11,8 @@
 //! feasibility_check_no_poses poses is still followed (re-planned next cycle); when no candidate
 //! passes even that, the vehicle decelerates within acc_lim_x / acc_lim_theta (counted in
 //! `safe_stops`) — unless standing still would itself lose the clearance to an obstacle coming
-//! at it, when it follows the candidate that stays farthest away (evasion).
+//! at it, when it follows the candidate that stays farthest away or, if it keeps more, a constant
+//! escape command rolled out through the vehicle model (evasion).
 
 use super::perceive::Perceiver;
 use super::vehicle::{self, Limits, VehicleState};
@@ -141,6 +142,46 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     } else {
         sorted[((sorted.len() - 1) as f64 * p).round() as usize]
     }
+}
+
+/// The constant command (v [m/s], ω [rad/s]) out of backing off, standing, half and full speed
+/// each straight or turning at max_vel_theta, whose roll-out through the vehicle model over
+/// `horizon` [s] keeps the largest predicted clearance [m] from the perceived obstacles, with
+/// that clearance; None when every roll-out stands still.
+fn escape_command(
+    state: &VehicleState,
+    horizon: f64,
+    kin: crate::vehicle::Kinematics,
+    lim: &Limits,
+    obstacles: &[crate::teb::TebObstacle],
+    field: Option<&DistanceField>,
+    fp: &crate::vehicle::Footprint,
+) -> Option<((f64, f64), f64)> {
+    const DT: f64 = 0.05;
+    let steps = ((horizon / DT).ceil() as usize).clamp(2, 200);
+    let speeds = [-lim.max_vel_x_backwards, 0.5 * lim.max_vel_x, lim.max_vel_x];
+    let turns = [-lim.max_vel_theta, 0.0, lim.max_vel_theta];
+    let mut best: Option<((f64, f64), f64)> = None;
+    for &v in &speeds {
+        for &w in &turns {
+            let mut s = *state;
+            let mut poses = Vec::with_capacity(steps + 1);
+            poses.push(s.pose);
+            for _ in 0..steps {
+                s = vehicle::step(&s, (v, w), DT, kin, lim);
+                poses.push(s.pose);
+            }
+            let band = crate::teb::Band {
+                poses,
+                dts: vec![DT; steps],
+            };
+            let c = dense_predicted_clearance(&band, obstacles, field, fp, DT);
+            if best.is_none_or(|b| c > b.1) {
+                best = Some(((v, w), c));
+            }
+        }
+    }
+    best
 }
 
 /// Ground-truth clearance of the footprint at `pose` from the obstacles and walls [m].
@@ -343,6 +384,7 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
                 (c, head.duration())
             };
             let limits_ok = |pl: &crate::teb::Plan| pl.figures.limit_violation <= 0.01;
+            let mut escape_cmd: Option<(f64, f64)> = None;
             let mut order: Vec<usize> = (0..out.candidates.len()).collect();
             order.sort_by(|&a, &b| out.candidates[a].cost.total_cmp(&out.candidates[b].cost));
             let follow = if out.best().status == Status::Ok {
@@ -372,8 +414,19 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
                     .filter(|&k| limits_ok(&out.candidates[k].plan))
                     .map(|k| (k, head_clearance(&out.candidates[k].plan).0))
                     .max_by(|a, b| a.1.total_cmp(&b.1));
-                match evade {
-                    Some((k, c)) if stay < 0.99 * p.min_obstacle_dist && c > stay + 0.05 => Some(k),
+                let threat = stay < 0.99 * p.min_obstacle_dist;
+                // The bands all head for the goal; when none gets away, a constant command
+                // rolled out through the vehicle model may (backing off, turning away).
+                let escape = threat
+                    .then(|| escape_command(&state, horizon, kin, &lim, &perceived, field.as_ref(), &fp))
+                    .flatten();
+                let c_band = evade.map_or(f64::NEG_INFINITY, |e| e.1);
+                match (evade, escape) {
+                    (_, Some((command, c))) if c > c_band && c > stay + 0.05 => {
+                        escape_cmd = Some(command);
+                        None
+                    }
+                    (Some((k, c)), _) if threat && c > stay + 0.05 => Some(k),
                     _ => None,
                 }
             };
@@ -397,8 +450,8 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
                 in_stop = false;
                 infeasible_since = None;
             } else {
-                cmd = (0.0, 0.0);
-                class = -1;
+                cmd = escape_cmd.take().unwrap_or((0.0, 0.0));
+                class = if cmd == (0.0, 0.0) { -1 } else { -2 };
                 if !in_stop {
                     safe_stops += 1;
                     in_stop = true;

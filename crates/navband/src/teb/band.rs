@@ -112,9 +112,20 @@ impl Band {
         }
     }
 
+    /// The density weight intervals k and k + 1 would have once merged (the bend from pose k to
+    /// pose k + 2): a merge the next pass would split again is not made.
+    fn merged_weight(&self, k: usize, density: bool, gain: f64) -> f64 {
+        let (a, b) = (self.poses[k], self.poses[k + 2]);
+        let d = a.pos().dist(b.pos());
+        if !density || d < 0.01 {
+            return 1.0;
+        }
+        1.0 + gain * normalize_angle(b.theta - a.theta).abs() / d
+    }
+
     /// One resize pass: an interval longer than its reference + hysteresis is split, one shorter
     /// than its reference − hysteresis is merged with the next when the merged interval stays
-    /// within both references + hysteresis; the reference of interval k is
+    /// within both references + hysteresis, and within its own (the merged bend's); the reference of interval k is
     /// `dt_ref / density_weight(k)`, so bends keep short intervals. Returns whether it changed.
     pub fn resize(&mut self, dt_ref: f64, hysteresis: f64, min: usize, max: usize, density: bool, gain: f64) -> bool {
         let mut changed = false;
@@ -138,7 +149,10 @@ impl Band {
                 && self.poses.len() > min
                 && k + 1 < self.dts.len()
                 && dt + self.dts[k + 1]
-                    <= reference.min(dt_ref / self.density_weight(k + 1, density, gain)) + hysteresis
+                    <= reference
+                        .min(dt_ref / self.density_weight(k + 1, density, gain))
+                        .min(dt_ref / self.merged_weight(k, density, gain))
+                        + hysteresis
             {
                 self.poses.remove(k + 1);
                 let next = self.dts.remove(k + 1);
@@ -195,6 +209,27 @@ mod tests {
                 .count()
         };
         assert!(near(&bend) > near(&plain), "{} vs {}", near(&bend), near(&plain));
+    }
+
+    /// Two short, nearly straight intervals whose poses fold back (pose 2 beside pose 0): merged,
+    /// they would be a sharp bend the next pass splits again — the merge is not made, and the
+    /// band is a fixed point of the resize (before, warm cycles alternated merges and splits).
+    #[test]
+    fn a_merge_the_next_pass_would_split_is_not_made() {
+        let mut b = Band {
+            poses: vec![
+                Pose2::new(0.0, 0.0, 0.0),
+                Pose2::new(0.2, 0.0, 0.0),
+                Pose2::new(0.02, 0.0, 0.1),
+                Pose2::new(1.0, 0.0, 0.1),
+            ],
+            dts: vec![0.09, 0.09, 0.3],
+        };
+        assert!(!b.resize(0.3, 0.1, 3, 100, true, 1.0));
+        assert_eq!(b.len(), 4);
+        // Without density the fold is no bend: the short intervals merge.
+        assert!(b.resize(0.3, 0.1, 3, 100, false, 1.0));
+        assert_eq!(b.len(), 3);
     }
 
     /// Poses bunched at one spot with a little heading noise (a band stalled while turning on the

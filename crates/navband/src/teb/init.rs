@@ -8,8 +8,9 @@ use super::optimizer::TebObstacle;
 use super::terms::obstacle::clearance;
 use crate::geom::Vec2;
 
-/// The smallest clearance of the polyline, sampled every 5 cm, with the obstacle and segment.
-fn worst(path: &[Vec2], obstacles: &[TebObstacle], radius: f64) -> Option<(f64, usize, usize)> {
+/// The largest shortfall of the polyline's clearance, sampled every 5 cm, below each obstacle's
+/// `clears` [m], with the obstacle and segment.
+fn worst(path: &[Vec2], obstacles: &[TebObstacle], radius: f64, clears: &[f64]) -> Option<(f64, usize, usize)> {
     let mut best: Option<(f64, usize, usize)> = None;
     for s in 0..path.len() - 1 {
         let (a, b) = (path[s], path[s + 1]);
@@ -17,9 +18,9 @@ fn worst(path: &[Vec2], obstacles: &[TebObstacle], radius: f64) -> Option<(f64, 
         for i in 0..=m {
             let q = a + (b - a) * (i as f64 / m as f64);
             for (j, o) in obstacles.iter().enumerate() {
-                let c = clearance(&o.shape, o.position, q, radius).0;
-                if best.is_none_or(|(bc, _, _)| c < bc) {
-                    best = Some((c, j, s));
+                let short = clears[j] - clearance(&o.shape, o.position, q, radius).0;
+                if best.is_none_or(|(bs, _, _)| short > bs) {
+                    best = Some((short, j, s));
                 }
             }
         }
@@ -27,15 +28,17 @@ fn worst(path: &[Vec2], obstacles: &[TebObstacle], radius: f64) -> Option<(f64, 
     best
 }
 
-/// A polyline from `start` to `goal` [m] keeping at least `clear` [m] from every obstacle where
-/// a few waypoints can achieve it (at most 8); the straight line when it is already clear.
-pub fn detour(start: Vec2, goal: Vec2, obstacles: &[TebObstacle], radius: f64, clear: f64) -> Vec<Vec2> {
+/// A polyline from `start` to `goal` [m] keeping at least `clears[j]` [m] from obstacle j where
+/// a few waypoints can achieve it (at most 8); the straight line when it is already clear. Each
+/// waypoint stands 1.1 times the clearance (plus the obstacle's extent) from the obstacle: a
+/// margin for the corner the optimiser rounds.
+pub fn detour(start: Vec2, goal: Vec2, obstacles: &[TebObstacle], radius: f64, clears: &[f64]) -> Vec<Vec2> {
     let mut path = vec![start, goal];
     for _ in 0..8 {
-        let Some((c, j, s)) = worst(&path, obstacles, radius) else {
+        let Some((short, j, s)) = worst(&path, obstacles, radius, clears) else {
             break;
         };
-        if c >= clear {
+        if short <= 0.0 {
             break;
         }
         let (a, b) = (path[s], path[s + 1]);
@@ -51,7 +54,7 @@ pub fn detour(start: Vec2, goal: Vec2, obstacles: &[TebObstacle], radius: f64, c
         // Pass on the side the segment already is; exactly on the line, pass left.
         let side = if lateral > 1e-9 { -1.0 } else { 1.0 };
         let along = (o - a).dot(u).clamp(0.0, len);
-        let offset = 1.3 * (clear + radius + obstacles[j].shape.extent());
+        let offset = 1.1 * (clears[j] + radius + obstacles[j].shape.extent());
         // The point beside the obstacle, `offset` from it across the segment.
         let w = a + u * along + nrm * (lateral + side * offset);
         path.insert(s + 1, w);
@@ -120,12 +123,12 @@ mod tests {
     #[test]
     fn goes_around_an_obstacle_on_the_line() {
         let obs = [TebObstacle::fixed(Shape::Point, Vec2::new(-2.0, 0.0))];
-        let p = detour(Vec2::new(-4.0, 0.0), Vec2::new(4.0, 0.0), &obs, 0.0, 0.6);
+        let p = detour(Vec2::new(-4.0, 0.0), Vec2::new(4.0, 0.0), &obs, 0.0, &[0.6]);
         assert!(p.len() >= 3);
-        let (c, _, _) = worst(&p, &obs, 0.0).unwrap();
-        assert!(c >= 0.6, "{c}");
+        let (short, _, _) = worst(&p, &obs, 0.0, &[0.6]).unwrap();
+        assert!(short <= 0.0, "{short}");
         // Already clear: unchanged.
-        let q = detour(Vec2::new(-4.0, 2.0), Vec2::new(4.0, 2.0), &obs, 0.0, 0.6);
+        let q = detour(Vec2::new(-4.0, 2.0), Vec2::new(4.0, 2.0), &obs, 0.0, &[0.6]);
         assert_eq!(q.len(), 2);
     }
 }

@@ -165,7 +165,16 @@ impl TebPlanner {
         let p = &self.params;
         let step = p.dt_ref * p.max_vel_x;
         let radius = req.footprint.bounding_radius();
-        let clear = p.inflation_dist.max(p.min_obstacle_dist) + p.penalty_epsilon;
+        // Static obstacles get the clearance the obstacle penalty aims at (the band then starts
+        // next to the optimum of its own problem). Moving ones are only predicted: their
+        // inflation distance and a fifth more, for the prediction's error.
+        let clear = p.min_obstacle_dist + p.penalty_epsilon;
+        let moving_clear = 1.2 * (p.dynamic_obstacle_inflation_dist.max(p.min_obstacle_dist) + p.penalty_epsilon);
+        let clears: Vec<f64> = req
+            .obstacles
+            .iter()
+            .map(|o| if o.is_dynamic() { moving_clear } else { clear })
+            .collect();
         let path: Vec<Vec2> = match req.initial_path {
             Some(path) if path.len() >= 2 => path.to_vec(),
             _ => {
@@ -174,7 +183,7 @@ impl TebPlanner {
                 } else {
                     req.obstacles.to_vec()
                 };
-                detour(req.start.pos(), req.goal.pos(), &at, radius, clear)
+                detour(req.start.pos(), req.goal.pos(), &at, radius, &clears)
             }
         };
         let mut b = Band::through(&path, req.start, req.goal, step, p.dt_ref, p.min_samples);
