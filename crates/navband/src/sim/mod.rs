@@ -2,6 +2,7 @@
 //! safety behaviours, and seeded random scenarios for batch runs.
 
 pub mod batch;
+mod escape;
 pub mod perceive;
 pub mod random;
 pub mod run;

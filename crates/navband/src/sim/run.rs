@@ -144,46 +144,6 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     }
 }
 
-/// The constant command (v [m/s], ω [rad/s]) out of backing off, standing, half and full speed
-/// each straight or turning at max_vel_theta, whose roll-out through the vehicle model over
-/// `horizon` [s] keeps the largest predicted clearance [m] from the perceived obstacles, with
-/// that clearance; None when every roll-out stands still.
-fn escape_command(
-    state: &VehicleState,
-    horizon: f64,
-    kin: crate::vehicle::Kinematics,
-    lim: &Limits,
-    obstacles: &[crate::teb::TebObstacle],
-    field: Option<&DistanceField>,
-    fp: &crate::vehicle::Footprint,
-) -> Option<((f64, f64), f64)> {
-    const DT: f64 = 0.05;
-    let steps = ((horizon / DT).ceil() as usize).clamp(2, 200);
-    let speeds = [-lim.max_vel_x_backwards, 0.5 * lim.max_vel_x, lim.max_vel_x];
-    let turns = [-lim.max_vel_theta, 0.0, lim.max_vel_theta];
-    let mut best: Option<((f64, f64), f64)> = None;
-    for &v in &speeds {
-        for &w in &turns {
-            let mut s = *state;
-            let mut poses = Vec::with_capacity(steps + 1);
-            poses.push(s.pose);
-            for _ in 0..steps {
-                s = vehicle::step(&s, (v, w), DT, kin, lim);
-                poses.push(s.pose);
-            }
-            let band = crate::teb::Band {
-                poses,
-                dts: vec![DT; steps],
-            };
-            let c = dense_predicted_clearance(&band, obstacles, field, fp, DT);
-            if best.is_none_or(|b| c > b.1) {
-                best = Some(((v, w), c));
-            }
-        }
-    }
-    best
-}
-
 /// Ground-truth clearance of the footprint at `pose` from the obstacles and walls [m].
 fn clearance(fp: &crate::vehicle::Footprint, pose: Pose2, obs: &[TrueObstacle], field: Option<&DistanceField>) -> f64 {
     let mut c = f64::INFINITY;
@@ -418,7 +378,7 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
                 // The bands all head for the goal; when none gets away, a constant command
                 // rolled out through the vehicle model may (backing off, turning away).
                 let escape = threat
-                    .then(|| escape_command(&state, horizon, kin, &lim, &perceived, field.as_ref(), &fp))
+                    .then(|| super::escape::escape_command(&state, horizon, kin, &lim, &perceived, field.as_ref(), &fp))
                     .flatten();
                 let c_band = evade.map_or(f64::NEG_INFINITY, |e| e.1);
                 match (evade, escape) {

@@ -1,0 +1,47 @@
+//! The escape command of the closed loop: when standing still would lose the clearance to an
+//! obstacle coming at the vehicle and no band gets away, a constant command rolled out through
+//! the vehicle model may (backing off, turning away).
+
+use super::vehicle::{self, Limits, VehicleState};
+use crate::map::DistanceField;
+use crate::teb::check::dense_predicted_clearance;
+
+/// The constant command (v [m/s], ω [rad/s]) out of backing off, standing, half and full speed
+/// each straight or turning at max_vel_theta, whose roll-out through the vehicle model over
+/// `horizon` [s] keeps the largest predicted clearance [m] from the perceived obstacles, with
+/// that clearance; None when every roll-out stands still.
+pub(crate) fn escape_command(
+    state: &VehicleState,
+    horizon: f64,
+    kin: crate::vehicle::Kinematics,
+    lim: &Limits,
+    obstacles: &[crate::teb::TebObstacle],
+    field: Option<&DistanceField>,
+    fp: &crate::vehicle::Footprint,
+) -> Option<((f64, f64), f64)> {
+    const DT: f64 = 0.05;
+    let steps = ((horizon / DT).ceil() as usize).clamp(2, 200);
+    let speeds = [-lim.max_vel_x_backwards, 0.5 * lim.max_vel_x, lim.max_vel_x];
+    let turns = [-lim.max_vel_theta, 0.0, lim.max_vel_theta];
+    let mut best: Option<((f64, f64), f64)> = None;
+    for &v in &speeds {
+        for &w in &turns {
+            let mut s = *state;
+            let mut poses = Vec::with_capacity(steps + 1);
+            poses.push(s.pose);
+            for _ in 0..steps {
+                s = vehicle::step(&s, (v, w), DT, kin, lim);
+                poses.push(s.pose);
+            }
+            let band = crate::teb::Band {
+                poses,
+                dts: vec![DT; steps],
+            };
+            let c = dense_predicted_clearance(&band, obstacles, field, fp, DT);
+            if best.is_none_or(|b| c > b.1) {
+                best = Some(((v, w), c));
+            }
+        }
+    }
+    best
+}
