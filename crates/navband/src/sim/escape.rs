@@ -6,10 +6,10 @@ use super::vehicle::{self, Limits, VehicleState};
 use crate::map::DistanceField;
 use crate::teb::check::dense_predicted_clearance;
 
-/// The constant command (v [m/s], ω [rad/s]) out of backing off, standing, half and full speed
-/// each straight or turning at max_vel_theta, whose roll-out through the vehicle model over
-/// `horizon` [s] keeps the largest predicted clearance [m] from the perceived obstacles, with
-/// that clearance; None when every roll-out stands still.
+/// The constant command (v [m/s], ω [rad/s]) out of backing at max_vel_x_backwards, half and
+/// full speed ahead, each straight or turning at ±max_vel_theta, whose roll-out through the
+/// vehicle model over `horizon` [s] keeps the largest predicted clearance [m] from the perceived
+/// obstacles, with that clearance.
 pub(crate) fn escape_command(
     state: &VehicleState,
     horizon: f64,
@@ -18,12 +18,12 @@ pub(crate) fn escape_command(
     obstacles: &[crate::teb::TebObstacle],
     field: Option<&DistanceField>,
     fp: &crate::vehicle::Footprint,
-) -> Option<((f64, f64), f64)> {
+) -> ((f64, f64), f64) {
     const DT: f64 = 0.05;
     let steps = ((horizon / DT).ceil() as usize).clamp(2, 200);
     let speeds = [-lim.max_vel_x_backwards, 0.5 * lim.max_vel_x, lim.max_vel_x];
     let turns = [-lim.max_vel_theta, 0.0, lim.max_vel_theta];
-    let mut best: Option<((f64, f64), f64)> = None;
+    let mut best = ((0.0, 0.0), f64::NEG_INFINITY);
     for &v in &speeds {
         for &w in &turns {
             let mut s = *state;
@@ -38,8 +38,8 @@ pub(crate) fn escape_command(
                 dts: vec![DT; steps],
             };
             let c = dense_predicted_clearance(&band, obstacles, field, fp, DT);
-            if best.is_none_or(|b| c > b.1) {
-                best = Some(((v, w), c));
+            if c > best.1 {
+                best = ((v, w), c);
             }
         }
     }

@@ -377,9 +377,9 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
                 let threat = stay < 0.99 * p.min_obstacle_dist;
                 // The bands all head for the goal; when none gets away, a constant command
                 // rolled out through the vehicle model may (backing off, turning away).
-                let escape = threat
-                    .then(|| super::escape::escape_command(&state, horizon, kin, &lim, &perceived, field.as_ref(), &fp))
-                    .flatten();
+                let escape = threat.then(|| {
+                    super::escape::escape_command(&state, horizon, kin, &lim, &perceived, field.as_ref(), &fp)
+                });
                 let c_band = evade.map_or(f64::NEG_INFINITY, |e| e.1);
                 match (evade, escape) {
                     (_, Some((command, c))) if c > c_band && c > stay + 0.05 => {
@@ -410,8 +410,10 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
                 in_stop = false;
                 infeasible_since = None;
             } else {
-                cmd = escape_cmd.take().unwrap_or((0.0, 0.0));
-                class = if cmd == (0.0, 0.0) { -1 } else { -2 };
+                (cmd, class) = match escape_cmd {
+                    Some(c) => (c, -2),
+                    None => ((0.0, 0.0), -1),
+                };
                 if !in_stop {
                     safe_stops += 1;
                     in_stop = true;

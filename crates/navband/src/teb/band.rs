@@ -94,12 +94,7 @@ impl Band {
     /// shorter than 1 cm is a turn on the spot, not a bend of the path: 0 (else heading noise
     /// between coincident poses makes their weights huge and the resize never merges them).
     pub fn curvature(&self, k: usize) -> f64 {
-        let (a, b) = (self.poses[k], self.poses[k + 1]);
-        let d = a.pos().dist(b.pos());
-        if d < 0.01 {
-            return 0.0;
-        }
-        normalize_angle(b.theta - a.theta).abs() / d
+        curvature_between(self.poses[k], self.poses[k + 1])
     }
 
     /// The density weight of interval k: 1 + gain · curvature (the paper's eq. 4 with a unit
@@ -115,18 +110,18 @@ impl Band {
     /// The density weight intervals k and k + 1 would have once merged (the bend from pose k to
     /// pose k + 2): a merge the next pass would split again is not made.
     fn merged_weight(&self, k: usize, density: bool, gain: f64) -> f64 {
-        let (a, b) = (self.poses[k], self.poses[k + 2]);
-        let d = a.pos().dist(b.pos());
-        if !density || d < 0.01 {
-            return 1.0;
+        if density {
+            1.0 + gain * curvature_between(self.poses[k], self.poses[k + 2])
+        } else {
+            1.0
         }
-        1.0 + gain * normalize_angle(b.theta - a.theta).abs() / d
     }
 
     /// One resize pass: an interval longer than its reference + hysteresis is split, one shorter
     /// than its reference − hysteresis is merged with the next when the merged interval stays
-    /// within both references + hysteresis, and within its own (the merged bend's); the reference of interval k is
-    /// `dt_ref / density_weight(k)`, so bends keep short intervals. Returns whether it changed.
+    /// within both references + hysteresis and its own (the merged bend's); the reference of
+    /// interval k is `dt_ref / density_weight(k)`, so bends keep short intervals. Returns whether
+    /// it changed.
     pub fn resize(&mut self, dt_ref: f64, hysteresis: f64, min: usize, max: usize, density: bool, gain: f64) -> bool {
         let mut changed = false;
         let mut k = 0;
@@ -165,6 +160,15 @@ impl Band {
         }
         changed
     }
+}
+
+/// Curvature between two poses, |Δθ| / distance [1/m]; 0 below 1 cm (a turn on the spot).
+fn curvature_between(a: Pose2, b: Pose2) -> f64 {
+    let d = a.pos().dist(b.pos());
+    if d < 0.01 {
+        return 0.0;
+    }
+    normalize_angle(b.theta - a.theta).abs() / d
 }
 
 #[cfg(test)]

@@ -169,15 +169,16 @@ impl TebPlanner {
         // next to the optimum of its own problem). Moving ones are only predicted: their
         // inflation distance and a fifth more, for the prediction's error.
         let clear = p.min_obstacle_dist + p.penalty_epsilon;
-        let moving_clear = 1.2 * (p.dynamic_obstacle_inflation_dist.max(p.min_obstacle_dist) + p.penalty_epsilon);
-        let clears: Vec<f64> = req
-            .obstacles
-            .iter()
-            .map(|o| if o.is_dynamic() { moving_clear } else { clear })
-            .collect();
         let path: Vec<Vec2> = match req.initial_path {
             Some(path) if path.len() >= 2 => path.to_vec(),
             _ => {
+                let moving_clear =
+                    1.2 * (p.dynamic_obstacle_inflation_dist.max(p.min_obstacle_dist) + p.penalty_epsilon);
+                let clears: Vec<f64> = req
+                    .obstacles
+                    .iter()
+                    .map(|o| if o.is_dynamic() { moving_clear } else { clear })
+                    .collect();
                 let at = if p.include_dynamic_obstacles {
                     encounters(req.start.pos(), req.goal.pos(), req.obstacles, 0.9 * p.max_vel_x)
                 } else {
