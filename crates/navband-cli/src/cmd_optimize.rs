@@ -8,11 +8,11 @@ use navband::homotopy::HomotopyPlanner;
 use navband::report::band_svg::band_svg;
 use navband::report::xyt_svg::xyt_svg;
 use navband::scenario::file::Scenario;
-use navband::teb::TebPlanner;
+use navband::stats::Summary;
+use navband::teb::{run_cycles, LocalPlanner, TebPlanner};
 use serde_json::json;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Instant;
 
 /// Arguments of `navband optimize`.
 #[derive(clap::Args, Debug)]
@@ -72,48 +72,16 @@ pub fn run(a: Args) -> Outcome {
     let vias = sc.via_point_list();
     let req = sc.request(&obstacles, field.as_ref(), &vias);
     let min_dist = params.min_obstacle_dist;
-    let mut ms = Vec::with_capacity(a.cycles);
-    // (selected plan, alternatives, classes)
-    let (plan, alternatives, classes) = match a.planner {
-        PlannerKind::Teb => {
-            let mut planner = TebPlanner::new(params)?;
-            let mut plan = None;
-            for _ in 0..a.cycles {
-                let t0 = Instant::now();
-                let p = planner.plan(&req);
-                ms.push(t0.elapsed().as_secs_f64() * 1e3);
-                plan = Some(p);
-            }
-            (
-                plan.unwrap_or_else(|| unreachable!("at least one cycle")),
-                Vec::new(),
-                1,
-            )
-        }
-        PlannerKind::Homotopy => {
-            let mut planner = HomotopyPlanner::new(params)?;
-            let mut out = None;
-            for _ in 0..a.cycles {
-                let t0 = Instant::now();
-                let p = planner.plan(&req, 0.0);
-                ms.push(t0.elapsed().as_secs_f64() * 1e3);
-                out = Some(p);
-            }
-            let out = out.unwrap_or_else(|| unreachable!("at least one cycle"));
-            let classes = out.classes();
-            let best = out.best().clone();
-            let alts: Vec<_> = out
-                .candidates
-                .iter()
-                .enumerate()
-                .filter(|(i, _)| *i != out.selected)
-                .map(|(_, c)| c.clone())
-                .collect();
-            (best, alts, classes)
-        }
+    let mut planner: Box<dyn LocalPlanner> = match a.planner {
+        PlannerKind::Teb => Box::new(TebPlanner::new(params)?),
+        PlannerKind::Homotopy => Box::new(HomotopyPlanner::new(params)?),
     };
-    ms.sort_by(f64::total_cmp);
-    let q = |p: f64| ms[((ms.len() - 1) as f64 * p).round() as usize];
+    let timed = run_cycles(planner.as_mut(), &req, 0.0, a.cycles);
+    let out = timed.last;
+    let cycle_ms = Summary::of(&timed.ms);
+    let classes = out.classes();
+    let plan = out.best().clone();
+    let alternatives: Vec<_> = out.alternatives().cloned().collect();
     let alt_bands: Vec<&navband::teb::Band> = alternatives.iter().map(|c| &c.plan.band).collect();
     if let Some(f) = &a.svg {
         write_out(
@@ -125,17 +93,16 @@ pub fn run(a: Args) -> Outcome {
         write_out(f, xyt_svg(&sc.name, &plan.band, &alt_bands, &obstacles).as_bytes())?;
     }
     let fig = plan.figures;
-    let reason = match &plan.status {
-        navband::teb::Status::Infeasible(r) => Some(r.clone()),
-        navband::teb::Status::Ok => None,
-    };
+    let infeasibility = plan.status.infeasibility();
+    let reason = infeasibility.map(|r| r.to_string());
     if a.json {
         let out = json!({
             "status": plan.status.as_str(),
             "reason": reason,
+            "infeasibility": infeasibility,
             "poses": plan.band.len(),
             "duration_s": plan.band.duration(),
-            "cycle_ms": {"median": q(0.5), "p90": q(0.9), "max": ms[ms.len() - 1]},
+            "cycle_ms": {"median": cycle_ms.median, "p90": cycle_ms.p90, "max": cycle_ms.max},
             "min_clearance_m": fig.min_clearance_m,
             "min_predicted_clearance_m": fig.min_predicted_clearance_m,
             "max_speed_mps": fig.max_speed_mps,
@@ -168,7 +135,7 @@ pub fn run(a: Args) -> Outcome {
             fig.min_predicted_clearance_m,
             fig.max_speed_mps,
             fig.limit_violation,
-            q(0.5)
+            cycle_ms.median
         );
     }
     Ok(if plan.status == navband::teb::Status::Ok {

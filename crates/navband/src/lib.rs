@@ -1,21 +1,23 @@
 //! navband: motion planning for vehicles and mobile robots among moving obstacles.
 //!
 //! Layers, lowest first (a layer never imports a higher one):
-//! - [`geom`]: points, poses and angles.
+//! - [`geom`]: points, poses and angles; [`stats`]: percentiles of measured samples.
 //! - [`map`]: occupancy grids, map loaders (ROS map_server, MovingAI, PNG), costmaps with
 //!   inflation, the exact Euclidean distance field.
 //! - [`obstacle`]: obstacle motion models and extraction from costmaps.
-//! - [`vehicle`]: kinematics and footprints.
+//! - [`vehicle`]: kinematics, footprints and the motion model.
 //! - [`global`]: the potential-field global planner of the paper (A*/Dijkstra expansion,
 //!   simple/quadratic potentials, gradient and grid tracebacks) and an exact octile A*.
 //! - [`teb`]: the Timed Elastic Band local planner.
 //! - [`homotopy`]: homotopy signatures, candidate exploration and the parallel homotopy-class
 //!   planner over TEB bands.
+//! - [`nav`]: the navigation controller a robot embeds — global re-planning, local goal,
+//!   local planner, recoveries, safe stops — turning odometry and obstacles into commands.
 //! - [`scenario`]: scenario files and built-in maps.
 //! - [`track`]: Kalman filters, the multi-object tracker, simulated sensors, costmap perception
 //!   and the paper's filter experiments.
-//! - [`sim`]: the closed-loop simulator (vehicle models, true obstacles, the planning loop with
-//!   its safety behaviours, random scenarios).
+//! - [`sim`]: the closed-loop simulator: the plant loop around the navigator (true obstacles,
+//!   simulated perception, the vehicle model, collision checks, metrics, logs), random scenarios.
 //! - [`report`]: SVG and PNG figures.
 //! - [`paper`]: the paper's motion-planning experiments (Table 2, Fig. 5) as a report.
 //!
@@ -29,11 +31,13 @@ pub mod geom;
 pub mod global;
 pub mod homotopy;
 pub mod map;
+pub mod nav;
 pub mod obstacle;
 pub mod paper;
 pub mod report;
 pub mod scenario;
 pub mod sim;
+pub mod stats;
 pub mod teb;
 pub mod track;
 pub mod vehicle;

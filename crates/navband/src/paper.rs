@@ -4,13 +4,14 @@
 //! of cycles from the fixed start; a table beside the paper's figures and Fig. 5-style figures.
 
 use crate::fsio::write_atomic;
-use crate::homotopy::{HomotopyPlan, HomotopyPlanner};
+use crate::homotopy::HomotopyPlanner;
+use crate::stats::percentile;
+use crate::teb::{run_cycles, LocalPlan};
 use crate::report::band_svg::band_svg;
 use crate::report::xyt_svg::xyt_svg;
 use crate::scenario::file::Scenario;
 use serde::Serialize;
 use std::path::Path;
-use std::time::Instant;
 
 /// The built-in scenario files: (file name, text).
 pub const SCENARIOS: [(&str, &str); 5] = [
@@ -64,22 +65,15 @@ pub struct Row {
 }
 
 /// Runs one scenario for `cycles` warm-started cycles; the row and the last cycle's plan.
-pub fn run_one(sc: &Scenario, cycles: usize) -> Result<(Row, HomotopyPlan), crate::teb::TebParamError> {
+pub fn run_one(sc: &Scenario, cycles: usize) -> Result<(Row, LocalPlan), crate::teb::TebParamError> {
     let obstacles = sc.predicted_obstacles();
     let vias = sc.via_point_list();
     let req = sc.request(&obstacles, None, &vias);
     let mut planner = HomotopyPlanner::new(sc.planner.clone())?;
-    let mut ms = Vec::with_capacity(cycles);
-    let mut last = None;
-    for _ in 0..cycles.max(1) {
-        let t0 = Instant::now();
-        let out = planner.plan(&req, 0.0);
-        ms.push(t0.elapsed().as_secs_f64() * 1e3);
-        last = Some(out);
-    }
-    let out = last.expect("at least one cycle");
+    let timed = run_cycles(&mut planner, &req, 0.0, cycles);
+    let (out, mut ms) = (timed.last, timed.ms);
     ms.sort_by(f64::total_cmp);
-    let q = |p: f64| ms[((ms.len() - 1) as f64 * p).round() as usize];
+    let q = |p: f64| percentile(&ms, p);
     let best = out.best();
     let row = Row {
         scenario: sc.name.clone(),
@@ -173,7 +167,7 @@ pub fn closed_loop(dir: &Path, progress: &mut dyn FnMut(&str)) -> anyhow::Result
     for (file, text) in SCENARIOS {
         let sc = Scenario::parse(Path::new(file), text)?;
         progress(&sc.name);
-        let log = crate::sim::run(&sc, None).map_err(|e| anyhow::anyhow!("{file}: field `{}`: {}", e.field, e.msg))?;
+        let log = crate::sim::run(&sc, None).map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
         crate::report::run_report::write_run(
             &dir.join(&sc.name),
             &log,

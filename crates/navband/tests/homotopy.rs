@@ -2,12 +2,13 @@
 //! selected band within every limit and clear of every obstacle at every instant, and the same
 //! bits whatever the thread count.
 
-use navband::homotopy::{HomotopyPlan, HomotopyPlanner};
+use navband::homotopy::{HomotopyPlanner, Signature};
 use navband::scenario::file::Scenario;
-use navband::teb::Status;
+use navband::teb::{LocalPlan, Status};
 use std::path::Path;
 
-fn run(name: &str, cycles: usize, threads: Option<usize>) -> HomotopyPlan {
+/// The last cycle's plan and each candidate's signature.
+fn run(name: &str, cycles: usize, threads: Option<usize>) -> (LocalPlan, Vec<Signature>) {
     let sc = Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name)).unwrap();
     let obstacles = sc.predicted_obstacles();
     let vias = sc.via_point_list();
@@ -20,7 +21,13 @@ fn run(name: &str, cycles: usize, threads: Option<usize>) -> HomotopyPlan {
         for _ in 0..cycles {
             out = Some(planner.plan(&req, 0.0));
         }
-        out.unwrap()
+        let out = out.unwrap();
+        let sigs = out
+            .candidates
+            .iter()
+            .map(|c| planner.signature_of(c.id).unwrap().clone())
+            .collect();
+        (out, sigs)
     };
     match threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
@@ -41,7 +48,7 @@ fn the_selected_band_holds_every_limit_and_the_predicted_clearance() {
         ("paper-all.toml", 3),
         ("test-optim.toml", 3),
     ] {
-        let out = run(name, 20, Some(2));
+        let (out, sigs) = run(name, 20, Some(2));
         let best = out.best();
         let f = best.figures;
         eprintln!(
@@ -62,10 +69,10 @@ fn the_selected_band_holds_every_limit_and_the_predicted_clearance() {
             f.min_predicted_clearance_m
         );
         // Candidates are pairwise in distinct classes.
-        for (i, a) in out.candidates.iter().enumerate() {
-            for b in &out.candidates[i + 1..] {
+        for (i, a) in sigs.iter().enumerate() {
+            for b in &sigs[i + 1..] {
                 assert!(
-                    !a.signature.same_class(&b.signature),
+                    !a.same_class(b),
                     "{name}: two candidates in one class"
                 );
             }
@@ -78,7 +85,7 @@ fn the_selected_band_holds_every_limit_and_the_predicted_clearance() {
 
 #[test]
 fn results_are_identical_for_one_two_and_no_worker_threads() {
-    let bits = |p: &HomotopyPlan| -> Vec<u64> {
+    let bits = |p: &LocalPlan| -> Vec<u64> {
         p.candidates
             .iter()
             .flat_map(|c| {
@@ -94,9 +101,9 @@ fn results_are_identical_for_one_two_and_no_worker_threads() {
             .collect()
     };
     for name in ["paper-all.toml", "test-optim.toml"] {
-        let serial = run(name, 5, None);
-        let one = run(name, 5, Some(1));
-        let two = run(name, 5, Some(2));
+        let serial = run(name, 5, None).0;
+        let one = run(name, 5, Some(1)).0;
+        let two = run(name, 5, Some(2)).0;
         assert!(serial.candidates.len() > 1);
         assert_eq!(bits(&serial), bits(&one), "{name}");
         assert_eq!(bits(&serial), bits(&two), "{name}");

@@ -43,11 +43,18 @@ fn the_paper_scenarios_are_driven_to_the_goal_within_every_limit() {
 
 #[test]
 fn the_same_scenario_gives_the_same_log() {
-    let sc = scenario("paper-all.toml");
+    // A compute deadline that cannot bind (an hour per cycle): a run is then a function of the
+    // scenario alone, and two runs must agree to the byte.
+    let mut sc = scenario("paper-all.toml");
+    sc.sim.deadline_ms = 3.6e6;
     let (a, b) = (run(&sc, None).unwrap(), run(&sc, None).unwrap());
-    if a.metrics.deadline_stops == 0 && b.metrics.deadline_stops == 0 {
-        assert_eq!(a.csv(), b.csv());
-    }
+    assert_eq!(a.metrics.deadline_stops, 0);
+    assert!(a.steps.len() > 100, "{} steps", a.steps.len());
+    assert_eq!(a.csv(), b.csv());
+    assert_eq!(
+        serde_json::to_string(&a.metrics.stop).unwrap(),
+        serde_json::to_string(&b.metrics.stop).unwrap()
+    );
 }
 
 #[test]
@@ -94,7 +101,7 @@ fn a_blocked_start_and_bad_sim_settings_are_refused_by_name() {
     );
     let sc = Scenario::parse(Path::new("blocked.toml"), &blocked).unwrap();
     match run(&sc, None) {
-        Err(e) => assert_eq!(e.field, "start", "{e}"),
+        Err(e) => assert_eq!(e.field(), "start", "{e}"),
         Ok(log) => panic!("a blocked start ran: {}", log.metrics.outcome),
     }
     let bad = format!("{base}\n[sim]\ncontrol_rate = -1.0\n");

@@ -8,7 +8,8 @@ use super::signature::Signature;
 use crate::geom::Vec2;
 use crate::map::DistanceField;
 use crate::obstacle::Shape;
-use crate::teb::{TebObstacle, TebParams};
+use crate::obstacle::PredictedObstacle;
+use crate::teb::TebParams;
 use rand::{Rng, SeedableRng};
 
 /// What an exploration needs.
@@ -19,7 +20,7 @@ pub struct Exploration<'a> {
     /// Goal [m].
     pub goal: Vec2,
     /// Obstacles with their predicted motion.
-    pub obstacles: &'a [TebObstacle],
+    pub obstacles: &'a [PredictedObstacle],
     /// Walls, if any.
     pub field: Option<&'a DistanceField>,
     /// Bounding radius of the footprint [m].
@@ -207,7 +208,7 @@ mod tests {
     #[test]
     fn two_classes_around_one_obstacle_and_four_around_two() {
         let p = TebParams::default();
-        let one = [TebObstacle::fixed(Shape::Point, Vec2::new(0.0, 0.0))];
+        let one = [PredictedObstacle::fixed(Shape::Point, Vec2::new(0.0, 0.0))];
         let e = Exploration {
             start: Vec2::new(-4.0, 0.0),
             goal: Vec2::new(4.0, 0.0),
@@ -223,8 +224,8 @@ mod tests {
         let past = Some(std::time::Instant::now());
         assert!(explore(&Exploration { deadline: past, ..e }, &p, &[], 5).is_empty());
         let two = [
-            TebObstacle::fixed(Shape::Point, Vec2::new(-1.5, 0.0)),
-            TebObstacle::fixed(Shape::Point, Vec2::new(1.5, 0.0)),
+            PredictedObstacle::fixed(Shape::Point, Vec2::new(-1.5, 0.0)),
+            PredictedObstacle::fixed(Shape::Point, Vec2::new(1.5, 0.0)),
         ];
         let found = explore(&Exploration { obstacles: &two, ..e }, &p, &[], 5);
         assert_eq!(found.len(), 4, "left/right of each: 4 classes");

@@ -5,5 +5,5 @@ pub mod explore;
 mod planner;
 pub mod signature;
 
-pub use planner::{Candidate, HomotopyPlan, HomotopyPlanner};
+pub use planner::HomotopyPlanner;
 pub use signature::Signature;

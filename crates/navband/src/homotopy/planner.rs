@@ -7,7 +7,7 @@
 use super::explore::{explore, Exploration};
 use super::signature::Signature;
 use crate::geom::{Pose2, Vec2};
-use crate::teb::{Plan, Request, Status, TebParamError, TebParams, TebPlanner};
+use crate::teb::{Budget, Candidate, LocalPlan, LocalPlanner, Plan, Request, Status, TebParamError, TebParams, TebPlanner};
 use rayon::prelude::*;
 
 /// One candidate band and its last plan.
@@ -31,53 +31,10 @@ struct Slot {
     stale: bool,
 }
 
-/// A candidate as reported.
-#[derive(Debug, Clone)]
-pub struct Candidate {
-    /// Stable id across cycles.
-    pub id: u64,
-    /// Its plan.
-    pub plan: Plan,
-    /// Selection cost (duration [s] plus the weighted clearance shortfall, with the
-    /// initial-plan factor applied).
-    pub cost: f64,
-    /// Whether it is the initial plan's candidate.
-    pub initial: bool,
-    /// Its signature.
-    pub signature: Signature,
-}
-
-/// The outcome of a cycle.
-#[derive(Debug, Clone)]
-pub struct HomotopyPlan {
-    /// Index of the selected candidate in `candidates`.
-    pub selected: usize,
-    /// Every candidate optimised this cycle, selected one included.
-    pub candidates: Vec<Candidate>,
-    /// Parked candidates skipped this cycle (classes held but not optimised; see
-    /// park_infeasible_after_cycles).
-    pub parked: usize,
-}
-
-impl HomotopyPlan {
-    /// Number of classes the planner holds: the candidates and the parked ones.
-    pub fn classes(&self) -> usize {
-        self.candidates.len() + self.parked
-    }
-}
-
-impl HomotopyPlan {
-    /// The selected plan.
-    pub fn best(&self) -> &Plan {
-        &self.candidates[self.selected].plan
-    }
-}
-
 /// The planner.
 #[derive(Debug)]
 pub struct HomotopyPlanner {
-    /// Parameters (teb names).
-    pub params: TebParams,
+    params: TebParams,
     slots: Vec<Slot>,
     next_id: u64,
     selected: Option<u64>,
@@ -92,8 +49,7 @@ pub struct HomotopyPlanner {
     next_explore: u64,
 }
 
-/// Penalty added to the cost of an infeasible candidate [s].
-const INFEASIBLE_COST: f64 = 1e6;
+use crate::teb::INFEASIBLE_COST;
 
 impl HomotopyPlanner {
     /// A planner with validated parameters.
@@ -111,6 +67,16 @@ impl HomotopyPlanner {
             explore_backoff: 0,
             next_explore: 0,
         })
+    }
+
+    /// The validated parameters in force.
+    pub fn params(&self) -> &TebParams {
+        &self.params
+    }
+
+    /// The homotopy signature of the candidate `id` as last optimised, while it lives.
+    pub fn signature_of(&self, id: u64) -> Option<&Signature> {
+        self.slots.iter().find(|s| s.id == id).map(|s| &s.signature)
     }
 
     /// Forgets every candidate.
@@ -141,7 +107,7 @@ impl HomotopyPlanner {
     }
 
     /// Plans a cycle for `req` at time `now_s` [s] (for switching_blocking_period).
-    pub fn plan(&mut self, req: &Request, now_s: f64) -> HomotopyPlan {
+    pub fn plan(&mut self, req: &Request, now_s: f64) -> LocalPlan {
         let p = self.params.clone();
         if self.goal.is_some_and(|g| g.pos().dist(req.goal.pos()) > 1e-9) {
             self.reset();
@@ -214,21 +180,17 @@ impl HomotopyPlanner {
             if s.stale {
                 return;
             }
-            let (outer, inner) = if full(s) {
-                (p.no_outer_iterations, p.no_inner_iterations)
+            let all = Budget::of(&p);
+            let budget = if full(s) {
+                all
             } else {
-                (
-                    share(p.alternative_outer_iterations, p.no_outer_iterations),
-                    share(p.alternative_inner_iterations, p.no_inner_iterations),
-                )
+                Budget {
+                    outer: share(p.alternative_outer_iterations, all.outer),
+                    inner: share(p.alternative_inner_iterations, all.inner),
+                }
             };
-            s.planner.params.no_outer_iterations = outer;
-            s.planner.params.no_inner_iterations = inner;
-            let r = Request {
-                initial_path: s.path.as_deref().or(req.initial_path),
-                ..req.clone()
-            };
-            let plan = s.planner.plan(&r);
+            let r = req.clone().with_initial_path(s.path.as_deref().or(req.initial_path));
+            let plan = s.planner.plan_with_budget(&r, budget);
             s.signature = Signature::of_band(&plan.band, req.obstacles);
             s.cost = selection_cost(&plan, &p)
                 * if s.initial {
@@ -261,10 +223,9 @@ impl HomotopyPlanner {
                 plan: s.plan.clone().expect("planned above"),
                 cost: s.cost,
                 initial: s.initial,
-                signature: s.signature.clone(),
             })
             .collect();
-        HomotopyPlan {
+        LocalPlan {
             selected,
             candidates,
             parked,
@@ -344,8 +305,22 @@ impl HomotopyPlanner {
     }
 }
 
-/// Selection cost of a plan: its duration [s] plus selection_obst_cost_scale × the squared
-/// clearance shortfall below min_obstacle_dist [m²], plus a large constant when infeasible.
+impl LocalPlanner for HomotopyPlanner {
+    fn plan_cycle(&mut self, req: &Request, now_s: f64) -> LocalPlan {
+        self.plan(req, now_s)
+    }
+
+    fn reset(&mut self) {
+        HomotopyPlanner::reset(self);
+    }
+
+    fn params(&self) -> &TebParams {
+        HomotopyPlanner::params(self)
+    }
+}
+
+/// Selection cost of a plan: its duration (s) plus selection_obst_cost_scale × the squared
+/// clearance shortfall below min_obstacle_dist (m²), plus a large constant when infeasible.
 pub fn selection_cost(plan: &Plan, p: &TebParams) -> f64 {
     let f = &plan.figures;
     let c = f.min_clearance_m.min(f.min_predicted_clearance_m);

@@ -13,7 +13,8 @@
 use crate::geom::{normalize_angle, Vec2};
 use crate::obstacle::shape::segment;
 use crate::obstacle::ObstacleMotion;
-use crate::teb::{Band, TebObstacle};
+use crate::obstacle::PredictedObstacle;
+use crate::teb::Band;
 use std::f64::consts::PI;
 
 /// A trajectory's signature: one swept angle per obstacle [rad].
@@ -26,7 +27,7 @@ impl Signature {
     /// into pieces at most `step` [m] long, or longer where the relative path stays far from the
     /// obstacle (half its distance, less the bow an accelerating obstacle adds) — the far
     /// obstacles of a band then cost one angle per sample.
-    pub fn of_samples(samples: &[(f64, Vec2)], obstacles: &[TebObstacle], step: f64) -> Self {
+    pub fn of_samples(samples: &[(f64, Vec2)], obstacles: &[PredictedObstacle], step: f64) -> Self {
         let mut out = vec![0.0; obstacles.len()];
         let Some(&(t_first, p_first)) = samples.first() else {
             return Self(out);
@@ -68,7 +69,7 @@ impl Signature {
     }
 
     /// The signature of a band, its poses at their times (subdivided 0.1 m apart).
-    pub fn of_band(band: &Band, obstacles: &[TebObstacle]) -> Self {
+    pub fn of_band(band: &Band, obstacles: &[PredictedObstacle]) -> Self {
         let mut t = 0.0;
         let mut samples = Vec::with_capacity(band.len());
         for (k, q) in band.poses.iter().enumerate() {
@@ -82,7 +83,7 @@ impl Signature {
 
     /// The signature of an untimed path driven at `speed` [m/s] from t = 0 (subdivided 0.1 m
     /// apart).
-    pub fn of_path(path: &[Vec2], speed: f64, obstacles: &[TebObstacle]) -> Self {
+    pub fn of_path(path: &[Vec2], speed: f64, obstacles: &[PredictedObstacle]) -> Self {
         let mut s = 0.0;
         let mut samples = Vec::with_capacity(path.len());
         for (i, &p) in path.iter().enumerate() {
@@ -111,7 +112,7 @@ mod tests {
 
     #[test]
     fn left_and_right_of_a_static_obstacle_differ_by_a_full_turn() {
-        let o = [TebObstacle::fixed(Shape::Point, Vec2::new(0.0, 0.0))];
+        let o = [PredictedObstacle::fixed(Shape::Point, Vec2::new(0.0, 0.0))];
         let (s, g) = (Vec2::new(-2.0, 0.0), Vec2::new(2.0, 0.0));
         let above = Signature::of_path(&[s, Vec2::new(0.0, 1.0), g], 0.4, &o);
         let below = Signature::of_path(&[s, Vec2::new(0.0, -1.0), g], 0.4, &o);
@@ -125,7 +126,7 @@ mod tests {
     fn in_front_of_and_behind_a_crossing_obstacle_are_different_classes() {
         // The obstacle crosses the straight path x = 0 upwards at t = 10 s; the same straight
         // path passes before it (fast) or after it (slow).
-        let o = [TebObstacle::moving(
+        let o = [PredictedObstacle::moving(
             Shape::Point,
             ObstacleMotion::ConstantVelocity {
                 position: Vec2::new(0.0, -3.0),
@@ -140,7 +141,7 @@ mod tests {
         assert!(early.same_class(&early2));
         // Frozen at t = 0 the obstacle is below both: one class, which is what a purely
         // spatial signature would say.
-        let frozen = [TebObstacle::fixed(Shape::Point, Vec2::new(0.0, -3.0))];
+        let frozen = [PredictedObstacle::fixed(Shape::Point, Vec2::new(0.0, -3.0))];
         assert!(Signature::of_path(&path, 0.8, &frozen).same_class(&Signature::of_path(&path, 0.25, &frozen)));
     }
 }

@@ -4,11 +4,12 @@
 //! metric grid.
 
 use super::svg::{bounds, polyline, text, white_document};
-use crate::teb::{Band, TebObstacle};
+use crate::obstacle::PredictedObstacle;
+use crate::teb::Band;
 use svg::node::element::{Circle, Line, Polygon};
 
 /// An SVG of `band` (arrows), the `alternatives` (lines) and `obstacles` titled `title`.
-pub fn band_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[TebObstacle], safety: f64) -> String {
+pub fn band_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[PredictedObstacle], safety: f64) -> String {
     let horizon = band.duration();
     let predicted: Vec<Vec<crate::geom::Vec2>> = obstacles
         .iter()

@@ -8,7 +8,8 @@ use crate::geom::{Pose2, Vec2};
 use crate::map::Costmap;
 use crate::obstacle::ObstacleMotion;
 use crate::sim::RunLog;
-use crate::teb::{Band, TebObstacle};
+use crate::obstacle::PredictedObstacle;
+use crate::teb::Band;
 use svg::node::element::{Circle, Line, Rectangle};
 
 /// Lethal cells of `cm` merged into runs along each row: [x, y, width, height] [m].
@@ -59,11 +60,11 @@ pub fn driven_band(log: &RunLog, every: usize) -> Band {
 }
 
 /// The true obstacles as sampled motions (for the x-y-t view).
-pub fn true_obstacles(log: &RunLog) -> Vec<TebObstacle> {
+pub fn true_obstacles(log: &RunLog) -> Vec<PredictedObstacle> {
     (0..log.shapes.len())
         .map(|j| {
             let samples: Vec<(f64, Vec2)> = log.steps.iter().step_by(5).map(|r| (r.t, r.obstacles[j])).collect();
-            TebObstacle::moving(log.shapes[j].clone(), ObstacleMotion::Samples { samples })
+            PredictedObstacle::moving(log.shapes[j].clone(), ObstacleMotion::Samples { samples })
         })
         .collect()
 }

@@ -4,7 +4,8 @@
 //! the band must not come within the safety radius of an obstacle's curve at equal t.
 
 use super::svg::{bounds, polyline, text, white_document};
-use crate::teb::{Band, TebObstacle};
+use crate::obstacle::PredictedObstacle;
+use crate::teb::Band;
 use svg::node::element::Line;
 
 type P3 = [f64; 3];
@@ -26,7 +27,7 @@ fn curve(b: &Band) -> Vec<P3> {
 
 /// An SVG with the four x-y-t views of `band`, `alternatives` and `obstacles` (predicted over
 /// the longest band's duration), titled `title`.
-pub fn xyt_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[TebObstacle]) -> String {
+pub fn xyt_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[PredictedObstacle]) -> String {
     let horizon = alternatives
         .iter()
         .map(|b| b.duration())

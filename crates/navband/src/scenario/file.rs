@@ -4,7 +4,8 @@
 use crate::fsio::{parse_toml, read_text, FileError};
 use crate::geom::{Pose2, Vec2};
 use crate::obstacle::{ObstacleMotion, Shape};
-use crate::teb::{TebObstacle, TebParams};
+use crate::obstacle::PredictedObstacle;
+use crate::teb::TebParams;
 use crate::vehicle::{Footprint, Kinematics};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -122,6 +123,11 @@ pub struct VehicleSpec {
     pub kinematics: Kinematics,
     /// Footprint.
     pub footprint: Footprint,
+    /// The simulated plant's limits when they differ from the planner's (a plant/model
+    /// mismatch): max_vel_x, max_vel_x_backwards (m/s), max_vel_theta (rad/s), acc_lim_x (m/s²),
+    /// acc_lim_theta (rad/s²), max_steer (rad), max_steer_rate (rad/s). None: the planner's.
+    #[serde(default)]
+    pub plant_limits: Option<crate::vehicle::Limits>,
 }
 
 /// A scenario file.
@@ -351,22 +357,16 @@ impl Scenario {
     /// `field`, with no initial path.
     pub fn request<'a>(
         &'a self,
-        obstacles: &'a [TebObstacle],
+        obstacles: &'a [PredictedObstacle],
         field: Option<&'a crate::map::DistanceField>,
         via_points: &'a [Vec2],
     ) -> crate::teb::Request<'a> {
-        crate::teb::Request {
-            start: self.start_pose(),
-            goal: self.goal_pose(),
-            start_vel: (self.start_velocity[0], self.start_velocity[1]),
-            obstacles,
-            kinematics: self.vehicle.kinematics,
-            footprint: self.vehicle.footprint.clone(),
-            initial_path: None,
-            field,
-            via_points,
-            deadline: None,
-        }
+        crate::teb::Request::new(self.start_pose(), self.goal_pose())
+            .with_start_vel(self.start_velocity[0], self.start_velocity[1])
+            .with_obstacles(obstacles)
+            .with_vehicle(self.vehicle.kinematics, self.vehicle.footprint.clone())
+            .with_field(field)
+            .with_via_points(via_points)
     }
 
     /// The via-points as points [m].
@@ -403,19 +403,19 @@ impl Scenario {
             .collect()
     }
     /// The obstacles frozen at their t = 0 positions (for references that treat them as static).
-    pub fn frozen_obstacles(&self) -> Vec<TebObstacle> {
+    pub fn frozen_obstacles(&self) -> Vec<PredictedObstacle> {
         self.obstacles
             .iter()
-            .map(|o| TebObstacle::fixed(o.shape.clone(), Vec2::new(o.position[0], o.position[1])))
+            .map(|o| PredictedObstacle::fixed(o.shape.clone(), Vec2::new(o.position[0], o.position[1])))
             .collect()
     }
 
     /// The obstacles with their motion models, as the optimiser predicts them.
-    pub fn predicted_obstacles(&self) -> Vec<TebObstacle> {
+    pub fn predicted_obstacles(&self) -> Vec<PredictedObstacle> {
         self.obstacles
             .iter()
             .zip(self.motions())
-            .map(|(o, m)| TebObstacle::moving(o.shape.clone(), m))
+            .map(|(o, m)| PredictedObstacle::moving(o.shape.clone(), m))
             .collect()
     }
 }

@@ -1,7 +1,9 @@
 //! Batch runs: many scenarios closed-loop in parallel (rayon, `jobs` threads), each run
 //! independent, results in input order; a summary and the scenarios that failed.
 
-use super::run::{run, Metrics};
+use super::log::Metrics;
+use super::outcome::Outcome;
+use super::run::run;
 use crate::map::Costmap;
 use crate::scenario::file::Scenario;
 use rayon::prelude::*;
@@ -41,7 +43,7 @@ pub fn run_all(jobs: &[Job], threads: usize, tick: &(dyn Fn() + Sync)) -> Vec<Me
                 sc.planner.enable_multithreading = false;
                 let m = match run(&sc, cm.as_ref()) {
                     Ok(log) => log.metrics,
-                    Err(e) => failed(&sc, &format!("{}: {}", e.field, e.msg)),
+                    Err(e) => failed(&sc, &e.to_string()),
                 };
                 tick();
                 m
@@ -57,7 +59,8 @@ pub fn run_all(jobs: &[Job], threads: usize, tick: &(dyn Fn() + Sync)) -> Vec<Me
 fn failed(sc: &Scenario, reason: &str) -> Metrics {
     Metrics {
         scenario: sc.name.clone(),
-        outcome: "rejected".into(),
+        outcome: Outcome::Rejected,
+        stop: None,
         reason: reason.into(),
         reached_goal: false,
         collision: false,
@@ -81,7 +84,7 @@ pub fn summarize(metrics: &[Metrics]) -> Summary {
         runs: metrics.len(),
         reached_goal: metrics.iter().filter(|m| m.reached_goal).count(),
         collisions: metrics.iter().filter(|m| m.collision).count(),
-        safe_stops: metrics.iter().filter(|m| m.outcome == "safe_stop").count(),
+        safe_stops: metrics.iter().filter(|m| m.outcome == Outcome::SafeStop).count(),
         cycle_ms_p99: metrics.iter().map(|m| m.cycle_ms.p99).fold(0.0, f64::max),
         failed_seeds: metrics
             .iter()

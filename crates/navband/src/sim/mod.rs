@@ -1,12 +1,15 @@
-//! The closed-loop simulator: vehicle models, the ground-truth world, the planning loop with its
-//! safety behaviours, and seeded random scenarios for batch runs.
+//! The closed-loop simulator: the plant loop around the navigator (true obstacles, simulated
+//! perception, the vehicle model with the plant's limits, collision checks), its logs and
+//! outcomes, and seeded random scenarios for batch runs.
 
 pub mod batch;
-mod escape;
+mod log;
+mod outcome;
 pub mod perceive;
 pub mod random;
-pub mod run;
-pub mod vehicle;
+mod run;
 pub mod world;
 
-pub use run::{run, Metrics, RunLog};
+pub use log::{CycleSnap, Metrics, RunLog, StepRow};
+pub use outcome::{Outcome, RunStop, SimError};
+pub use run::{nav_params, run};

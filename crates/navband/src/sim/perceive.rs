@@ -9,7 +9,7 @@ use crate::map::{Costmap, GridInfo};
 use crate::obstacle::extract::ExtractParams;
 use crate::obstacle::{ObstacleMotion, Shape};
 use crate::scenario::file::{PerceptionKind, SimSpec};
-use crate::teb::TebObstacle;
+use crate::obstacle::PredictedObstacle;
 use crate::track::perception::{CostmapPerception, PerceivedShape};
 use crate::track::sensor::{CentroidSensor, CostmapSensor};
 use crate::track::{Tracker, TrackerParams};
@@ -70,7 +70,7 @@ impl Perceiver {
     }
 
     /// The obstacles as perceived now, `dt` [s] after the previous call.
-    pub fn perceive(&mut self, truth: &[TrueObstacle], dt: f64) -> Vec<TebObstacle> {
+    pub fn perceive(&mut self, truth: &[TrueObstacle], dt: f64) -> Vec<PredictedObstacle> {
         match self {
             Self::Truth => truth.iter().map(true_obstacle).collect(),
             Self::Centroids(sensor, tracker) => {
@@ -82,9 +82,9 @@ impl Perceiver {
                     .map(|tr| {
                         let shape = Shape::Circle { radius: tr.radius };
                         if tr.moving {
-                            TebObstacle::moving(shape, cv(tr.position(), tr.velocity()))
+                            PredictedObstacle::moving(shape, cv(tr.position(), tr.velocity()))
                         } else {
-                            TebObstacle::fixed(shape, tr.position())
+                            PredictedObstacle::fixed(shape, tr.position())
                         }
                     })
                     .collect()
@@ -100,17 +100,17 @@ impl Perceiver {
                         PerceivedShape::Circle(_, r) => {
                             let shape = Shape::Circle { radius: r };
                             match po.motion {
-                                ObstacleMotion::Static { position } => TebObstacle::fixed(shape, position),
+                                ObstacleMotion::Static { position } => PredictedObstacle::fixed(shape, position),
                                 ObstacleMotion::ConstantAcceleration { position, velocity, .. } => {
-                                    TebObstacle::moving(shape, cv(position, velocity))
+                                    PredictedObstacle::moving(shape, cv(position, velocity))
                                 }
-                                m => TebObstacle::moving(shape, m),
+                                m => PredictedObstacle::moving(shape, m),
                             }
                         }
                         PerceivedShape::Polygon(v) => {
                             let c = v.iter().fold(Vec2::default(), |a, &p| a + p) * (1.0 / v.len().max(1) as f64);
                             let vertices = v.iter().map(|&p| p - c).collect();
-                            TebObstacle::fixed(Shape::Polygon { vertices }, c)
+                            PredictedObstacle::fixed(Shape::Polygon { vertices }, c)
                         }
                     })
                     .collect()
@@ -126,9 +126,9 @@ fn cv(position: Vec2, velocity: Vec2) -> ObstacleMotion {
 }
 
 /// A true obstacle as the planner is told it: its declared motion from now.
-fn true_obstacle(o: &TrueObstacle) -> TebObstacle {
+fn true_obstacle(o: &TrueObstacle) -> PredictedObstacle {
     if !o.moving() {
-        return TebObstacle::fixed(o.shape.clone(), o.position);
+        return PredictedObstacle::fixed(o.shape.clone(), o.position);
     }
     let motion = if o.acceleration.norm() > 1e-12 {
         ObstacleMotion::ConstantAcceleration {
@@ -139,5 +139,5 @@ fn true_obstacle(o: &TrueObstacle) -> TebObstacle {
     } else {
         cv(o.position, o.velocity)
     };
-    TebObstacle::moving(o.shape.clone(), motion)
+    PredictedObstacle::moving(o.shape.clone(), motion)
 }

@@ -94,6 +94,7 @@ pub fn scenario(seed: u64, index: u64) -> Scenario {
         vehicle: VehicleSpec {
             kinematics: Kinematics::DiffDrive,
             footprint: Footprint::Circular { radius: 0.2 },
+            plant_limits: None,
         },
         obstacles,
         via_points: Vec::new(),

@@ -3,7 +3,7 @@
 //! matrix JᵀJ — what the optimiser's Levenberg-Marquardt iterations solve with.
 
 use super::band::Band;
-use super::optimizer::Context;
+use super::problem::Context;
 use super::params::TebParams;
 use super::solver::BandMatrix;
 use super::terms::{self, pdt, px, Sink};
@@ -230,7 +230,7 @@ mod tests {
     use crate::geom::Pose2;
     use crate::geom::Vec2;
     use crate::obstacle::{ObstacleMotion, Shape};
-    use crate::teb::optimizer::TebObstacle;
+    use crate::obstacle::PredictedObstacle;
     use rand::{Rng, SeedableRng};
 
     #[allow(clippy::needless_range_loop)]
@@ -254,8 +254,8 @@ mod tests {
             ..TebParams::default()
         };
         let obstacles = [
-            TebObstacle::fixed(Shape::Circle { radius: 0.1 }, Vec2::new(0.2, 0.45)),
-            TebObstacle::moving(
+            PredictedObstacle::fixed(Shape::Circle { radius: 0.1 }, Vec2::new(0.2, 0.45)),
+            PredictedObstacle::moving(
                 Shape::Point,
                 ObstacleMotion::ConstantAcceleration {
                     position: Vec2::new(1.0, -0.5),
@@ -278,6 +278,7 @@ mod tests {
             field: None,
             via_points: &[Vec2::new(0.5, 0.1)],
             deadline: None,
+            budget: crate::teb::Budget::of(&params),
         };
         let weights: Vec<f64> = (0..band.dts.len()).map(|k| band.density_weight(k, true, 1.0)).collect();
         let stage = Stage::teb(&params);

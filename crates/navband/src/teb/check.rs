@@ -3,7 +3,7 @@
 //! most 5 cm apart, footprint included), and a time-scaling pass that makes the limits hold.
 
 use super::band::Band;
-use super::optimizer::TebObstacle;
+use crate::obstacle::PredictedObstacle;
 use super::params::TebParams;
 use super::terms::velocity::{speed, turn_rate};
 use crate::geom::{normalize_angle, Pose2};
@@ -62,7 +62,7 @@ fn accelerations(b: &Band, vw: &[(f64, f64)], v0: (f64, f64), free_goal_vel: boo
 /// sampling each interval at most `step` [m] (and 0.05 rad) apart with interpolated poses.
 pub fn dense_clearance_with(
     b: &Band,
-    obstacles: &[TebObstacle],
+    obstacles: &[PredictedObstacle],
     field: Option<&crate::map::DistanceField>,
     footprint: &Footprint,
     step: f64,
@@ -107,7 +107,7 @@ pub fn dense_clearance_with(
 /// obstacle at its predicted position at that instant and from the walls of `field`.
 pub fn dense_predicted_clearance(
     b: &Band,
-    obstacles: &[TebObstacle],
+    obstacles: &[PredictedObstacle],
     field: Option<&crate::map::DistanceField>,
     footprint: &Footprint,
     dt: f64,
@@ -119,7 +119,7 @@ pub fn dense_predicted_clearance(
 /// obstacles and walls alone [m]: (static, all).
 pub fn dense_clearances(
     b: &Band,
-    obstacles: &[TebObstacle],
+    obstacles: &[PredictedObstacle],
     field: Option<&crate::map::DistanceField>,
     footprint: &Footprint,
     dt: f64,
@@ -175,7 +175,7 @@ pub fn dense_clearances(
 
 /// Dense clearance [m] of a point (or circle of `radius`) moving along the band from the
 /// obstacles, sampling each interval at most `step` [m] apart.
-pub fn dense_clearance(b: &Band, obstacles: &[TebObstacle], radius: f64, step: f64) -> f64 {
+pub fn dense_clearance(b: &Band, obstacles: &[PredictedObstacle], radius: f64, step: f64) -> f64 {
     let fp = if radius > 0.0 {
         Footprint::Circular { radius }
     } else {
@@ -236,14 +236,14 @@ pub fn figures(
     b: &Band,
     p: &TebParams,
     v0: (f64, f64),
-    obstacles: &[TebObstacle],
+    obstacles: &[PredictedObstacle],
     field: Option<&crate::map::DistanceField>,
     footprint: &Footprint,
 ) -> Figures {
     let lim = limits(b, p, v0);
     // One pass over time gives both clearances; frozen moving obstacles need their own.
     let (fixed, min_predicted_clearance_m) = dense_clearances(b, obstacles, field, footprint, 0.05);
-    let min_clearance_m = if obstacles.iter().any(TebObstacle::is_dynamic) && !p.include_dynamic_obstacles {
+    let min_clearance_m = if obstacles.iter().any(PredictedObstacle::is_dynamic) && !p.include_dynamic_obstacles {
         dense_clearance_with(b, obstacles, field, footprint, 0.05)
     } else {
         fixed

@@ -4,13 +4,13 @@
 //! paper's static scenario). Each blocking obstacle gets a waypoint beside it, on the side the
 //! line already passes, until the polyline is clear.
 
-use super::optimizer::TebObstacle;
+use crate::obstacle::PredictedObstacle;
 use super::terms::obstacle::clearance;
 use crate::geom::Vec2;
 
 /// The largest shortfall of the polyline's clearance, sampled every 5 cm, below each obstacle's
 /// `clears` [m], with the obstacle and segment.
-fn worst(path: &[Vec2], obstacles: &[TebObstacle], radius: f64, clears: &[f64]) -> Option<(f64, usize, usize)> {
+fn worst(path: &[Vec2], obstacles: &[PredictedObstacle], radius: f64, clears: &[f64]) -> Option<(f64, usize, usize)> {
     let mut best: Option<(f64, usize, usize)> = None;
     for s in 0..path.len() - 1 {
         let (a, b) = (path[s], path[s + 1]);
@@ -32,7 +32,7 @@ fn worst(path: &[Vec2], obstacles: &[TebObstacle], radius: f64, clears: &[f64]) 
 /// a few waypoints can achieve it (at most 8); the straight line when it is already clear. Each
 /// waypoint stands 1.1 times the clearance (plus the obstacle's extent) from the obstacle: a
 /// margin for the corner the optimiser rounds.
-pub fn detour(start: Vec2, goal: Vec2, obstacles: &[TebObstacle], radius: f64, clears: &[f64]) -> Vec<Vec2> {
+pub fn detour(start: Vec2, goal: Vec2, obstacles: &[PredictedObstacle], radius: f64, clears: &[f64]) -> Vec<Vec2> {
     let mut path = vec![start, goal];
     for _ in 0..8 {
         let Some((short, j, s)) = worst(&path, obstacles, radius, clears) else {
@@ -66,7 +66,7 @@ pub fn detour(start: Vec2, goal: Vec2, obstacles: &[TebObstacle], radius: f64, c
 /// [m/s] comes closest to it: moving obstacles are replaced by a static copy at that predicted
 /// position (static ones are kept), so that a detour or keypoints can be placed around the
 /// encounter rather than around where the obstacle starts.
-pub fn encounters(start: Vec2, goal: Vec2, obstacles: &[TebObstacle], speed: f64) -> Vec<TebObstacle> {
+pub fn encounters(start: Vec2, goal: Vec2, obstacles: &[PredictedObstacle], speed: f64) -> Vec<PredictedObstacle> {
     let len = start.dist(goal);
     let horizon = len / speed.max(1e-3) + 2.0;
     let steps = ((horizon / 0.1).ceil() as usize).max(1);
@@ -88,7 +88,7 @@ pub fn encounters(start: Vec2, goal: Vec2, obstacles: &[TebObstacle], speed: f64
                 .map(|i| i as f64 * horizon / steps as f64)
                 .min_by(|&a, &b| robot(a).dist(o.at(a)).total_cmp(&robot(b).dist(o.at(b))))
                 .unwrap_or(0.0);
-            TebObstacle::fixed(o.shape.clone(), o.at(best))
+            PredictedObstacle::fixed(o.shape.clone(), o.at(best))
         })
         .collect()
 }
@@ -122,7 +122,7 @@ mod tests {
 
     #[test]
     fn goes_around_an_obstacle_on_the_line() {
-        let obs = [TebObstacle::fixed(Shape::Point, Vec2::new(-2.0, 0.0))];
+        let obs = [PredictedObstacle::fixed(Shape::Point, Vec2::new(-2.0, 0.0))];
         let p = detour(Vec2::new(-4.0, 0.0), Vec2::new(4.0, 0.0), &obs, 0.0, &[0.6]);
         assert!(p.len() >= 3);
         let (short, _, _) = worst(&p, &obs, 0.0, &[0.6]).unwrap();

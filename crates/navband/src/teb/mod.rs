@@ -7,13 +7,17 @@ mod band;
 pub mod check;
 pub mod init;
 pub mod optimizer;
+mod local;
 mod params;
 mod penalty;
 mod planner;
+mod problem;
 pub mod solver;
 pub mod terms;
 
 pub use band::Band;
-pub use optimizer::TebObstacle;
+
 pub use params::{TebParamError, TebParams};
-pub use planner::{Plan, Request, Status, TebPlanner};
+pub(crate) use local::INFEASIBLE_COST;
+pub use local::{run_cycles, Budget, Candidate, LocalPlan, LocalPlanner, TimedCycles};
+pub use planner::{Infeasibility, Plan, Request, Status, TebPlanner};

@@ -3,84 +3,12 @@
 //! [`Workspace`] and are reused across calls.
 
 use super::assemble::{evaluate, Scratch, Stage};
+pub use super::problem::Context;
 use super::band::Band;
-use super::params::TebParams;
 use super::solver::BandMatrix;
 use super::terms::{pdt, px};
-use crate::geom::{normalize_angle, Vec2};
-use crate::obstacle::{ObstacleMotion, Shape};
-
-/// An obstacle as the optimiser sees it: a shape at a position, and how it moves from there.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TebObstacle {
-    /// Shape about `position`.
-    pub shape: Shape,
-    /// Position at the planning epoch t = 0 [m].
-    pub position: Vec2,
-    /// Predicted motion from the planning epoch; None for a static obstacle.
-    pub motion: Option<ObstacleMotion>,
-}
-
-impl TebObstacle {
-    /// A static obstacle of `shape` at `position` [m].
-    pub fn fixed(shape: Shape, position: Vec2) -> Self {
-        Self {
-            shape,
-            position,
-            motion: None,
-        }
-    }
-
-    /// An obstacle of `shape` moving by `motion` (times from the planning epoch).
-    pub fn moving(shape: Shape, motion: ObstacleMotion) -> Self {
-        let position = motion.position_at(0.0);
-        let motion = match motion {
-            ObstacleMotion::Static { .. } => None,
-            m => Some(m),
-        };
-        Self {
-            shape,
-            position,
-            motion,
-        }
-    }
-
-    /// Whether the obstacle moves.
-    pub fn is_dynamic(&self) -> bool {
-        self.motion.is_some()
-    }
-
-    /// Predicted position at time `t` after the planning epoch [m].
-    pub fn at(&self, t: f64) -> Vec2 {
-        self.motion.as_ref().map_or(self.position, |m| m.position_at(t))
-    }
-
-    /// Predicted velocity at time `t` [m/s].
-    pub fn velocity(&self, t: f64) -> Vec2 {
-        self.motion.as_ref().map_or(Vec2::default(), |m| m.velocity_at(t))
-    }
-}
-
-/// What the optimisation needs besides the band.
-#[derive(Debug, Clone, Copy)]
-pub struct Context<'a> {
-    /// Parameters.
-    pub params: &'a TebParams,
-    /// Obstacles.
-    pub obstacles: &'a [TebObstacle],
-    /// The vehicle's footprint.
-    pub footprint: &'a crate::vehicle::Footprint,
-    /// Velocity at the start: forward speed [m/s] and turn rate [rad/s].
-    pub start_vel: (f64, f64),
-    /// Minimum turning radius [m] (0: differential drive).
-    pub r_min: f64,
-    /// The walls of a map as a signed distance field, if any.
-    pub field: Option<&'a crate::map::DistanceField>,
-    /// Via-points the band should pass [m].
-    pub via_points: &'a [Vec2],
-    /// Stop with the best band so far once this instant has passed.
-    pub deadline: Option<std::time::Instant>,
-}
+use crate::geom::normalize_angle;
+use crate::obstacle::PredictedObstacle;
 
 impl Workspace {
     /// Forgets what a warm start carries over (damping, adapted weights): for a cold band.
@@ -151,7 +79,7 @@ pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats 
     // Every outer iteration starts from the damping the previous cycle's first one ended with
     // (light damping for a cold band): a warm band then needs few rejected steps.
     let lambda_start = if ws.lambda0 > 0.0 { ws.lambda0 } else { 1e-4 };
-    for outer in 0..p.no_outer_iterations {
+    for outer in 0..ctx.budget.outer {
         let resized = p.teb_autosize
             && band.resize(
                 p.dt_ref,
@@ -204,7 +132,7 @@ fn inner_loop(
         .extend((0..n - 1).map(|k| band.density_weight(k, p.trajectory_density, p.trajectory_density_gain)));
     let dim = 4 * n - 1;
     // teb's behaviour: the pose times of the moving-obstacle terms are fixed for this stage.
-    let frozen = !p.dynamic_obstacle_time_derivative && ctx.obstacles.iter().any(TebObstacle::is_dynamic);
+    let frozen = !p.dynamic_obstacle_time_derivative && ctx.obstacles.iter().any(PredictedObstacle::is_dynamic);
     ws.frozen_t.clear();
     if frozen {
         ws.frozen_t.push(0.0);
@@ -213,7 +141,7 @@ fn inner_loop(
             ws.frozen_t.push(t);
         }
     }
-    for _inner in 0..p.no_inner_iterations {
+    for _inner in 0..ctx.budget.inner {
         if ctx.deadline.is_some_and(|d| std::time::Instant::now() >= d) {
             stats.deadline_hit = true;
             return true;

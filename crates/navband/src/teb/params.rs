@@ -242,6 +242,18 @@ pub enum TebParamError {
 }
 
 impl TebParams {
+    /// The vehicle limits these parameters promise, for the motion model of `kin` (m/s, rad/s,
+    /// m/s², rad/s²).
+    pub fn limits(&self, kin: crate::vehicle::Kinematics) -> crate::vehicle::Limits {
+        crate::vehicle::Limits::new(
+            self.max_vel_x,
+            self.max_vel_x_backwards,
+            self.max_vel_theta,
+            (self.acc_lim_x, self.acc_lim_theta),
+            kin,
+        )
+    }
+
     /// Checks every value; `source_name` names the origin in errors.
     pub fn validate(&self, source_name: &str) -> Result<(), TebParamError> {
         let bad = |name, expected, found: f64| {

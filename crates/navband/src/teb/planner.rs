@@ -4,43 +4,137 @@
 use super::band::Band;
 use super::check::{dense_clearance_with, dense_predicted_clearance, figures, stretch, time_scale, Figures};
 use super::init::{detour, encounters, push_out};
-use super::optimizer::{optimize, Context, OptStats, TebObstacle, Workspace};
+use super::local::Budget;
+use super::optimizer::{optimize, Context, OptStats, Workspace};
+use crate::obstacle::PredictedObstacle;
 use super::params::TebParams;
 use crate::geom::{Pose2, Vec2};
 use crate::vehicle::{Footprint, Kinematics};
 
-/// A planning request.
+/// A planning request: build it with [`Request::new`] and the `with_` methods.
 #[derive(Debug, Clone)]
 pub struct Request<'a> {
-    /// Start pose [m, rad].
+    /// Start pose (m, rad).
     pub start: Pose2,
-    /// Goal pose [m, rad].
+    /// Goal pose (m, rad).
     pub goal: Pose2,
-    /// Velocity at the start: forward speed [m/s], turn rate [rad/s].
+    /// Velocity at the start: forward speed (m/s), turn rate (rad/s).
     pub start_vel: (f64, f64),
     /// Obstacles.
-    pub obstacles: &'a [TebObstacle],
+    pub obstacles: &'a [PredictedObstacle],
     /// The vehicle's kinematics.
     pub kinematics: Kinematics,
     /// The vehicle's footprint.
     pub footprint: Footprint,
-    /// An initial path (e.g. the global plan) [m], or None for a straight line.
+    /// An initial path (e.g. the global plan) (m), or None for a straight line.
     pub initial_path: Option<&'a [Vec2]>,
     /// The walls of a map as a signed distance field, or None.
     pub field: Option<&'a crate::map::DistanceField>,
-    /// Via-points the band should pass [m] (weight_viapoint).
+    /// Via-points the band should pass (m) (weight_viapoint).
     pub via_points: &'a [Vec2],
     /// Wall-clock time by which the optimisation stops with the best band so far (None: none).
     pub deadline: Option<std::time::Instant>,
 }
 
+impl<'a> Request<'a> {
+    /// A request from `start` to `goal` (m, rad): at rest, no obstacles, differential drive with
+    /// a point footprint, a straight initial line, no walls, no via-points, no deadline.
+    pub fn new(start: Pose2, goal: Pose2) -> Self {
+        Self {
+            start,
+            goal,
+            start_vel: (0.0, 0.0),
+            obstacles: &[],
+            kinematics: Kinematics::DiffDrive,
+            footprint: Footprint::Point,
+            initial_path: None,
+            field: None,
+            via_points: &[],
+            deadline: None,
+        }
+    }
+
+    /// With the velocity at the start: forward speed v (m/s), turn rate ω (rad/s).
+    pub fn with_start_vel(mut self, v: f64, omega: f64) -> Self {
+        self.start_vel = (v, omega);
+        self
+    }
+
+    /// With the obstacles and their predicted motion.
+    pub fn with_obstacles(mut self, obstacles: &'a [PredictedObstacle]) -> Self {
+        self.obstacles = obstacles;
+        self
+    }
+
+    /// With the vehicle's kinematics and footprint.
+    pub fn with_vehicle(mut self, kinematics: Kinematics, footprint: Footprint) -> Self {
+        self.kinematics = kinematics;
+        self.footprint = footprint;
+        self
+    }
+
+    /// With an initial path (e.g. the rest of the global plan) (m); None: a straight line.
+    pub fn with_initial_path(mut self, path: Option<&'a [Vec2]>) -> Self {
+        self.initial_path = path;
+        self
+    }
+
+    /// With the walls of a map as a signed distance field.
+    pub fn with_field(mut self, field: Option<&'a crate::map::DistanceField>) -> Self {
+        self.field = field;
+        self
+    }
+
+    /// With via-points the band should pass (m).
+    pub fn with_via_points(mut self, via_points: &'a [Vec2]) -> Self {
+        self.via_points = via_points;
+        self
+    }
+
+    /// With a wall-clock instant at which the optimisation stops with the best band so far.
+    pub fn with_deadline(mut self, deadline: Option<std::time::Instant>) -> Self {
+        self.deadline = deadline;
+        self
+    }
+}
+
+/// Why a band is not feasible, with the figures.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Infeasibility {
+    /// A velocity or acceleration limit is exceeded by more than 1%.
+    Limits {
+        /// Largest relative excess over a limit (0.05: 5% over).
+        excess: f64,
+    },
+    /// The dense clearance (along the path, or over time from moving obstacles) is below
+    /// min_obstacle_dist, less 1%.
+    Clearance {
+        /// Smallest clearance of the band (m).
+        got_m: f64,
+        /// min_obstacle_dist (m).
+        needed_m: f64,
+    },
+}
+
+impl std::fmt::Display for Infeasibility {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Limits { excess } => write!(f, "limits exceeded by {:.1}%", 100.0 * excess),
+            Self::Clearance { got_m, needed_m } => {
+                write!(f, "clearance {got_m:.3} m below min_obstacle_dist {needed_m:.3} m")
+            }
+        }
+    }
+}
+
 /// Outcome of a plan.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Status {
     /// Limits hold within 1% and the clearance is at least min_obstacle_dist (less 1%).
     Ok,
-    /// A band was found but it violates something, said here.
-    Infeasible(String),
+    /// A band was found but it violates something, said here with the figures.
+    Infeasible(Infeasibility),
 }
 
 impl Status {
@@ -49,6 +143,14 @@ impl Status {
         match self {
             Self::Ok => "ok",
             Self::Infeasible(_) => "infeasible",
+        }
+    }
+
+    /// The reason, when infeasible.
+    pub fn infeasibility(&self) -> Option<Infeasibility> {
+        match self {
+            Self::Ok => None,
+            Self::Infeasible(i) => Some(*i),
         }
     }
 }
@@ -123,7 +225,7 @@ fn warm_clearance(b: &Band, req: &Request, p: &TebParams) -> f64 {
 
 /// Dense clearance of a warm band for `req`: over time when obstacles move, else along the path [m].
 fn dense_warm_clearance(b: &Band, req: &Request, p: &TebParams) -> f64 {
-    if p.include_dynamic_obstacles && req.obstacles.iter().any(TebObstacle::is_dynamic) {
+    if p.include_dynamic_obstacles && req.obstacles.iter().any(PredictedObstacle::is_dynamic) {
         dense_predicted_clearance(b, req.obstacles, req.field, &req.footprint, 0.05)
     } else {
         dense_clearance_with(b, req.obstacles, req.field, &req.footprint, 0.05)
@@ -133,8 +235,7 @@ fn dense_warm_clearance(b: &Band, req: &Request, p: &TebParams) -> f64 {
 /// The planner with its warm-start band and buffers.
 #[derive(Debug, Default)]
 pub struct TebPlanner {
-    /// Parameters in force.
-    pub params: TebParams,
+    params: TebParams,
     band: Option<Band>,
     /// Whether the last plan was ok (its warm band then gets only the cheap check by poses).
     last_ok: bool,
@@ -151,6 +252,11 @@ impl TebPlanner {
             last_ok: false,
             ws: Workspace::default(),
         })
+    }
+
+    /// The validated parameters in force.
+    pub fn params(&self) -> &TebParams {
+        &self.params
     }
 
     /// Forgets the warm-start band.
@@ -196,6 +302,13 @@ impl TebPlanner {
 
     /// Plans for `req`, warm-starting from the previous band when the goal is unchanged.
     pub fn plan(&mut self, req: &Request) -> Plan {
+        let budget = Budget::of(&self.params);
+        self.plan_with_budget(req, budget)
+    }
+
+    /// As [`Self::plan`], with `budget` iterations instead of the parameters' (the homotopy
+    /// planner gives its alternatives fewer).
+    pub fn plan_with_budget(&mut self, req: &Request, budget: Budget) -> Plan {
         let p = &self.params;
         let r_min = match req.kinematics {
             Kinematics::CarLike { min_turning_radius, .. } => min_turning_radius.max(p.min_turning_radius),
@@ -230,10 +343,11 @@ impl TebPlanner {
             field: req.field,
             via_points: req.via_points,
             deadline: req.deadline,
+            budget,
         };
         let stats = optimize(&mut band, &ctx, &mut self.ws);
         self.band = Some(band.clone());
-        let dynamic = p.include_dynamic_obstacles && req.obstacles.iter().any(TebObstacle::is_dynamic);
+        let dynamic = p.include_dynamic_obstacles && req.obstacles.iter().any(PredictedObstacle::is_dynamic);
         let mut out = band.clone();
         time_scale(&mut out, p, req.start_vel, 100);
         let mut figures = figures(&out, p, req.start_vel, req.obstacles, req.field, &req.footprint);
@@ -250,12 +364,14 @@ impl TebPlanner {
         }
         let clearance = figures.min_clearance_m.min(figures.min_predicted_clearance_m);
         let status = if figures.limit_violation > 0.01 {
-            Status::Infeasible(format!("limits exceeded by {:.1}%", 100.0 * figures.limit_violation))
+            Status::Infeasible(Infeasibility::Limits {
+                excess: figures.limit_violation,
+            })
         } else if clearance < 0.99 * p.min_obstacle_dist {
-            Status::Infeasible(format!(
-                "clearance {:.3} m below min_obstacle_dist {:.3} m",
-                clearance, p.min_obstacle_dist
-            ))
+            Status::Infeasible(Infeasibility::Clearance {
+                got_m: clearance,
+                needed_m: p.min_obstacle_dist,
+            })
         } else {
             Status::Ok
         };

@@ -1,4 +1,5 @@
-//! Vehicle models for planning: kinematics (differential drive or car-like) and footprints.
+//! Vehicle models: kinematics (differential drive or car-like), footprints, and the motion
+//! model that steps a vehicle state under a command within its limits.
 
 use serde::{Deserialize, Serialize};
 
@@ -58,3 +59,6 @@ pub enum Footprint {
 }
 
 mod footprint;
+pub mod model;
+
+pub use model::{Limits, VehicleState};

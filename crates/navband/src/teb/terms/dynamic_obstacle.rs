@@ -13,7 +13,7 @@
 use super::obstacle::ClearanceSpec;
 use super::{pdt, Sink};
 use crate::geom::Pose2;
-use crate::teb::optimizer::TebObstacle;
+use crate::obstacle::PredictedObstacle;
 use crate::teb::penalty::below;
 use crate::teb::solver::BANDWIDTH;
 use crate::vehicle::Footprint;
@@ -27,7 +27,7 @@ pub fn add(
     footprint: &Footprint,
     pose: Pose2,
     k: usize,
-    obstacle: &TebObstacle,
+    obstacle: &PredictedObstacle,
     t_k: f64,
     idx: [usize; 3],
     spec: &ClearanceSpec,
@@ -97,7 +97,7 @@ mod tests {
     /// under constant acceleration and a two-circle footprint.
     #[test]
     fn jacobian_over_pose_and_every_earlier_interval_matches_finite_differences() {
-        let o = TebObstacle::moving(
+        let o = PredictedObstacle::moving(
             Shape::Circle { radius: 0.1 },
             ObstacleMotion::ConstantAcceleration {
                 position: Vec2::new(0.5, -1.0),

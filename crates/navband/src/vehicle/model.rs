@@ -1,11 +1,12 @@
-//! Vehicle models of the simulator: the unicycle (differential drive) and the kinematic bicycle
-//! (car-like, with steering-angle and steering-rate limits), integrated exactly over a step with
-//! the commanded speeds reached within the acceleration limits. The model enforces the limits:
-//! whatever the planner commands, the vehicle never exceeds them.
+//! Vehicle motion models: the unicycle (differential drive) and the kinematic bicycle (car-like,
+//! with steering-angle and steering-rate limits), integrated exactly over a step with the
+//! commanded speeds reached within the acceleration limits. The model enforces its limits:
+//! whatever is commanded, the vehicle never exceeds them. The simulator's plant steps it with the
+//! plant's limits; the navigator rolls escape commands out through it with the planner's.
 
 use crate::geom::{normalize_angle, Pose2};
-use crate::teb::TebParams;
-use crate::vehicle::Kinematics;
+use super::Kinematics;
+use serde::{Deserialize, Serialize};
 
 /// The vehicle's state.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -20,8 +21,9 @@ pub struct VehicleState {
     pub steer: f64,
 }
 
-/// Limits the model enforces.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Limits the model enforces (teb's names).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct Limits {
     /// max_vel_x [m/s].
     pub max_vel_x: f64,
@@ -40,8 +42,9 @@ pub struct Limits {
 }
 
 impl Limits {
-    /// The limits of teb parameters; the steering angle from the minimum turning radius.
-    pub fn from_params(p: &TebParams, kin: Kinematics) -> Self {
+    /// The limits with the steering angle of `kin`: atan(wheelbase / min_turning_radius) for a
+    /// car-like vehicle (steering rate 1 rad/s), π/2 for differential drive.
+    pub fn new(max_vel_x: f64, max_vel_x_backwards: f64, max_vel_theta: f64, acc_lim: (f64, f64), kin: Kinematics) -> Self {
         let max_steer = match kin {
             Kinematics::CarLike {
                 min_turning_radius,
@@ -50,11 +53,11 @@ impl Limits {
             Kinematics::DiffDrive => std::f64::consts::FRAC_PI_2,
         };
         Self {
-            max_vel_x: p.max_vel_x,
-            max_vel_x_backwards: p.max_vel_x_backwards,
-            max_vel_theta: p.max_vel_theta,
-            acc_lim_x: p.acc_lim_x,
-            acc_lim_theta: p.acc_lim_theta,
+            max_vel_x,
+            max_vel_x_backwards,
+            max_vel_theta,
+            acc_lim_x: acc_lim.0,
+            acc_lim_theta: acc_lim.1,
             max_steer,
             max_steer_rate: 1.0,
         }
@@ -121,8 +124,7 @@ mod tests {
 
     #[test]
     fn limits_are_enforced_and_a_circle_closes() {
-        let p = TebParams::default();
-        let lim = Limits::from_params(&p, Kinematics::DiffDrive);
+        let lim = Limits::new(0.4, 0.2, 0.3, (0.5, 0.5), Kinematics::DiffDrive);
         let mut s = VehicleState::default();
         for _ in 0..10 {
             s = step(&s, (5.0, 5.0), 0.1, Kinematics::DiffDrive, &lim);
@@ -140,7 +142,7 @@ mod tests {
             min_turning_radius: 1.5,
             wheelbase: 0.5,
         };
-        let lim = Limits::from_params(&p, kin);
+        let lim = Limits::new(0.4, 0.2, 0.3, (0.5, 0.5), kin);
         let b = step(
             &VehicleState {
                 v: 0.4,

@@ -1,21 +1,22 @@
-//! The escape command of the closed loop: when standing still would lose the clearance to an
-//! obstacle coming at the vehicle and no band gets away, a constant command rolled out through
-//! the vehicle model may (backing off, turning away).
+//! The escape command: when standing still would lose the clearance to an obstacle coming at
+//! the robot and no band gets away, a constant command rolled out through the vehicle model may
+//! (backing off, turning away).
 
-use super::vehicle::{self, Limits, VehicleState};
 use crate::map::DistanceField;
+use crate::obstacle::PredictedObstacle;
 use crate::teb::check::dense_predicted_clearance;
+use crate::vehicle::model::{self as vehicle, Limits, VehicleState};
 
-/// The constant command (v [m/s], ω [rad/s]) out of backing at max_vel_x_backwards, half and
+/// The constant command (v (m/s), ω (rad/s)) out of backing at max_vel_x_backwards, half and
 /// full speed ahead, each straight or turning at ±max_vel_theta, whose roll-out through the
-/// vehicle model over `horizon` [s] keeps the largest predicted clearance [m] from the perceived
+/// vehicle model over `horizon` (s) keeps the largest predicted clearance (m) from the perceived
 /// obstacles, with that clearance.
 pub(crate) fn escape_command(
     state: &VehicleState,
     horizon: f64,
     kin: crate::vehicle::Kinematics,
     lim: &Limits,
-    obstacles: &[crate::teb::TebObstacle],
+    obstacles: &[PredictedObstacle],
     field: Option<&DistanceField>,
     fp: &crate::vehicle::Footprint,
 ) -> ((f64, f64), f64) {

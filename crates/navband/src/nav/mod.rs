@@ -1,0 +1,21 @@
+//! The navigation controller a robot embeds: [`Navigator`] turns odometry and predicted
+//! obstacles into a velocity [`Command`] every control cycle. It owns the global re-planning on
+//! the map and the rest of the path that seeds the local band, the local goal (teb's shrink-horizon
+//! backup), the local planner ([`crate::teb::LocalPlanner`]: the single band or the homotopy-class
+//! planner), the choice between following a band, evading, an escape command and a safe stop, the
+//! oscillation recovery, the detection of a robot that makes no progress, and the goal check.
+//!
+//! It knows nothing of the simulator: `sim::run` is one plant loop around it; a ROS node or a
+//! Python binding is another.
+
+mod command;
+mod escape;
+mod navigator;
+mod params;
+mod progress;
+mod route;
+mod select;
+
+pub use command::{Blockage, Command, Mode, Odometry, StopReason};
+pub use navigator::{Cycle, NavError, NavStats, Navigator};
+pub use params::{LocalPlannerKind, NavParams};

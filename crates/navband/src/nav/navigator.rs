@@ -1,0 +1,450 @@
+//! The navigator's cycle: goal check, route, local goal, local plan under the compute deadline,
+//! the choice of command, the shrink-horizon backup, the oscillation recovery and the detection
+//! of a robot that makes no progress.
+
+use super::command::{xy, Blockage, Command, Mode, Odometry, StopReason};
+use super::params::{LocalPlannerKind, NavParams};
+use super::progress::Progress;
+use super::route::{narrow_passage, Route};
+use super::select::{choose, Choice, Situation};
+use crate::geom::{normalize_angle, Pose2, Vec2};
+use crate::global::GlobalPlanner;
+use crate::homotopy::HomotopyPlanner;
+use crate::map::{Costmap, DistanceField};
+use crate::obstacle::PredictedObstacle;
+use crate::teb::{run_cycles, LocalPlan, LocalPlanner, Request, TebParamError, TebParams, TebPlanner};
+use crate::vehicle::{Footprint, Kinematics, Limits, VehicleState};
+use std::time::{Duration, Instant};
+
+/// Share of the cycle's deadline the optimisation may use; the band checks take the rest.
+const OPTIMISATION_SHARE: f64 = 0.8;
+/// The robot counts as at rest below this speed (m/s).
+const AT_REST_MPS: f64 = 1e-3;
+
+/// Why a navigator cannot be built or a goal cannot be taken, naming the field.
+#[derive(Debug, thiserror::Error)]
+pub enum NavError {
+    /// Bad planner parameters.
+    #[error("planner: {0}")]
+    Planner(#[from] TebParamError),
+    /// Bad navigator or global planner parameters.
+    #[error("navigator: {0}")]
+    Params(String),
+    /// The goal lies inside a wall of the map.
+    #[error("goal: the goal ({x:.2}, {y:.2}) is inside a wall of the map")]
+    GoalInWall {
+        /// Goal x (m).
+        x: f64,
+        /// Goal y (m).
+        y: f64,
+    },
+    /// No global path from the robot to the goal on the map.
+    #[error("goal: no global path from ({x:.2}, {y:.2}) to the goal on the map")]
+    NoGlobalPath {
+        /// Start x (m).
+        x: f64,
+        /// Start y (m).
+        y: f64,
+    },
+    /// A route was asked for before a goal was set.
+    #[error("goal: no goal set")]
+    NoGoal,
+}
+
+/// Counters over the navigator's life.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct NavStats {
+    /// Planning cycles.
+    pub cycles: usize,
+    /// Cycles whose planning ran past deadline_ms.
+    pub deadline_misses: usize,
+    /// Cycles in which the deadline cut an optimisation short.
+    pub deadline_stops: usize,
+    /// Times the robot entered a safe stop (or an escape).
+    pub safe_stops: usize,
+    /// Times the oscillation recovery reset the candidates.
+    pub oscillation_recoveries: usize,
+    /// Times the shrink-horizon backup set a nearer goal.
+    pub shrink_horizon_backups: usize,
+}
+
+/// What the last cycle planned and chose.
+#[derive(Debug, Clone)]
+pub struct Cycle {
+    /// The local planner's candidates.
+    pub plan: LocalPlan,
+    /// Index of the followed candidate in `plan.candidates`, when a band is followed.
+    pub followed: Option<usize>,
+    /// Wall time of the cycle's planning (ms).
+    pub compute_ms: f64,
+}
+
+/// The navigation controller (module docs: [`crate::nav`]).
+pub struct Navigator {
+    params: NavParams,
+    kinematics: Kinematics,
+    footprint: Footprint,
+    limits: Limits,
+    map: Option<(Costmap, DistanceField, GlobalPlanner)>,
+    local: Box<dyn LocalPlanner>,
+    goal: Option<Pose2>,
+    route: Route,
+    /// Shrink-horizon backup: a nearer goal on the last band, and until when it holds (s).
+    local_goal: Option<(Pose2, f64)>,
+    in_stop: bool,
+    infeasible_since: Option<f64>,
+    given_up: Option<StopReason>,
+    progress: Progress,
+    stats: NavStats,
+    last: Option<Cycle>,
+}
+
+impl std::fmt::Debug for Navigator {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Navigator")
+            .field("goal", &self.goal)
+            .field("stats", &self.stats)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Navigator {
+    /// A navigator for a vehicle of `kinematics` and `footprint` driven by `planner` (teb's
+    /// parameters) and `params`, on `map` (walls and the global planner), if any.
+    pub fn new(
+        planner: TebParams,
+        params: NavParams,
+        kinematics: Kinematics,
+        footprint: Footprint,
+        map: Option<Costmap>,
+    ) -> Result<Self, NavError> {
+        params.validate().map_err(NavError::Params)?;
+        let limits = planner.limits(kinematics);
+        let local: Box<dyn LocalPlanner> = match params.local_planner {
+            LocalPlannerKind::Teb => Box::new(TebPlanner::new(planner)?),
+            LocalPlannerKind::Homotopy => Box::new(HomotopyPlanner::new(planner)?),
+        };
+        let map = match map {
+            Some(cm) => {
+                let g = GlobalPlanner::new(params.global.clone()).map_err(|e| NavError::Params(e.to_string()))?;
+                let field = DistanceField::from_costmap(&cm, true);
+                Some((cm, field, g))
+            }
+            None => None,
+        };
+        Ok(Self {
+            params,
+            kinematics,
+            footprint,
+            limits,
+            map,
+            local,
+            goal: None,
+            route: Route::default(),
+            local_goal: None,
+            in_stop: false,
+            infeasible_since: None,
+            given_up: None,
+            progress: Progress::default(),
+            stats: NavStats::default(),
+            last: None,
+        })
+    }
+
+    /// Sets (or replaces) the goal (m, rad); fails when it lies inside a wall of the map.
+    pub fn set_goal(&mut self, goal: Pose2) -> Result<(), NavError> {
+        if let Some((_, field, _)) = &self.map {
+            if self.footprint.field_clearance(goal, field).0 <= 0.0 {
+                return Err(NavError::GoalInWall { x: goal.x, y: goal.y });
+            }
+        }
+        self.goal = Some(goal);
+        self.route = Route::default();
+        self.local_goal = None;
+        self.given_up = None;
+        self.infeasible_since = None;
+        self.progress.clear();
+        Ok(())
+    }
+
+    /// Cancels the goal: every later cycle commands a stop (`Cancelled`) until a new goal is set.
+    pub fn cancel(&mut self) {
+        self.given_up = Some(StopReason::Cancelled);
+    }
+
+    /// The goal in force.
+    pub fn goal(&self) -> Option<Pose2> {
+        self.goal
+    }
+
+    /// Plans the global route from `from` now (s) — a robot that wants to know before it
+    /// drives off; [`Self::update`] plans it otherwise. Without a map there is no route (Ok).
+    pub fn plan_route(&mut self, from: Pose2, now_s: f64) -> Result<(), NavError> {
+        let goal = self.goal.ok_or(NavError::NoGoal)?;
+        if let Some((cm, _, g)) = &mut self.map {
+            if !self.route.plan(g, cm, from, goal, now_s) {
+                return Err(NavError::NoGlobalPath { x: from.x, y: from.y });
+            }
+        }
+        Ok(())
+    }
+
+    /// The global route's points (m), when planned.
+    pub fn route(&self) -> Option<&[Vec2]> {
+        self.route.path.as_deref()
+    }
+
+    /// The walls of the map as a signed distance field, if there is a map.
+    pub fn field(&self) -> Option<&DistanceField> {
+        self.map.as_ref().map(|m| &m.1)
+    }
+
+    /// Whether `odom` is within xy_goal_tolerance and yaw_goal_tolerance of the goal.
+    pub fn goal_reached(&self, odom: &Odometry) -> bool {
+        let p = self.local.params();
+        self.goal.is_some_and(|g| {
+            odom.pose.pos().dist(g.pos()) <= p.xy_goal_tolerance
+                && normalize_angle(odom.pose.theta - g.theta).abs() <= p.yaw_goal_tolerance
+        })
+    }
+
+    /// The planner parameters in force.
+    pub fn planner_params(&self) -> &TebParams {
+        self.local.params()
+    }
+
+    /// Counters so far.
+    pub fn stats(&self) -> &NavStats {
+        &self.stats
+    }
+
+    /// What the last planning cycle planned and chose.
+    pub fn last_cycle(&self) -> Option<&Cycle> {
+        self.last.as_ref()
+    }
+
+    /// One control cycle at `now_s` (s): the command for the robot at `odom` among `obstacles`
+    /// (their motion predicted from now).
+    pub fn update(&mut self, now_s: f64, odom: &Odometry, obstacles: &[PredictedObstacle]) -> Command {
+        let Some(goal) = self.goal else {
+            return Command::stop(Mode::SafeStop(StopReason::NoGoal));
+        };
+        if self.goal_reached(odom) {
+            return Command::stop(Mode::Reached);
+        }
+        if let Some(r) = self.given_up {
+            return Command::stop(Mode::SafeStop(r));
+        }
+        if !self.refresh_route(now_s, odom.pose, goal) {
+            return self.give_up(StopReason::NoGlobalPath);
+        }
+        let plan_goal = self.local_goal(now_s, odom.pose).unwrap_or(goal);
+        let out = self.plan_local(now_s, odom, plan_goal, obstacles);
+        let state = self.state_of(odom);
+        let choice = {
+            let s = Situation {
+                params: self.local.params(),
+                state,
+                kinematics: self.kinematics,
+                footprint: &self.footprint,
+                limits: &self.limits,
+                obstacles,
+                field: self.field(),
+            };
+            choose(&out.plan, &s)
+        };
+        let cmd = self.command_of(now_s, odom, &out.plan, choice);
+        let followed = match choice {
+            Choice::Follow { k, .. } | Choice::Evade(k) => Some(k),
+            _ => None,
+        };
+        self.last = Some(Cycle { followed, ..out });
+        if cmd.is_final() {
+            return cmd;
+        }
+        self.watch_progress(now_s, odom, goal, obstacles).unwrap_or(cmd)
+    }
+
+    fn state_of(&self, odom: &Odometry) -> VehicleState {
+        let steer = match self.kinematics {
+            Kinematics::CarLike { wheelbase, .. } if odom.v.abs() > 1e-6 => (wheelbase * odom.omega / odom.v).atan(),
+            _ => 0.0,
+        };
+        VehicleState {
+            pose: odom.pose,
+            v: odom.v,
+            omega: odom.omega,
+            steer,
+        }
+    }
+
+    /// Plans or re-plans the route when due; false when there is a map but no path.
+    fn refresh_route(&mut self, now_s: f64, at: Pose2, goal: Pose2) -> bool {
+        let Some((cm, _, g)) = &mut self.map else {
+            return true;
+        };
+        let rate = self.params.global_rate;
+        let due = self.route.path.is_none() || (rate > 0.0 && now_s - self.route.planned_s >= 1.0 / rate);
+        if due {
+            // A failed re-plan keeps the previous path.
+            self.route.plan(g, cm, at, goal, now_s);
+        }
+        self.route.path.is_some()
+    }
+
+    /// The shrink-horizon goal while it holds (it lapses at its time or when the robot is near it).
+    fn local_goal(&mut self, now_s: f64, at: Pose2) -> Option<Pose2> {
+        let tol = self.local.params().xy_goal_tolerance;
+        if let Some((g, until)) = self.local_goal {
+            if now_s >= until || at.pos().dist(g.pos()) <= 2.0 * tol {
+                self.local_goal = None;
+            }
+        }
+        self.local_goal.map(|g| g.0)
+    }
+
+    /// The local planner's cycle under the deadline, seeded with the rest of the route.
+    fn plan_local(&mut self, now_s: f64, odom: &Odometry, goal: Pose2, obstacles: &[PredictedObstacle]) -> Cycle {
+        let rest = if self.local_goal.is_some() {
+            None
+        } else {
+            self.route.rest(odom.pose.pos())
+        };
+        let t0 = Instant::now();
+        let budget = Duration::from_secs_f64(OPTIMISATION_SHARE * self.params.deadline_ms * 1e-3);
+        let field = self.map.as_ref().map(|m| &m.1);
+        let req = Request::new(odom.pose, goal)
+            .with_start_vel(odom.v, odom.omega)
+            .with_obstacles(obstacles)
+            .with_vehicle(self.kinematics, self.footprint.clone())
+            .with_initial_path(rest.as_deref())
+            .with_field(field)
+            .with_deadline(Some(t0 + budget));
+        let timed = run_cycles(self.local.as_mut(), &req, now_s, 1);
+        let compute_ms = timed.ms[0];
+        self.stats.cycles += 1;
+        if compute_ms > self.params.deadline_ms {
+            self.stats.deadline_misses += 1;
+        }
+        if timed.last.deadline_hit() {
+            self.stats.deadline_stops += 1;
+        }
+        Cycle {
+            plan: timed.last,
+            followed: None,
+            compute_ms,
+        }
+    }
+
+    /// The command of `choice`; a stop also starts the shrink-horizon backup and, after
+    /// blocked_after_s at rest, gives up.
+    fn command_of(&mut self, now_s: f64, odom: &Odometry, out: &LocalPlan, choice: Choice) -> Command {
+        let follow = |k: usize, mode: Mode| {
+            let (v, omega, steering) = out.candidates[k].plan.command(self.kinematics);
+            Command { v, omega, steering, mode }
+        };
+        match choice {
+            Choice::Follow { k, feasible } => {
+                self.in_stop = false;
+                self.infeasible_since = None;
+                return follow(
+                    k,
+                    Mode::Follow {
+                        class: out.candidates[k].id,
+                        feasible,
+                    },
+                );
+            }
+            Choice::Evade(k) => {
+                self.in_stop = false;
+                self.infeasible_since = None;
+                return follow(
+                    k,
+                    Mode::Evade {
+                        class: out.candidates[k].id,
+                    },
+                );
+            }
+            Choice::Escape(_) | Choice::Stop => {}
+        }
+        if !self.in_stop {
+            self.stats.safe_stops += 1;
+            self.in_stop = true;
+        }
+        let best = out.best();
+        let p = self.local.params();
+        // Shrink the horizon: plan for a while to the pose halfway along the band.
+        let n = best.band.len();
+        if p.shrink_horizon_backup && self.local_goal.is_none() && n >= 6 {
+            let mid = best.band.poses[n / 2];
+            if mid.pos().dist(odom.pose.pos()) > 0.5 {
+                self.local_goal = Some((mid, now_s + p.shrink_horizon_min_duration));
+                self.stats.shrink_horizon_backups += 1;
+            }
+        }
+        let infeasibility = best.status.infeasibility();
+        let since = *self.infeasible_since.get_or_insert(now_s);
+        if now_s - since >= self.params.blocked_after_s && odom.v.abs() < AT_REST_MPS {
+            return self.give_up(StopReason::Blocked {
+                for_s: self.params.blocked_after_s,
+                infeasibility,
+            });
+        }
+        match choice {
+            Choice::Escape((v, omega)) => Command {
+                v,
+                omega,
+                steering: None,
+                mode: Mode::Escape,
+            },
+            _ => Command::stop(Mode::SafeStop(StopReason::NoFeasibleBand { infeasibility })),
+        }
+    }
+
+    fn give_up(&mut self, r: StopReason) -> Command {
+        self.given_up = Some(r);
+        Command::stop(Mode::SafeStop(r))
+    }
+
+    /// The oscillation recovery, and the no-progress stop with what blocks the robot.
+    fn watch_progress(
+        &mut self,
+        now_s: f64,
+        odom: &Odometry,
+        goal: Pose2,
+        obstacles: &[PredictedObstacle],
+    ) -> Option<Command> {
+        let p = &self.params;
+        let here = odom.pose.pos();
+        if self.progress.oscillating(p, now_s, here.dist(goal.pos()), self.in_stop) {
+            self.stats.oscillation_recoveries += 1;
+            self.local.reset();
+        }
+        let waiting = obstacles
+            .iter()
+            .any(|o| o.is_dynamic() && o.position.dist(here) <= p.no_progress_dynamic_range_m);
+        if !self.progress.stuck(p, now_s, odom.pose, waiting) {
+            return None;
+        }
+        let reason = self.blockage(here, goal, obstacles);
+        Some(self.give_up(StopReason::NoProgress { at: xy(here), reason }))
+    }
+
+    /// What blocks the robot at `here`: a passage narrower than the band needs on the route (or
+    /// the straight line to the goal) ahead, else the selected band's infeasibility.
+    fn blockage(&self, here: Vec2, goal: Pose2, obstacles: &[PredictedObstacle]) -> Blockage {
+        let tp = self.local.params();
+        let needed = 2.0 * (tp.min_obstacle_dist + self.footprint.bounding_radius());
+        let line = [here, goal.pos()];
+        let rest = self.route.rest(here);
+        let path = rest.as_deref().unwrap_or(&line);
+        narrow_passage(path, self.field(), obstacles, needed, self.params.no_progress_lookahead_m)
+            .or_else(|| {
+                self.last
+                    .as_ref()
+                    .and_then(|c| c.plan.best().status.infeasibility())
+                    .map(Blockage::Infeasible)
+            })
+            .unwrap_or(Blockage::Unknown)
+    }
+}

@@ -1,0 +1,92 @@
+//! The navigator's own settings (the planners keep teb's and global_planner's names).
+
+use crate::global::GlobalPlannerParams;
+use serde::{Deserialize, Serialize};
+
+/// Which local planner the navigator drives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum LocalPlannerKind {
+    /// One Timed Elastic Band.
+    Teb,
+    /// Up to max_number_classes bands in distinct homotopy classes, the cheapest selected.
+    #[default]
+    Homotopy,
+}
+
+/// Navigator settings. Units: s, m, rad, Hz, ms.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NavParams {
+    /// The local planner.
+    pub local_planner: LocalPlannerKind,
+    /// The global planner on the map (ROS global_planner's names).
+    pub global: GlobalPlannerParams,
+    /// Global re-planning rate (Hz); 0: once per goal.
+    pub global_rate: f64,
+    /// Compute budget of a cycle (ms): the optimisation stops at 80% of it, the checks take the rest.
+    pub deadline_ms: f64,
+    /// No feasible band for this long with the robot at rest ends in `Blocked` (s).
+    pub blocked_after_s: f64,
+    /// Oscillation recovery: the candidates are reset when the distance to the goal fell by less
+    /// than oscillation_distance_m over this window (s) while driving.
+    pub oscillation_window_s: f64,
+    /// Progress toward the goal that counts against the oscillation recovery (m).
+    pub oscillation_distance_m: f64,
+    /// No progress: the window over which the robot must move or turn (s); 0 disables it.
+    pub no_progress_window_s: f64,
+    /// No progress: the robot moved less than this from where the window began (m) ...
+    pub no_progress_distance_m: f64,
+    /// ... and its heading changed by less than this (rad) ...
+    pub no_progress_angle_rad: f64,
+    /// ... with no moving obstacle within this range (m), which it may be waiting for.
+    pub no_progress_dynamic_range_m: f64,
+    /// How far along the path the cause of no progress is looked for (m).
+    pub no_progress_lookahead_m: f64,
+}
+
+impl Default for NavParams {
+    fn default() -> Self {
+        Self {
+            local_planner: LocalPlannerKind::Homotopy,
+            global: GlobalPlannerParams::default(),
+            global_rate: 0.0,
+            deadline_ms: 50.0,
+            blocked_after_s: 5.0,
+            oscillation_window_s: 10.0,
+            oscillation_distance_m: 0.1,
+            no_progress_window_s: 8.0,
+            no_progress_distance_m: 0.1,
+            no_progress_angle_rad: 0.5,
+            no_progress_dynamic_range_m: 3.0,
+            no_progress_lookahead_m: 3.0,
+        }
+    }
+}
+
+impl NavParams {
+    /// Checks every value; the error names the field and what was expected.
+    pub fn validate(&self) -> Result<(), String> {
+        let checks = [
+            ("global_rate", self.global_rate, self.global_rate >= 0.0),
+            ("deadline_ms", self.deadline_ms, self.deadline_ms > 0.0),
+            ("blocked_after_s", self.blocked_after_s, self.blocked_after_s >= 0.0),
+            ("oscillation_window_s", self.oscillation_window_s, self.oscillation_window_s > 0.0),
+            ("oscillation_distance_m", self.oscillation_distance_m, self.oscillation_distance_m >= 0.0),
+            ("no_progress_window_s", self.no_progress_window_s, self.no_progress_window_s >= 0.0),
+            ("no_progress_distance_m", self.no_progress_distance_m, self.no_progress_distance_m >= 0.0),
+            ("no_progress_angle_rad", self.no_progress_angle_rad, self.no_progress_angle_rad >= 0.0),
+            (
+                "no_progress_dynamic_range_m",
+                self.no_progress_dynamic_range_m,
+                self.no_progress_dynamic_range_m >= 0.0,
+            ),
+            ("no_progress_lookahead_m", self.no_progress_lookahead_m, self.no_progress_lookahead_m >= 0.0),
+        ];
+        for (name, v, ok) in checks {
+            if !(ok && v.is_finite()) {
+                return Err(format!("{name}: expected a finite number in its range, found {v}"));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,85 @@
+//! The route: the global path on the map to the goal, re-planned at global_rate, the rest of it
+//! ahead of the robot (the seed of the local band), and what on it blocks a stuck robot.
+
+use super::command::{xy, Blockage};
+use crate::geom::{Pose2, Vec2};
+use crate::global::GlobalPlanner;
+use crate::map::{Costmap, DistanceField};
+use crate::obstacle::PredictedObstacle;
+
+/// The global path and when it was planned.
+#[derive(Debug, Default)]
+pub(crate) struct Route {
+    /// The path's points (m), start to goal; None without a map or before the first plan.
+    pub(crate) path: Option<Vec<Vec2>>,
+    /// When it was last planned (s).
+    pub(crate) planned_s: f64,
+}
+
+impl Route {
+    /// Plans the path from `from` to `goal` on `cm` at `now_s` (s); false when there is none (the
+    /// previous path, if any, is kept).
+    pub(crate) fn plan(&mut self, g: &mut GlobalPlanner, cm: &Costmap, from: Pose2, goal: Pose2, now_s: f64) -> bool {
+        self.planned_s = now_s;
+        match g.plan(cm, from, goal) {
+            Ok(gp) => {
+                self.path = Some(gp.poses.iter().map(|q| q.pos()).collect());
+                true
+            }
+            Err(_) => false,
+        }
+    }
+
+    /// The rest of the path from the point nearest to `at`, starting at `at` (m).
+    pub(crate) fn rest(&self, at: Vec2) -> Option<Vec<Vec2>> {
+        let pp = self.path.as_ref()?;
+        let k = (0..pp.len())
+            .min_by(|&a, &b| pp[a].dist(at).total_cmp(&pp[b].dist(at)))
+            .unwrap_or(0);
+        let mut v = vec![at];
+        v.extend_from_slice(&pp[(k + 1).min(pp.len() - 1)..]);
+        Some(v)
+    }
+}
+
+/// The narrowest place within `lookahead` (m) along `path` whose width — twice the distance to
+/// the nearest wall of `field` or static obstacle — is below `needed` (m), sampled every 5 cm.
+pub(crate) fn narrow_passage(
+    path: &[Vec2],
+    field: Option<&DistanceField>,
+    obstacles: &[PredictedObstacle],
+    needed: f64,
+    lookahead: f64,
+) -> Option<Blockage> {
+    const STEP: f64 = 0.05;
+    let half_width = |p: Vec2| {
+        let walls = field.map_or(f64::INFINITY, |f| f.distance(p));
+        obstacles
+            .iter()
+            .filter(|o| !o.is_dynamic())
+            .map(|o| o.shape.distance(o.position, p).0)
+            .fold(walls, f64::min)
+    };
+    let mut best: Option<(Vec2, f64)> = None;
+    let mut travelled = 0.0;
+    for w in path.windows(2) {
+        let len = w[0].dist(w[1]);
+        let n = (len / STEP).ceil().max(1.0) as usize;
+        for i in 0..n {
+            let p = w[0] + (w[1] - w[0]) * (i as f64 / n as f64);
+            let width = 2.0 * half_width(p);
+            if width < needed && best.is_none_or(|b| width < b.1) {
+                best = Some((p, width));
+            }
+        }
+        travelled += len;
+        if travelled >= lookahead {
+            break;
+        }
+    }
+    best.map(|(p, width_m)| Blockage::NarrowPassage {
+        at: xy(p),
+        width_m,
+        needed_m: needed,
+    })
+}

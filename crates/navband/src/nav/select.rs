@@ -1,0 +1,122 @@
+//! The choice of a cycle: follow the selected band when it is feasible; otherwise the cheapest
+//! candidate whose first feasibility_check_no_poses poses keep the limits and the predicted
+//! clearance (a conflict far ahead is re-planned in later cycles, as teb does); otherwise stop —
+//! unless standing still would itself lose the clearance to an obstacle coming at the robot,
+//! when it follows the candidate that stays farthest away or, if it keeps more, a constant escape
+//! command rolled out through the vehicle model.
+
+use super::escape::escape_command;
+use crate::map::DistanceField;
+use crate::obstacle::PredictedObstacle;
+use crate::teb::check::dense_predicted_clearance;
+use crate::teb::{Band, LocalPlan, Plan, Status, TebParams};
+use crate::vehicle::{Footprint, Kinematics, Limits, VehicleState};
+
+/// Samples of the dense clearance checks (s).
+const CHECK_DT: f64 = 0.05;
+/// A candidate that keeps the limits exceeds none by more than this (relative).
+const LIMIT_TOLERANCE: f64 = 0.01;
+/// Evasion and escape must gain at least this much clearance over standing still (m).
+const EVADE_GAIN_M: f64 = 0.05;
+
+/// What the cycle does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Choice {
+    /// Follow candidate `k` (an index into the plan's candidates); `feasible`: the whole band.
+    Follow { k: usize, feasible: bool },
+    /// Follow candidate `k`, the one that stays farthest from an oncoming obstacle.
+    Evade(usize),
+    /// A constant escape command (v (m/s), ω (rad/s)).
+    Escape((f64, f64)),
+    /// Stop.
+    Stop,
+}
+
+/// What the choice looks at besides the plan.
+pub(crate) struct Situation<'a> {
+    /// Planner parameters.
+    pub(crate) params: &'a TebParams,
+    /// The robot now.
+    pub(crate) state: VehicleState,
+    /// Its kinematics, footprint and the limits of its motion model.
+    pub(crate) kinematics: Kinematics,
+    /// Footprint.
+    pub(crate) footprint: &'a Footprint,
+    /// Limits of the motion model the escape commands are rolled out through.
+    pub(crate) limits: &'a Limits,
+    /// The perceived obstacles.
+    pub(crate) obstacles: &'a [PredictedObstacle],
+    /// The map's walls.
+    pub(crate) field: Option<&'a DistanceField>,
+}
+
+impl Situation<'_> {
+    /// Predicted clearance of a band's first feasibility_check_no_poses poses (m), and the time
+    /// they span (s).
+    fn head_clearance(&self, pl: &Plan) -> (f64, f64) {
+        let k = self.params.feasibility_check_no_poses.clamp(1, pl.band.dts.len());
+        let head = Band {
+            poses: pl.band.poses[..=k].to_vec(),
+            dts: pl.band.dts[..k].to_vec(),
+        };
+        let c = dense_predicted_clearance(&head, self.obstacles, self.field, self.footprint, CHECK_DT);
+        (c, head.duration())
+    }
+
+    /// Predicted clearance of standing still for `horizon` (s) (m).
+    fn standing_clearance(&self, horizon: f64) -> f64 {
+        let still = Band {
+            poses: vec![self.state.pose, self.state.pose],
+            dts: vec![horizon],
+        };
+        dense_predicted_clearance(&still, self.obstacles, self.field, self.footprint, CHECK_DT)
+    }
+}
+
+fn limits_ok(pl: &Plan) -> bool {
+    pl.figures.limit_violation <= LIMIT_TOLERANCE
+}
+
+/// The choice of the cycle for `out` in situation `s`.
+pub(crate) fn choose(out: &LocalPlan, s: &Situation) -> Choice {
+    if out.best().status == Status::Ok {
+        return Choice::Follow {
+            k: out.selected,
+            feasible: true,
+        };
+    }
+    let needed = 0.99 * s.params.min_obstacle_dist;
+    let mut order: Vec<usize> = (0..out.candidates.len()).collect();
+    order.sort_by(|&a, &b| out.candidates[a].cost.total_cmp(&out.candidates[b].cost));
+    if let Some(k) = order.iter().copied().find(|&k| {
+        let pl = &out.candidates[k].plan;
+        limits_ok(pl) && s.head_clearance(pl).0 >= needed
+    }) {
+        return Choice::Follow { k, feasible: false };
+    }
+    // Nothing keeps the clearance even at its start. Standing still is the safe stop unless an
+    // obstacle is coming at the robot: then the candidate that stays farthest from everything
+    // over the same horizon, or an escape command when no band gets away.
+    let horizon = out
+        .candidates
+        .iter()
+        .map(|c| s.head_clearance(&c.plan).1)
+        .fold(0.5, f64::max);
+    let stay = s.standing_clearance(horizon);
+    let evade = order
+        .iter()
+        .copied()
+        .filter(|&k| limits_ok(&out.candidates[k].plan))
+        .map(|k| (k, s.head_clearance(&out.candidates[k].plan).0))
+        .max_by(|a, b| a.1.total_cmp(&b.1));
+    let threat = stay < needed;
+    let escape = threat.then(|| {
+        escape_command(&s.state, horizon, s.kinematics, s.limits, s.obstacles, s.field, s.footprint)
+    });
+    let c_band = evade.map_or(f64::NEG_INFINITY, |e| e.1);
+    match (evade, escape) {
+        (_, Some((command, c))) if c > c_band && c > stay + EVADE_GAIN_M => Choice::Escape(command),
+        (Some((k, c)), _) if threat && c > stay + EVADE_GAIN_M => Choice::Evade(k),
+        _ => Choice::Stop,
+    }
+}
