@@ -25,7 +25,7 @@ pub enum Blockage {
     NarrowPassage {
         /// Where on the path the passage is narrowest (m).
         at: [f64; 2],
-        /// Its width: twice the distance to the nearest wall or static obstacle there (m).
+        /// Its width there: from the nearest wall or static obstacle across to the next (m).
         width_m: f64,
         /// The width the band needs (m).
         needed_m: f64,
@@ -63,18 +63,15 @@ pub enum StopReason {
         /// The selected band's reason, if it had one.
         infeasibility: Option<Infeasibility>,
     },
-    /// No feasible band for `for_s` with the robot at rest: the navigator gives up.
-    Blocked {
-        /// How long no band was feasible (s).
-        for_s: f64,
-        /// The selected band's reason, if it had one.
-        infeasibility: Option<Infeasibility>,
-    },
-    /// The robot moved less than no_progress_distance_m (and turned less than
-    /// no_progress_angle_rad) over no_progress_window_s with no moving obstacle near: it gives up.
+    /// The robot makes no progress and the navigator gives up: no feasible band for
+    /// blocked_after_s with the robot at rest, or it moved less than no_progress_distance_m (and
+    /// turned less than no_progress_angle_rad) over no_progress_window_s with no moving obstacle
+    /// near that it could be waiting for.
     NoProgress {
         /// Where the robot is (m).
         at: [f64; 2],
+        /// How long it made no progress (s).
+        for_s: f64,
         /// What blocks it, when it can be known.
         reason: Blockage,
     },
@@ -97,11 +94,8 @@ impl std::fmt::Display for StopReason {
         match self {
             Self::NoGoal => write!(f, "no goal set"),
             Self::NoFeasibleBand { infeasibility } => write!(f, "no feasible band: {}", why(infeasibility)),
-            Self::Blocked { for_s, infeasibility } => {
-                write!(f, "no feasible band for {for_s:.0} s: {}", why(infeasibility))
-            }
-            Self::NoProgress { at, reason } => {
-                write!(f, "no progress at ({:.2}, {:.2}): {reason}", at[0], at[1])
+            Self::NoProgress { at, for_s, reason } => {
+                write!(f, "no progress for {for_s:.1} s at ({:.2}, {:.2}): {reason}", at[0], at[1])
             }
             Self::NoGlobalPath => write!(f, "no global path to the goal on the map"),
             Self::Cancelled => write!(f, "the goal was cancelled"),

@@ -253,7 +253,7 @@ impl Navigator {
             };
             choose(&out.plan, &s)
         };
-        let cmd = self.command_of(now_s, odom, &out.plan, choice);
+        let cmd = self.command_of(now_s, odom, &out.plan, choice, (goal, obstacles));
         let followed = match choice {
             Choice::Follow { k, .. } | Choice::Evade(k) => Some(k),
             _ => None,
@@ -338,7 +338,14 @@ impl Navigator {
 
     /// The command of `choice`; a stop also starts the shrink-horizon backup and, after
     /// blocked_after_s at rest, gives up.
-    fn command_of(&mut self, now_s: f64, odom: &Odometry, out: &LocalPlan, choice: Choice) -> Command {
+    fn command_of(
+        &mut self,
+        now_s: f64,
+        odom: &Odometry,
+        out: &LocalPlan,
+        choice: Choice,
+        (goal, obstacles): (Pose2, &[PredictedObstacle]),
+    ) -> Command {
         let follow = |k: usize, mode: Mode| {
             let (v, omega, steering) = out.candidates[k].plan.command(self.kinematics);
             Command { v, omega, steering, mode }
@@ -385,9 +392,12 @@ impl Navigator {
         let infeasibility = best.status.infeasibility();
         let since = *self.infeasible_since.get_or_insert(now_s);
         if now_s - since >= self.params.blocked_after_s && odom.v.abs() < AT_REST_MPS {
-            return self.give_up(StopReason::Blocked {
-                for_s: self.params.blocked_after_s,
-                infeasibility,
+            let here = odom.pose.pos();
+            let reason = self.blockage(here, goal, obstacles, infeasibility);
+            return self.give_up(StopReason::NoProgress {
+                at: xy(here),
+                for_s: now_s - since,
+                reason,
             });
         }
         match choice {
@@ -426,25 +436,32 @@ impl Navigator {
         if !self.progress.stuck(p, now_s, odom.pose, waiting) {
             return None;
         }
-        let reason = self.blockage(here, goal, obstacles);
-        Some(self.give_up(StopReason::NoProgress { at: xy(here), reason }))
+        let infeasibility = self.last.as_ref().and_then(|c| c.plan.best().status.infeasibility());
+        let reason = self.blockage(here, goal, obstacles, infeasibility);
+        let for_s = self.params.no_progress_window_s;
+        Some(self.give_up(StopReason::NoProgress {
+            at: xy(here),
+            for_s,
+            reason,
+        }))
     }
 
     /// What blocks the robot at `here`: a passage narrower than the band needs on the route (or
     /// the straight line to the goal) ahead, else the selected band's infeasibility.
-    fn blockage(&self, here: Vec2, goal: Pose2, obstacles: &[PredictedObstacle]) -> Blockage {
+    fn blockage(
+        &self,
+        here: Vec2,
+        goal: Pose2,
+        obstacles: &[PredictedObstacle],
+        infeasibility: Option<crate::teb::Infeasibility>,
+    ) -> Blockage {
         let tp = self.local.params();
         let needed = 2.0 * (tp.min_obstacle_dist + self.footprint.bounding_radius());
         let line = [here, goal.pos()];
         let rest = self.route.rest(here);
         let path = rest.as_deref().unwrap_or(&line);
         narrow_passage(path, self.field(), obstacles, needed, self.params.no_progress_lookahead_m)
-            .or_else(|| {
-                self.last
-                    .as_ref()
-                    .and_then(|c| c.plan.best().status.infeasibility())
-                    .map(Blockage::Infeasible)
-            })
+            .or(infeasibility.map(Blockage::Infeasible))
             .unwrap_or(Blockage::Unknown)
     }
 }

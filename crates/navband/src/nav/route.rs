@@ -42,8 +42,42 @@ impl Route {
     }
 }
 
-/// The narrowest place within `lookahead` (m) along `path` whose width — twice the distance to
-/// the nearest wall of `field` or static obstacle — is below `needed` (m), sampled every 5 cm.
+/// Distance from `p` to the nearest wall of `field` or static obstacle (m), and the unit
+/// direction away from it.
+fn clearance_at(p: Vec2, field: Option<&DistanceField>, obstacles: &[PredictedObstacle]) -> (f64, Vec2) {
+    let mut best = field.map_or((f64::INFINITY, Vec2::default()), |f| f.query(p));
+    for o in obstacles.iter().filter(|o| !o.is_dynamic()) {
+        let (d, g) = o.shape.distance(o.position, p);
+        if d < best.0 {
+            best = (d, g);
+        }
+    }
+    let n = best.1.norm();
+    (best.0, if n > 1e-12 { best.1 * (1.0 / n) } else { best.1 })
+}
+
+/// Width of the passage at `p` (m): from the nearest wall or obstacle through `p` to the next one
+/// across, found by sphere tracing along the direction away from the nearest (at most 20 m).
+fn passage_width(p: Vec2, field: Option<&DistanceField>, obstacles: &[PredictedObstacle]) -> f64 {
+    const MIN_STEP: f64 = 0.02;
+    const MAX_RAY: f64 = 20.0;
+    let (d0, away) = clearance_at(p, field, obstacles);
+    if !d0.is_finite() || away.norm() < 0.5 {
+        return 2.0 * d0;
+    }
+    let mut travelled = 0.0;
+    while travelled < MAX_RAY {
+        let d = clearance_at(p + away * travelled, field, obstacles).0;
+        if d <= 0.0 {
+            break;
+        }
+        travelled += d.max(MIN_STEP);
+    }
+    d0.max(0.0) + travelled.min(MAX_RAY)
+}
+
+/// The narrowest place within `lookahead` (m) along `path` whose width — from the nearest wall
+/// of `field` or static obstacle across to the next — is below `needed` (m), sampled every 5 cm.
 pub(crate) fn narrow_passage(
     path: &[Vec2],
     field: Option<&DistanceField>,
@@ -52,14 +86,6 @@ pub(crate) fn narrow_passage(
     lookahead: f64,
 ) -> Option<Blockage> {
     const STEP: f64 = 0.05;
-    let half_width = |p: Vec2| {
-        let walls = field.map_or(f64::INFINITY, |f| f.distance(p));
-        obstacles
-            .iter()
-            .filter(|o| !o.is_dynamic())
-            .map(|o| o.shape.distance(o.position, p).0)
-            .fold(walls, f64::min)
-    };
     let mut best: Option<(Vec2, f64)> = None;
     let mut travelled = 0.0;
     for w in path.windows(2) {
@@ -67,7 +93,7 @@ pub(crate) fn narrow_passage(
         let n = (len / STEP).ceil().max(1.0) as usize;
         for i in 0..n {
             let p = w[0] + (w[1] - w[0]) * (i as f64 / n as f64);
-            let width = 2.0 * half_width(p);
+            let width = passage_width(p, field, obstacles);
             if width < needed && best.is_none_or(|b| width < b.1) {
                 best = Some((p, width));
             }

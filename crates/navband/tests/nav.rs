@@ -1,0 +1,153 @@
+//! The navigator as a robot embeds it: typed modes and stop reasons, a goal inside a wall
+//! refused by name, the goal check, cancelling; and on the real TurtleBot3 sandbox map a robot
+//! whose band cannot fit between the pillars stops with `NoProgress` and the passage that blocks
+//! it, while one configured to fit drives through to the goal.
+
+mod common;
+
+use navband::geom::Pose2;
+use navband::map::{Costmap, CostmapParams};
+use navband::nav::{Blockage, Mode, NavError, NavParams, Navigator, Odometry, StopReason};
+use navband::obstacle::{ObstacleMotion, PredictedObstacle, Shape};
+use navband::scenario::file::Scenario;
+use navband::sim::{run, Outcome, RunStop};
+use navband::teb::TebParams;
+use navband::vehicle::{Footprint, Kinematics};
+use std::path::{Path, PathBuf};
+
+fn scenario_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name)
+}
+
+fn navigator() -> Navigator {
+    Navigator::new(
+        TebParams::default(),
+        NavParams::default(),
+        Kinematics::DiffDrive,
+        Footprint::Circular { radius: 0.2 },
+        None,
+    )
+    .unwrap()
+}
+
+#[test]
+fn without_a_goal_it_stops_and_at_the_goal_it_reports_reached() {
+    let mut nav = navigator();
+    let odom = Odometry::default();
+    let c = nav.update(0.0, &odom, &[]);
+    assert_eq!(c.mode, Mode::SafeStop(StopReason::NoGoal));
+    assert_eq!((c.v, c.omega), (0.0, 0.0));
+    assert!(nav.plan_route(Pose2::default(), 0.0).is_err());
+    nav.set_goal(Pose2::new(0.1, 0.0, 0.05)).unwrap();
+    let c = nav.update(0.0, &odom, &[]);
+    assert_eq!(c.mode, Mode::Reached);
+    assert!(c.is_final());
+}
+
+#[test]
+fn it_follows_a_band_past_a_moving_person_and_cancelling_stops_it() {
+    let mut nav = navigator();
+    nav.set_goal(Pose2::new(6.0, 0.0, 0.0)).unwrap();
+    let person = PredictedObstacle::moving(
+        Shape::Circle { radius: 0.25 },
+        ObstacleMotion::ConstantVelocity {
+            position: navband::geom::Vec2::new(3.0, -2.0),
+            velocity: navband::geom::Vec2::new(0.0, 0.4),
+        },
+    );
+    let odom = Odometry::default();
+    let c = nav.update(0.0, &odom, std::slice::from_ref(&person));
+    match c.mode {
+        Mode::Follow { feasible, .. } => assert!(feasible, "{c:?}"),
+        m => panic!("expected to follow a band, got {m:?}"),
+    }
+    assert!(c.v >= 0.0 && c.v <= 0.4 + 1e-9 && c.omega.abs() <= 0.3 + 1e-9, "{c:?}");
+    let cycle = nav.last_cycle().unwrap();
+    assert_eq!(cycle.followed, Some(cycle.plan.selected));
+    assert_eq!(nav.stats().cycles, 1);
+    nav.cancel();
+    let c = nav.update(0.1, &odom, &[]);
+    assert_eq!(c.mode, Mode::SafeStop(StopReason::Cancelled));
+    assert!(c.is_final());
+    assert_eq!(nav.stats().cycles, 1, "a cancelled goal plans nothing");
+}
+
+#[test]
+fn a_goal_inside_a_wall_is_refused_by_name() {
+    let grid = navband::scenario::parking::occupancy();
+    let cm = Costmap::from_occupancy(&grid, &CostmapParams::default());
+    let mut nav = Navigator::new(
+        TebParams::default(),
+        NavParams::default(),
+        Kinematics::DiffDrive,
+        Footprint::Point,
+        Some(cm.clone()),
+    )
+    .unwrap();
+    // A lethal cell of the parking lot.
+    let info = cm.info;
+    let k = (0..info.width * info.height).find(|&k| cm.cost[k] == 254).expect("a wall");
+    let (x, y) = info.coords(k);
+    let wall = info.cell_center(x, y);
+    match nav.set_goal(Pose2::new(wall.x, wall.y, 0.0)) {
+        Err(e @ NavError::GoalInWall { .. }) => assert!(e.to_string().starts_with("goal:"), "{e}"),
+        r => panic!("a goal in a wall was taken: {r:?}"),
+    }
+    let bad = NavParams {
+        deadline_ms: -1.0,
+        ..NavParams::default()
+    };
+    let e = Navigator::new(TebParams::default(), bad, Kinematics::DiffDrive, Footprint::Point, None).unwrap_err();
+    assert!(e.to_string().contains("deadline_ms"), "{e}");
+}
+
+/// The sandbox scenario, or None (skipped) without ../shared/data.
+fn sandbox(name: &str) -> Option<(Scenario, Option<Costmap>)> {
+    common::shared_data("maps/tb3_sandbox.yaml")?;
+    let path = scenario_path(name);
+    let sc = Scenario::load(&path).unwrap();
+    let cm = sc.costmap(&path).unwrap();
+    assert!(cm.is_some(), "{name} has a map");
+    Some((sc, cm))
+}
+
+#[test]
+fn the_turtlebot_sandbox_with_default_clearance_stops_with_no_progress_and_the_passage() {
+    let Some((sc, cm)) = sandbox("tb3-sandbox.toml") else { return };
+    let log = run(&sc, cm.as_ref()).unwrap();
+    let m = &log.metrics;
+    eprintln!("tb3-sandbox: {} ({})", m.outcome, m.reason);
+    assert_eq!(m.outcome, Outcome::SafeStop);
+    assert!(!m.collision);
+    let Some(RunStop::Navigator { at_s, reason }) = m.stop else {
+        panic!("expected the navigator to stop: {:?}", m.stop)
+    };
+    assert!(at_s <= 15.0, "stopped at {at_s} s");
+    let StopReason::NoProgress { reason, .. } = reason else {
+        panic!("expected no progress: {reason:?}")
+    };
+    let Blockage::NarrowPassage { at, width_m, needed_m } = reason else {
+        panic!("expected a narrow passage: {reason:?}")
+    };
+    // Pillars of ~0.35 m on a 1.1 m grid: the gaps are ~0.75 m; the band needs 2 x (0.5 + 0.12).
+    assert!((needed_m - 1.24).abs() < 1e-9, "{needed_m}");
+    assert!(width_m > 0.6 && width_m < 0.9, "width {width_m} at {at:?}");
+    assert!(at[0].abs() < 2.0 && at[1].abs() < 2.0, "inside the pillar grid: {at:?}");
+    // The stop is at rest and the log ends there.
+    let last = log.steps.last().unwrap();
+    assert!(last.state.v.abs() < 1e-6 && last.t <= 15.5, "{:?} at {}", last.state, last.t);
+}
+
+#[test]
+fn the_turtlebot_sandbox_with_a_clearance_that_fits_reaches_the_goal() {
+    let Some((sc, cm)) = sandbox("tb3-sandbox-fits.toml") else { return };
+    let log = run(&sc, cm.as_ref()).unwrap();
+    let m = &log.metrics;
+    eprintln!(
+        "tb3-sandbox-fits: {} ({}), clearance {:.3} m, path {:.2} m",
+        m.outcome, m.reason, m.min_clearance_m, m.path_length_m
+    );
+    assert_eq!(m.outcome, Outcome::Reached, "{}", m.reason);
+    assert!(m.min_clearance_m >= 0.99 * sc.planner.min_obstacle_dist, "{}", m.min_clearance_m);
+    assert!(m.limit_violation <= 0.01, "{}", m.limit_violation);
+}
