@@ -5,14 +5,14 @@
 
 use crate::cli_map::write_out;
 use crate::Outcome;
-use navband::global::compare::compare_tracebacks;
+use navband::eval::tracebacks::compare_tracebacks;
 use navband::global::{GlobalPlanner, GlobalPlannerParams, POT_HIGH};
 use navband::map::Costmap;
 use navband::report::filter_plot::figure;
 use navband::report::index::{index_html, Entry};
 use navband::report::svg::comparison_svg;
 use navband::scenario::parking;
-use navband::track::experiment::{self, FilterKind};
+use navband::eval::filters::{self, FilterKind};
 use navband::track::Formulation;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -63,9 +63,9 @@ pub fn run(a: Args) -> Outcome {
         "{:<18} {:>16} {:>14} {:>16} {:>18}",
         "experiment", "measured_pos_m", "pos_m", "vel_mps", "acc_mps2"
     );
-    for e in experiment::builtin() {
+    for e in filters::builtin() {
         let name = &e.name;
-        let r = experiment::run(&e, FilterKind::Ca(Formulation::Standard));
+        let r = filters::run(&e, FilterKind::Ca(Formulation::Standard));
         let fig = a.out.join(format!("{name}.svg"));
         write_out(&fig, figure(&e.name, "constant-acceleration (standard)", &r).as_bytes())?;
         let m = &r.rmse;
@@ -81,7 +81,7 @@ pub fn run(a: Args) -> Outcome {
     }
     println!("(x/y per column; figures: {}/kf-*.svg)", a.out.display());
     let mut kf_entries = Vec::new();
-    for e in experiment::builtin() {
+    for e in filters::builtin() {
         kf_entries.push(Entry {
             title: e.name.clone(),
             summary: "constant-acceleration filter: truth, measurements, estimates".into(),
@@ -91,7 +91,7 @@ pub fn run(a: Args) -> Outcome {
 
     println!();
     println!("the paper's motion-planning scenarios, closed loop (homotopy TEB at 10 Hz, ground-truth perception)");
-    let runs = navband::paper::closed_loop(&a.out, &mut |name| eprintln!("navband: driving {name}"))?;
+    let runs = navband::eval::paper::closed_loop(&a.out, &mut |name| eprintln!("navband: driving {name}"))?;
     println!(
         "{:<28} {:>9} {:>10} {:>13} {:>10} {:>12} {:>10}",
         "scenario", "outcome", "time_s", "clearance_m", "path_m", "cycle_med_ms", "safe_stops"
@@ -128,10 +128,10 @@ pub fn run(a: Args) -> Outcome {
             .collect(),
         });
     }
-    let rows = navband::paper::write_report(&a.out.join("paper"), 200, &mut |_| {})?;
+    let rows = navband::eval::paper::write_report(&a.out.join("paper"), 200, &mut |_| {})?;
     println!();
     println!("Table 2 (homotopy planner, 200 warm cycles from the fixed start; the paper's figures in brackets)");
-    print!("{}", navband::paper::markdown(&rows));
+    print!("{}", navband::eval::paper::markdown(&rows));
     let table_entries: Vec<Entry> = rows
         .iter()
         .map(|r| Entry {

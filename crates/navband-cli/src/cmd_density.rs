@@ -3,7 +3,7 @@
 
 use crate::Outcome;
 use navband::scenario::file::Scenario;
-use navband::teb::check::{density_stats, BEND_CURVATURE};
+use navband::eval::density::{density_stats, BEND_CURVATURE};
 use navband::teb::TebPlanner;
 use serde_json::json;
 use std::path::PathBuf;

@@ -2,7 +2,7 @@
 
 use crate::Outcome;
 use clap::ValueEnum;
-use navband::global::movingai_eval::{evaluate, OctileSearch};
+use navband::eval::movingai::{evaluate, OctileSearch};
 use navband::map::movingai::load_scen;
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -21,11 +21,11 @@ pub struct Args {
 /// Runs the subcommand; exit code 1 when a selected band is not feasible.
 pub fn run(a: Args) -> Outcome {
     anyhow::ensure!(a.cycles >= 1, "--cycles: expected at least 1");
-    let rows = navband::paper::write_report(&a.out, a.cycles, &mut |name| eprintln!("navband: paper: {name}"))?;
+    let rows = navband::eval::paper::write_report(&a.out, a.cycles, &mut |name| eprintln!("navband: paper: {name}"))?;
     if a.json {
         println!("{}", serde_json::to_string(&rows)?);
     } else {
-        print!("{}", navband::paper::markdown(&rows));
+        print!("{}", navband::eval::paper::markdown(&rows));
         println!("report: {}", a.out.join("table.md").display());
     }
     Ok(if rows.iter().all(|r| r.status == "ok") {

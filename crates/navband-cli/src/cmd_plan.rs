@@ -4,7 +4,7 @@ use crate::cli_map::{self, CostmapArgs};
 use crate::Outcome;
 use anyhow::Context;
 use clap::ValueEnum;
-use navband::global::compare::compare_tracebacks;
+use navband::eval::tracebacks::compare_tracebacks;
 use navband::global::path::smoothness;
 use navband::global::{GlobalPlan, GlobalPlanner, GlobalPlannerParams, PlanError, POT_HIGH};
 use navband::report::svg::{comparison_svg, panels_svg, Panel, PathLayer};

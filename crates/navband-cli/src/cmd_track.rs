@@ -4,7 +4,7 @@ use crate::cli_map::write_out;
 use crate::Outcome;
 use clap::ValueEnum;
 use navband::report::filter_plot::figure;
-use navband::track::experiment::{self, Experiment, FilterKind};
+use navband::eval::filters::{self, Experiment, FilterKind};
 use navband::track::Formulation;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -52,7 +52,7 @@ pub fn run(a: Args) -> Outcome {
         Form::AugmentedPrinted => (FilterKind::Ca(Formulation::AugmentedAsPrinted), "augmented as printed"),
         Form::Cv => (FilterKind::Cv, "constant-velocity"),
     };
-    let r = experiment::run(&e, kind);
+    let r = filters::run(&e, kind);
     if let Some(f) = &a.svg {
         write_out(f, figure(&e.name, label, &r).as_bytes())?;
     }

@@ -3,7 +3,7 @@
 //! Run: `cargo bench -p navband --bench tracker`.
 
 use navband::geom::Vec2;
-use navband::track::sensor::CentroidSensor;
+use navband::sim::sensor::CentroidSensor;
 use navband::track::{Tracker, TrackerParams};
 use rand::{Rng, SeedableRng};
 use std::time::Instant;

@@ -4,6 +4,52 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+/// An output file or folder that could not be written, naming it.
+#[derive(Debug, thiserror::Error)]
+pub enum WriteError {
+    /// The operating system refused.
+    #[error("{}: cannot write: {source}", path.display())]
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A value could not be serialised.
+    #[error("{}: cannot serialise: {source}", path.display())]
+    Json {
+        /// The file it was for.
+        path: PathBuf,
+        /// Why.
+        source: serde_json::Error,
+    },
+}
+
+/// [`write_atomic`] with an error that names the file.
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
+    write_atomic(path, bytes).map_err(|source| WriteError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// `value` as pretty JSON with a final newline into `path`, whole or not at all.
+pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), WriteError> {
+    let text = serde_json::to_string_pretty(value).map_err(|source| WriteError::Json {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    write_file(path, (text + "\n").as_bytes())
+}
+
+/// Creates `dir` and its parents, naming it on failure.
+pub fn create_dir(dir: &Path) -> Result<(), WriteError> {
+    std::fs::create_dir_all(dir).map_err(|source| WriteError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })
+}
+
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so that a
 /// reader never sees a half-written file and a failed write leaves no file behind.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {

@@ -14,18 +14,19 @@
 //! - [`nav`]: the navigation controller a robot embeds — global re-planning, local goal,
 //!   local planner, recoveries, safe stops — turning odometry and obstacles into commands.
 //! - [`scenario`]: scenario files and built-in maps.
-//! - [`track`]: Kalman filters, the multi-object tracker, simulated sensors, costmap perception
-//!   and the paper's filter experiments.
+//! - [`track`]: Kalman filters, the multi-object tracker, costmap perception.
 //! - [`sim`]: the closed-loop simulator: the plant loop around the navigator (true obstacles,
 //!   simulated perception, the vehicle model, collision checks, metrics, logs), random scenarios.
 //! - [`report`]: SVG and PNG figures.
-//! - [`paper`]: the paper's motion-planning experiments (Table 2, Fig. 5) as a report.
+//! - [`eval`]: experiments and benchmarks — the paper's Table 2 and closed-loop runs, its filter
+//!   experiments, the gradient-vs-grid comparison, MovingAI scoring, trajectory density.
 //!
 //! All units are SI: metres, seconds, radians.
 
 // `!(x > 0.0)` is deliberate throughout: it rejects NaN along with the out-of-range values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod eval;
 pub mod fsio;
 pub mod geom;
 pub mod global;
@@ -33,7 +34,6 @@ pub mod homotopy;
 pub mod map;
 pub mod nav;
 pub mod obstacle;
-pub mod paper;
 pub mod report;
 pub mod scenario;
 pub mod sim;

@@ -3,7 +3,7 @@
 
 mod common;
 
-use navband::global::movingai_eval::{evaluate, OctileSearch};
+use navband::eval::movingai::{evaluate, OctileSearch};
 use navband::map::movingai::{load_scen, Query};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;

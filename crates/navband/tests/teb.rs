@@ -3,7 +3,7 @@
 //! bad scenario files name the field.
 
 use navband::scenario::file::Scenario;
-use navband::teb::check::dense_clearance_with;
+use navband::teb::clearance::dense_clearance_with;
 use navband::teb::{Request, Status, TebPlanner};
 use std::path::Path;
 

@@ -1,5 +1,8 @@
-//! Geometry primitives: 2-D vectors, poses and angle arithmetic.
+//! Geometry primitives: 2-D vectors, poses, angle arithmetic and the convex hull.
 
+mod hull;
+
+pub use hull::convex_hull;
 use serde::{Deserialize, Serialize};
 
 /// A 2-D vector or point [m].

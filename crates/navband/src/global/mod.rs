@@ -5,10 +5,8 @@
 //! 8-connected paths (the MovingAI rules).
 
 mod bucket;
-pub mod compare;
 mod expander;
 mod jps;
-pub mod movingai_eval;
 mod octile;
 mod params;
 pub mod path;

@@ -117,46 +117,8 @@ impl HomotopyPlanner {
         if !self.slots.iter().any(|s| s.initial) {
             self.add_slot(req.initial_path.map(<[Vec2]>::to_vec), true, Signature::default());
         }
-        // New classes from the exploration while some are missing.
         if self.slots.len() < p.max_number_classes && self.cycle >= self.next_explore {
-            let e = Exploration {
-                start: req.start.pos(),
-                goal: req.goal.pos(),
-                obstacles: req.obstacles,
-                field: req.field,
-                radius: req.footprint.bounding_radius(),
-                speed: 0.9 * p.max_vel_x,
-                seed: p.roadmap_seed.wrapping_add(self.cycle),
-                // Exploring may take at most half the optimiser's budget.
-                deadline: req.deadline.map(|d| {
-                    let now = std::time::Instant::now();
-                    now + d.saturating_duration_since(now) / 2
-                }),
-            };
-            let cycle = self.cycle;
-            self.blocked.retain(|(_, until)| *until > cycle);
-            let known: Vec<Signature> = self
-                .slots
-                .iter()
-                .filter(|s| s.plan.is_some())
-                .map(|s| s.signature.clone())
-                .chain(self.blocked.iter().map(|(sig, _)| sig.clone()))
-                .collect();
-            let want = p.max_number_classes - self.slots.len();
-            let found = explore(&e, &p, &known, want);
-            // Fruitless explorations back off exponentially; a new class resets the wait.
-            self.explore_backoff = if found.is_empty() {
-                (2 * self.explore_backoff).clamp(1, p.max_exploration_backoff_cycles.max(1) as u64)
-            } else {
-                0
-            };
-            if p.max_exploration_backoff_cycles == 0 {
-                self.explore_backoff = 0;
-            }
-            self.next_explore = self.cycle + self.explore_backoff;
-            for (path, sig) in found {
-                self.add_slot(Some(path), false, sig);
-            }
+            self.explore_new(req, &p);
         }
         // A detour that stayed infeasible park_infeasible_after_cycles cycles is parked: it keeps
         // its class (so exploration does not find it again) but is re-optimised only every
@@ -229,6 +191,49 @@ impl HomotopyPlanner {
             selected,
             candidates,
             parked,
+        }
+    }
+
+    /// New candidates from the exploration for the classes still missing; fruitless explorations
+    /// back off exponentially.
+    fn explore_new(&mut self, req: &Request, p: &TebParams) {
+        let e = Exploration {
+            start: req.start.pos(),
+            goal: req.goal.pos(),
+            obstacles: req.obstacles,
+            field: req.field,
+            radius: req.footprint.bounding_radius(),
+            speed: 0.9 * p.max_vel_x,
+            seed: p.roadmap_seed.wrapping_add(self.cycle),
+            // Exploring may take at most half the optimiser's budget.
+            deadline: req.deadline.map(|d| {
+                let now = std::time::Instant::now();
+                now + d.saturating_duration_since(now) / 2
+            }),
+        };
+        let cycle = self.cycle;
+        self.blocked.retain(|(_, until)| *until > cycle);
+        let known: Vec<Signature> = self
+            .slots
+            .iter()
+            .filter(|s| s.plan.is_some())
+            .map(|s| s.signature.clone())
+            .chain(self.blocked.iter().map(|(sig, _)| sig.clone()))
+            .collect();
+        let want = p.max_number_classes - self.slots.len();
+        let found = explore(&e, p, &known, want);
+        // Fruitless explorations back off exponentially; a new class resets the wait.
+        self.explore_backoff = if found.is_empty() {
+            (2 * self.explore_backoff).clamp(1, p.max_exploration_backoff_cycles.max(1) as u64)
+        } else {
+            0
+        };
+        if p.max_exploration_backoff_cycles == 0 {
+            self.explore_backoff = 0;
+        }
+        self.next_explore = self.cycle + self.explore_backoff;
+        for (path, sig) in found {
+            self.add_slot(Some(path), false, sig);
         }
     }
 

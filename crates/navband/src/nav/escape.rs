@@ -4,7 +4,7 @@
 
 use crate::map::DistanceField;
 use crate::obstacle::PredictedObstacle;
-use crate::teb::check::dense_predicted_clearance;
+use crate::teb::clearance::dense_predicted_clearance;
 use crate::vehicle::model::{self as vehicle, Limits, VehicleState};
 
 /// The constant command (v (m/s), ω (rad/s)) out of backing at max_vel_x_backwards, half and

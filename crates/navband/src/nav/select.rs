@@ -8,7 +8,7 @@
 use super::escape::escape_command;
 use crate::map::DistanceField;
 use crate::obstacle::PredictedObstacle;
-use crate::teb::check::dense_predicted_clearance;
+use crate::teb::clearance::dense_predicted_clearance;
 use crate::teb::{Band, LocalPlan, Plan, Status, TebParams};
 use crate::vehicle::{Footprint, Kinematics, Limits, VehicleState};
 

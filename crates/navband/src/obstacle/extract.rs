@@ -5,7 +5,6 @@
 
 use crate::geom::Vec2;
 use crate::map::{cost, Costmap};
-use geo::{ConvexHull, MultiPoint, Point};
 use serde::{Deserialize, Serialize};
 
 /// Clustering parameters, with costmap_converter's names and defaults.
@@ -120,18 +119,14 @@ pub fn extract(cm: &Costmap, p: &ExtractParams) -> Vec<Cluster> {
             let n = centres.len() as f64;
             let c = centres.iter().fold(Vec2::default(), |a, &b| a + b) * (1.0 / n);
             let radius = centres.iter().map(|p| p.dist(c)).fold(0.0, f64::max) + 0.5 * res;
-            let corners: Vec<Point<f64>> = m
+            let corners: Vec<Vec2> = m
                 .iter()
                 .flat_map(|&(x, y)| {
-                    [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)].map(|(ox, oy)| {
-                        let v = info.map_f_to_world(x as f64 + ox, y as f64 + oy);
-                        Point::new(v.x, v.y)
-                    })
+                    [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
+                        .map(|(ox, oy)| info.map_f_to_world(x as f64 + ox, y as f64 + oy))
                 })
                 .collect();
-            let hull = MultiPoint::new(corners).convex_hull();
-            let mut pts: Vec<Vec2> = hull.exterior().points().map(|p| Vec2::new(p.x(), p.y())).collect();
-            pts.pop(); // the ring repeats its first point
+            let pts = crate::geom::convex_hull(&corners);
             Cluster {
                 cells: m.len(),
                 centroid: c,

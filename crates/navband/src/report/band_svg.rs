@@ -7,6 +7,7 @@ use super::svg::{bounds, polyline, text, white_document};
 use crate::obstacle::PredictedObstacle;
 use crate::teb::Band;
 use svg::node::element::{Circle, Line, Polygon};
+use svg::Document;
 
 /// An SVG of `band` (arrows), the `alternatives` (lines) and `obstacles` titled `title`.
 pub fn band_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[PredictedObstacle], safety: f64) -> String {
@@ -50,26 +51,7 @@ pub fn band_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[P
         )
         .set("font-weight", "bold"),
     );
-    for gx in (x0.ceil() as i64)..=(x1.floor() as i64) {
-        doc = doc.add(
-            Line::new()
-                .set("x1", tx(gx as f64))
-                .set("x2", tx(gx as f64))
-                .set("y1", ty(y1))
-                .set("y2", ty(y0))
-                .set("stroke", "#eee"),
-        );
-    }
-    for gy in (y0.ceil() as i64)..=(y1.floor() as i64) {
-        doc = doc.add(
-            Line::new()
-                .set("x1", 0)
-                .set("x2", w)
-                .set("y1", ty(gy as f64))
-                .set("y2", ty(gy as f64))
-                .set("stroke", "#eee"),
-        );
-    }
+    doc = metric_grid(doc, (x0, y0, x1, y1), w, &tx, &ty);
     for b in alternatives {
         doc = doc.add(polyline(
             b.poses.iter().map(|p| (tx(p.x), ty(p.y))),
@@ -112,27 +94,61 @@ pub fn band_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[P
     }
     let len = 0.18 * scale;
     for p in &band.poses {
-        let (cx, cy) = (tx(p.x), ty(p.y));
-        let (c, s) = (p.theta.cos(), -p.theta.sin());
-        let (hx, hy) = (cx + c * len, cy + s * len);
-        doc = doc.add(
-            Line::new()
-                .set("x1", cx)
-                .set("y1", cy)
-                .set("x2", hx)
-                .set("y2", hy)
-                .set("stroke", "#d7191c")
-                .set("stroke-width", 1.6),
-        );
-        let (bx, by) = (hx - c * 6.0, hy - s * 6.0);
-        let head = format!(
-            "{hx:.1},{hy:.1} {:.1},{:.1} {:.1},{:.1}",
-            bx - s * 3.5,
-            by + c * 3.5,
-            bx + s * 3.5,
-            by - c * 3.5
-        );
-        doc = doc.add(Polygon::new().set("points", head).set("fill", "#d7191c"));
+        let (line, head) = pose_arrow(tx(p.x), ty(p.y), p.theta, len);
+        doc = doc.add(line).add(head);
     }
     doc.to_string()
+}
+
+/// Grey lines every metre over the box (x0, y0, x1, y1) (m) of a figure `w` px wide.
+fn metric_grid(
+    mut doc: Document,
+    (x0, y0, x1, y1): (f64, f64, f64, f64),
+    w: f64,
+    tx: &dyn Fn(f64) -> f64,
+    ty: &dyn Fn(f64) -> f64,
+) -> Document {
+    for gx in (x0.ceil() as i64)..=(x1.floor() as i64) {
+        doc = doc.add(
+            Line::new()
+                .set("x1", tx(gx as f64))
+                .set("x2", tx(gx as f64))
+                .set("y1", ty(y1))
+                .set("y2", ty(y0))
+                .set("stroke", "#eee"),
+        );
+    }
+    for gy in (y0.ceil() as i64)..=(y1.floor() as i64) {
+        doc = doc.add(
+            Line::new()
+                .set("x1", 0)
+                .set("x2", w)
+                .set("y1", ty(gy as f64))
+                .set("y2", ty(gy as f64))
+                .set("stroke", "#eee"),
+        );
+    }
+    doc
+}
+
+/// A red arrow of `len` px from (cx, cy) px along heading `theta` (rad): its shaft and its head.
+fn pose_arrow(cx: f64, cy: f64, theta: f64, len: f64) -> (Line, Polygon) {
+    let (c, s) = (theta.cos(), -theta.sin());
+    let (hx, hy) = (cx + c * len, cy + s * len);
+    let line = Line::new()
+        .set("x1", cx)
+        .set("y1", cy)
+        .set("x2", hx)
+        .set("y2", hy)
+        .set("stroke", "#d7191c")
+        .set("stroke-width", 1.6);
+    let (bx, by) = (hx - c * 6.0, hy - s * 6.0);
+    let head = format!(
+        "{hx:.1},{hy:.1} {:.1},{:.1} {:.1},{:.1}",
+        bx - s * 3.5,
+        by + c * 3.5,
+        bx + s * 3.5,
+        by - c * 3.5
+    );
+    (line, Polygon::new().set("points", head).set("fill", "#d7191c"))
 }

@@ -1,7 +1,7 @@
 //! Plots of a Kalman filter experiment (the paper's Fig. 3 d-f).
 
 use super::timeseries::{grid_svg, Series, TimePanel};
-use crate::track::experiment::{RunReport, Sample};
+use crate::eval::filters::{RunReport, Sample};
 
 /// The paper's Fig. 3 d-f for a run: truth, measurement and estimate of position, velocity and
 /// acceleration over time, x in the left column and y in the right.

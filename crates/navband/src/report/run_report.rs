@@ -4,15 +4,15 @@
 use super::replay::replay_html;
 use super::run_svg::{driven_band, run_svg, run_timeseries_svg, true_obstacles, wall_rects};
 use super::xyt_svg::xyt_svg;
-use crate::fsio::write_atomic;
+use crate::fsio::{create_dir, write_file, write_json, WriteError};
 use crate::map::Costmap;
 use crate::sim::RunLog;
 use std::path::Path;
 
 /// Writes the files of `log` into `dir` (created); `radius` is the footprint's bounding radius
 /// and `safety` min_obstacle_dist [m].
-pub fn write_run(dir: &Path, log: &RunLog, costmap: Option<&Costmap>, radius: f64, safety: f64) -> anyhow::Result<()> {
-    std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("{}: cannot create: {e}", dir.display()))?;
+pub fn write_run(dir: &Path, log: &RunLog, costmap: Option<&Costmap>, radius: f64, safety: f64) -> Result<(), WriteError> {
+    create_dir(dir)?;
     let walls = costmap.map(wall_rects).unwrap_or_default();
     let n = log.cycles.len();
     let moments: Vec<usize> = if n == 0 {
@@ -20,14 +20,8 @@ pub fn write_run(dir: &Path, log: &RunLog, costmap: Option<&Costmap>, radius: f6
     } else {
         vec![n / 5, n / 2, (4 * n) / 5]
     };
-    let write = |name: &str, body: &[u8]| {
-        let p = dir.join(name);
-        write_atomic(&p, body).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))
-    };
-    write(
-        "metrics.json",
-        (serde_json::to_string_pretty(&log.metrics)? + "\n").as_bytes(),
-    )?;
+    let write = |name: &str, body: &[u8]| write_file(&dir.join(name), body);
+    write_json(&dir.join("metrics.json"), &log.metrics)?;
     write("log.csv", log.csv().as_bytes())?;
     write("run.svg", run_svg(log, &walls, safety, &moments).as_bytes())?;
     write("timeseries.svg", run_timeseries_svg(log).as_bytes())?;

@@ -162,18 +162,7 @@ pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize])
     let driven: Vec<Vec2> = log.steps.iter().map(|r| r.state.pose.pos()).collect();
     doc = doc.add(poly(&driven, "#222", 1.6, "none"));
     for r in log.steps.iter().step_by(25) {
-        let q = r.state.pose;
-        let (c, s) = (q.theta.cos(), -q.theta.sin());
-        let (cx, cy) = (tx(q.x), ty(q.y));
-        doc = doc.add(
-            Line::new()
-                .set("x1", cx)
-                .set("y1", cy)
-                .set("x2", cx + c * 12.0)
-                .set("y2", cy + s * 12.0)
-                .set("stroke", "#222")
-                .set("stroke-width", 2.0),
-        );
+        doc = doc.add(heading_tick(tx(r.state.pose.x), ty(r.state.pose.y), r.state.pose.theta));
     }
     doc.to_string()
 }
@@ -226,4 +215,16 @@ pub fn run_timeseries_svg(log: &RunLog) -> String {
         },
     ];
     grid_svg(&format!("{}: over time", log.metrics.scenario), &t, &panels, 2)
+}
+
+/// A black tick of 12 px from (cx, cy) px along heading `theta` (rad).
+fn heading_tick(cx: f64, cy: f64, theta: f64) -> Line {
+    let (c, s) = (theta.cos(), -theta.sin());
+    Line::new()
+        .set("x1", cx)
+        .set("y1", cy)
+        .set("x2", cx + c * 12.0)
+        .set("y2", cy + s * 12.0)
+        .set("stroke", "#222")
+        .set("stroke-width", 2.0)
 }

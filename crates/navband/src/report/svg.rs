@@ -201,7 +201,7 @@ pub fn comparison_svg(
     cm: &Costmap,
     potential: &[f32],
     pot_high: f32,
-    c: &crate::global::compare::Comparison,
+    c: &crate::eval::tracebacks::Comparison,
     start: Pose2,
     goal: Pose2,
 ) -> String {

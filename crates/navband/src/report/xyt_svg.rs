@@ -6,6 +6,7 @@
 use super::svg::{bounds, polyline, text, white_document};
 use crate::obstacle::PredictedObstacle;
 use crate::teb::Band;
+use svg::Document;
 use svg::node::element::Line;
 
 type P3 = [f64; 3];
@@ -101,26 +102,7 @@ pub fn xyt_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[Pr
         let ty = |b: f64| oy + ph - 30.0 - (b - y0) * sc;
         doc = doc.add(text(ox + 10.0, oy + 16.0, 13.0, name));
         if !xl.is_empty() {
-            doc = doc.add(text(ox + pw * 0.5, oy + ph - 8.0, 11.0, xl));
-            doc = doc.add(text(ox + 4.0, oy + ph * 0.5, 11.0, yl));
-            // Axes.
-            for (a, b, c, d) in [(x0, y0, x1, y0), (x0, y0, x0, y1)] {
-                doc = doc.add(
-                    Line::new()
-                        .set("x1", tx(a))
-                        .set("y1", ty(b))
-                        .set("x2", tx(c))
-                        .set("y2", ty(d))
-                        .set("stroke", "#999"),
-                );
-            }
-            // The axis ends in their units (time axes drawn at `ts` m per second).
-            let unit = |v: f64, is_t: bool| if is_t { v / ts } else { v };
-            let y_is_t = yl.starts_with('t');
-            doc = doc.add(text(tx(x0), oy + ph - 18.0, 10.0, &format!("{:.1}", x0)));
-            doc = doc.add(text(tx(x1) - 24.0, oy + ph - 18.0, 10.0, &format!("{:.1}", x1)));
-            doc = doc.add(text(ox + 4.0, ty(y0), 10.0, &format!("{:.1}", unit(y0, y_is_t))));
-            doc = doc.add(text(ox + 4.0, ty(y1) + 10.0, 10.0, &format!("{:.1}", unit(y1, y_is_t))));
+            doc = axes(doc, (x0, y0, x1, y1), (ox, oy, pw, ph), (xl, yl), (&tx, &ty), ts);
         }
         let line = |c: &[P3], color: &str, width: f64, dash: &str| {
             polyline(
@@ -142,4 +124,36 @@ pub fn xyt_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[Pr
         doc = doc.add(line(&main, "#d7191c", 2.2, "none"));
     }
     doc.to_string()
+}
+
+/// A panel's axis labels, axes and end values; time axes are drawn at `ts` m per second.
+fn axes(
+    mut doc: Document,
+    (x0, y0, x1, y1): (f64, f64, f64, f64),
+    (ox, oy, pw, ph): (f64, f64, f64, f64),
+    (xl, yl): (&str, &str),
+    (tx, ty): (&dyn Fn(f64) -> f64, &dyn Fn(f64) -> f64),
+    ts: f64,
+) -> Document {
+        doc = doc.add(text(ox + pw * 0.5, oy + ph - 8.0, 11.0, xl));
+        doc = doc.add(text(ox + 4.0, oy + ph * 0.5, 11.0, yl));
+        // Axes.
+        for (a, b, c, d) in [(x0, y0, x1, y0), (x0, y0, x0, y1)] {
+            doc = doc.add(
+                Line::new()
+                    .set("x1", tx(a))
+                    .set("y1", ty(b))
+                    .set("x2", tx(c))
+                    .set("y2", ty(d))
+                    .set("stroke", "#999"),
+            );
+        }
+        // The axis ends in their units (time axes drawn at `ts` m per second).
+        let unit = |v: f64, is_t: bool| if is_t { v / ts } else { v };
+        let y_is_t = yl.starts_with('t');
+        doc = doc.add(text(tx(x0), oy + ph - 18.0, 10.0, &format!("{:.1}", x0)));
+        doc = doc.add(text(tx(x1) - 24.0, oy + ph - 18.0, 10.0, &format!("{:.1}", x1)));
+        doc = doc.add(text(ox + 4.0, ty(y0), 10.0, &format!("{:.1}", unit(y0, y_is_t))));
+        doc = doc.add(text(ox + 4.0, ty(y1) + 10.0, 10.0, &format!("{:.1}", unit(y1, y_is_t))));
+    doc
 }

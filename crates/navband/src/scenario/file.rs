@@ -197,14 +197,25 @@ impl Scenario {
     /// Parses and validates scenario text; `path` names it in errors.
     pub fn parse(path: &Path, text: &str) -> Result<Self, ScenarioError> {
         let s: Scenario = parse_toml(path, text)?;
-        let bad = |field: &str, expected: &str| ScenarioError::File(FileError::field(path, field, expected));
-        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let bad = |field: &str, expected: &str| bad(path, field, expected);
         if !s.via_points.iter().all(|v| finite(v)) {
-            return Err(bad("via_points", "finite [x, y] pairs [m]"));
+            return Err(bad("via_points", "finite [x, y] pairs (m)"));
         }
         if !finite(&s.start) || !finite(&s.goal) || !finite(&s.start_velocity) {
             return Err(bad("start", "finite numbers in start, goal and start_velocity"));
         }
+        s.validate_obstacles(path)?;
+        s.sim.validate(path)?;
+        s.vehicle.validate(path)?;
+        s.planner
+            .validate(&path.display().to_string())
+            .map_err(|e| bad("planner", &e.to_string()))?;
+        Ok(s)
+    }
+
+    fn validate_obstacles(&self, path: &Path) -> Result<(), ScenarioError> {
+        let s = self;
+        let bad = |field: &str, expected: &str| bad(path, field, expected);
         for (i, o) in s.obstacles.iter().enumerate() {
             let ok = finite(&o.position)
                 && o.velocity.is_none_or(|v| finite(&v))
@@ -247,88 +258,7 @@ impl Scenario {
                 _ => {}
             }
         }
-        let sim = &s.sim;
-        for (name, v, ok) in [
-            (
-                "sim.control_rate",
-                sim.control_rate,
-                sim.control_rate > 0.0 && sim.control_rate <= 1000.0,
-            ),
-            (
-                "sim.step_s",
-                sim.step_s,
-                sim.step_s > 0.0 && sim.step_s <= 1.0 / sim.control_rate,
-            ),
-            (
-                "sim.max_time_s",
-                sim.max_time_s,
-                sim.max_time_s > 0.0 && sim.max_time_s <= 1e5,
-            ),
-            (
-                "sim.deadline_ms",
-                sim.deadline_ms,
-                sim.deadline_ms > 0.0 && sim.deadline_ms.is_finite(),
-            ),
-            (
-                "sim.noise_std_m",
-                sim.noise_std_m,
-                sim.noise_std_m >= 0.0 && sim.noise_std_m.is_finite(),
-            ),
-            ("sim.dropout", sim.dropout, (0.0..1.0).contains(&sim.dropout)),
-            (
-                "sim.global_rate",
-                sim.global_rate,
-                sim.global_rate >= 0.0 && sim.global_rate.is_finite(),
-            ),
-        ] {
-            if !ok {
-                return Err(bad(
-                    name,
-                    &format!("a value in its range (found {v}; step_s at most 1 / control_rate)"),
-                ));
-            }
-        }
-        let dims: Vec<f64> = match &s.vehicle.footprint {
-            Footprint::Point => vec![],
-            Footprint::Circular { radius } => vec![*radius],
-            Footprint::TwoCircles {
-                front_offset,
-                front_radius,
-                rear_offset,
-                rear_radius,
-            } => vec![*front_offset, *front_radius, *rear_offset, *rear_radius],
-            Footprint::Line { line_start, line_end } => vec![
-                line_start[0].abs(),
-                line_start[1].abs(),
-                line_end[0].abs(),
-                line_end[1].abs(),
-            ],
-            Footprint::Polygon { vertices } => {
-                if vertices.len() < 3 {
-                    return Err(bad("vehicle.footprint.vertices", "at least three [x, y] vertices [m]"));
-                }
-                vertices.iter().flat_map(|v| [v[0].abs(), v[1].abs()]).collect()
-            }
-        };
-        if !dims.iter().all(|v| v.is_finite() && *v >= 0.0) {
-            return Err(bad("vehicle.footprint", "finite, non-negative radii and offsets [m]"));
-        }
-        if let Kinematics::CarLike {
-            min_turning_radius,
-            wheelbase,
-        } = s.vehicle.kinematics
-        {
-            if !(min_turning_radius.is_finite() && min_turning_radius > 0.0 && wheelbase.is_finite()) {
-                return Err(bad(
-                    "vehicle.kinematics",
-                    "min_turning_radius > 0 and a finite wheelbase [m]",
-                ));
-            }
-        }
-        s.planner
-            .validate(&path.display().to_string())
-            .map_err(|e| bad("planner", &e.to_string()))?;
-        Ok(s)
+        Ok(())
     }
 
     /// The walls of the scenario's map as a signed distance field (lethal and unknown cells are
@@ -417,6 +347,116 @@ impl Scenario {
             .zip(self.motions())
             .map(|(o, m)| PredictedObstacle::moving(o.shape.clone(), m))
             .collect()
+    }
+}
+
+/// The error for `field` of the scenario file at `path`.
+fn bad(path: &Path, field: &str, expected: &str) -> ScenarioError {
+    ScenarioError::File(FileError::field(path, field, expected))
+}
+
+fn finite(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+impl SimSpec {
+    fn validate(&self, path: &Path) -> Result<(), ScenarioError> {
+        let bad = |field: &str, expected: &str| bad(path, field, expected);
+        let sim = self;
+        for (name, v, ok) in [
+            (
+                "sim.control_rate",
+                sim.control_rate,
+                sim.control_rate > 0.0 && sim.control_rate <= 1000.0,
+            ),
+            (
+                "sim.step_s",
+                sim.step_s,
+                sim.step_s > 0.0 && sim.step_s <= 1.0 / sim.control_rate,
+            ),
+            (
+                "sim.max_time_s",
+                sim.max_time_s,
+                sim.max_time_s > 0.0 && sim.max_time_s <= 1e5,
+            ),
+            (
+                "sim.deadline_ms",
+                sim.deadline_ms,
+                sim.deadline_ms > 0.0 && sim.deadline_ms.is_finite(),
+            ),
+            (
+                "sim.noise_std_m",
+                sim.noise_std_m,
+                sim.noise_std_m >= 0.0 && sim.noise_std_m.is_finite(),
+            ),
+            ("sim.dropout", sim.dropout, (0.0..1.0).contains(&sim.dropout)),
+            (
+                "sim.global_rate",
+                sim.global_rate,
+                sim.global_rate >= 0.0 && sim.global_rate.is_finite(),
+            ),
+        ] {
+            if !ok {
+                return Err(bad(
+                    name,
+                    &format!("a value in its range (found {v}; step_s at most 1 / control_rate)"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl VehicleSpec {
+    fn validate(&self, path: &Path) -> Result<(), ScenarioError> {
+        let bad = |field: &str, expected: &str| bad(path, field, expected);
+        let dims: Vec<f64> = match &self.footprint {
+            Footprint::Point => vec![],
+            Footprint::Circular { radius } => vec![*radius],
+            Footprint::TwoCircles {
+                front_offset,
+                front_radius,
+                rear_offset,
+                rear_radius,
+            } => vec![*front_offset, *front_radius, *rear_offset, *rear_radius],
+            Footprint::Line { line_start, line_end } => vec![
+                line_start[0].abs(),
+                line_start[1].abs(),
+                line_end[0].abs(),
+                line_end[1].abs(),
+            ],
+            Footprint::Polygon { vertices } => {
+                if vertices.len() < 3 {
+                    return Err(bad("vehicle.footprint.vertices", "at least three [x, y] vertices (m)"));
+                }
+                vertices.iter().flat_map(|v| [v[0].abs(), v[1].abs()]).collect()
+            }
+        };
+        if !dims.iter().all(|v| v.is_finite() && *v >= 0.0) {
+            return Err(bad("vehicle.footprint", "finite, non-negative radii and offsets (m)"));
+        }
+        if let Kinematics::CarLike {
+            min_turning_radius,
+            wheelbase,
+        } = self.kinematics
+        {
+            if !(min_turning_radius.is_finite() && min_turning_radius > 0.0 && wheelbase.is_finite()) {
+                return Err(bad(
+                    "vehicle.kinematics",
+                    "min_turning_radius > 0 and a finite wheelbase (m)",
+                ));
+            }
+        }
+        if let Some(l) = &self.plant_limits {
+            let v = [l.max_vel_x, l.max_vel_x_backwards, l.max_vel_theta, l.acc_lim_x, l.acc_lim_theta, l.max_steer, l.max_steer_rate];
+            if !v.iter().all(|x| x.is_finite() && *x >= 0.0) || l.max_vel_x <= 0.0 || l.acc_lim_x <= 0.0 || l.acc_lim_theta <= 0.0 {
+                return Err(bad(
+                    "vehicle.plant_limits",
+                    "finite limits >= 0, with max_vel_x, acc_lim_x and acc_lim_theta > 0",
+                ));
+            }
+        }
+        Ok(())
     }
 }
 

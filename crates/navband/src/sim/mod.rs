@@ -8,6 +8,7 @@ mod outcome;
 pub mod perceive;
 pub mod random;
 mod run;
+pub mod sensor;
 pub mod world;
 
 pub use log::{CycleSnap, Metrics, RunLog, StepRow};

@@ -11,7 +11,7 @@ use crate::obstacle::{ObstacleMotion, Shape};
 use crate::scenario::file::{PerceptionKind, SimSpec};
 use crate::obstacle::PredictedObstacle;
 use crate::track::perception::{CostmapPerception, PerceivedShape};
-use crate::track::sensor::{CentroidSensor, CostmapSensor};
+use crate::sim::sensor::{CentroidSensor, CostmapSensor};
 use crate::track::{Tracker, TrackerParams};
 
 /// Cell side of the perception costmap [m].

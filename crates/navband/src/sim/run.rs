@@ -15,8 +15,8 @@ use super::outcome::{Outcome, RunStop, SimError};
 use super::perceive::Perceiver;
 use super::world::{self, TrueObstacle};
 use crate::map::{Costmap, DistanceField};
-use crate::nav::{Cycle, Mode, NavParams, Navigator, Odometry, StopReason};
-use crate::obstacle::{PredictedObstacle, Shape};
+use crate::nav::{Cycle, Mode, NavParams, NavStats, Navigator, Odometry, StopReason};
+use crate::obstacle::PredictedObstacle;
 use crate::scenario::file::Scenario;
 use crate::stats::Summary;
 use crate::teb::TebParams;
@@ -54,7 +54,39 @@ struct Plant<'a> {
     violation: f64,
 }
 
-impl Plant<'_> {
+impl<'a> Plant<'a> {
+    /// The world of `sc` at its start, with the walls of `costmap`; refused when the footprint
+    /// starts in contact.
+    fn new(sc: &'a Scenario, costmap: Option<&Costmap>) -> Result<Self, SimError> {
+        let kin = sc.vehicle.kinematics;
+        let start = sc.start_pose();
+        let mut plant = Plant {
+            kinematics: kin,
+            footprint: &sc.vehicle.footprint,
+            limits: sc.vehicle.plant_limits.unwrap_or_else(|| sc.planner.limits(kin)),
+            promised: &sc.planner,
+            field: costmap.map(|cm| DistanceField::from_costmap(cm, true)),
+            state: VehicleState {
+                pose: start,
+                v: sc.start_velocity[0],
+                omega: sc.start_velocity[1],
+                steer: 0.0,
+            },
+            truth: world::obstacles(sc),
+            dt: sc.sim.step_s,
+            i: 0,
+            steps: Vec::new(),
+            min_clear: f64::INFINITY,
+            path_len: 0.0,
+            violation: 0.0,
+        };
+        plant.min_clear = clearance(plant.footprint, start, &plant.truth, plant.field.as_ref());
+        if plant.min_clear <= 0.0 {
+            return Err(SimError::StartBlocked);
+        }
+        Ok(plant)
+    }
+
     /// Steps the vehicle under `cmd` and the obstacles by dt; the clearance after the step (m).
     fn step(&mut self, cmd: (f64, f64), mode: Mode) -> f64 {
         let t = self.i as f64 * self.dt;
@@ -151,32 +183,7 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
     let kin = sc.vehicle.kinematics;
     let goal = sc.goal_pose();
     let start = sc.start_pose();
-    let truth = world::obstacles(sc);
-    let shapes: Vec<Shape> = truth.iter().map(|o| o.shape.clone()).collect();
-    let mut plant = Plant {
-        kinematics: kin,
-        footprint: &sc.vehicle.footprint,
-        limits: sc.vehicle.plant_limits.unwrap_or_else(|| p.limits(kin)),
-        promised: p,
-        field: costmap.map(|cm| DistanceField::from_costmap(cm, true)),
-        state: VehicleState {
-            pose: start,
-            v: sc.start_velocity[0],
-            omega: sc.start_velocity[1],
-            steer: 0.0,
-        },
-        truth,
-        dt: sim.step_s,
-        i: 0,
-        steps: Vec::new(),
-        min_clear: f64::INFINITY,
-        path_len: 0.0,
-        violation: 0.0,
-    };
-    plant.min_clear = clearance(plant.footprint, start, &plant.truth, plant.field.as_ref());
-    if plant.min_clear <= 0.0 {
-        return Err(SimError::StartBlocked);
-    }
+    let mut plant = Plant::new(sc, costmap)?;
     let mut nav = Navigator::new(p.clone(), nav_params(sc), kin, sc.vehicle.footprint.clone(), costmap.cloned())?;
     nav.set_goal(goal)?;
     nav.plan_route(start, 0.0)?;
@@ -221,7 +228,18 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
             break End::Collision(plant.i as f64 * plant.dt, c);
         }
     };
-    let mut stats = *nav.stats();
+    let shapes = plant.truth.iter().map(|o| o.shape.clone()).collect();
+    let metrics = finish(sc, &mut plant, end, mode, *nav.stats(), &ms);
+    Ok(RunLog {
+        metrics,
+        steps: plant.steps,
+        cycles: snaps,
+        shapes,
+    })
+}
+
+/// Ends the run as `end` says (a stop brings the vehicle to rest first) and measures it.
+fn finish(sc: &Scenario, plant: &mut Plant, end: End, mode: Mode, mut stats: NavStats, ms: &[f64]) -> Metrics {
     let (outcome, reason, stop) = match end {
         End::Reached(t) => (Outcome::Reached, format!("goal reached at {t:.2} s"), None),
         End::Collision(t, c) => (Outcome::Collision, format!("collision at {t:.2} s (clearance {c:.3} m)"), None),
@@ -243,7 +261,7 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
         End::Reached(t) => Some(t),
         _ => None,
     };
-    let metrics = Metrics {
+    Metrics {
         scenario: sc.name.clone(),
         outcome,
         reason,
@@ -254,18 +272,12 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
         time_to_goal_s,
         path_length_m: plant.path_len,
         cycles: ms.len(),
-        cycle_ms: Summary::of(&ms),
+        cycle_ms: Summary::of(ms),
         deadline_misses: stats.deadline_misses,
         deadline_stops: stats.deadline_stops,
         limit_violation: plant.violation,
         safe_stops: stats.safe_stops,
         oscillation_recoveries: stats.oscillation_recoveries,
         shrink_horizon_backups: stats.shrink_horizon_backups,
-    };
-    Ok(RunLog {
-        metrics,
-        steps: plant.steps,
-        cycles: snaps,
-        shapes,
-    })
+    }
 }

@@ -43,8 +43,58 @@ impl Stage {
     }
 }
 
+/// The specs of every term at one stage, built once per evaluation.
+struct Specs {
+    velocity: terms::velocity::VelocitySpec,
+    kinematics: terms::kinematics::KinematicsSpec,
+    acceleration: terms::acceleration::AccelerationSpec,
+    clearance: terms::obstacle::ClearanceSpec,
+    dynamic: terms::obstacle::ClearanceSpec,
+}
+
+impl Specs {
+    fn new(p: &TebParams, stage: &Stage, r_min: f64) -> Self {
+        let clearance = terms::obstacle::ClearanceSpec {
+            min_dist: p.min_obstacle_dist,
+            inflation: p.inflation_dist,
+            eps: stage.eps_obst,
+            w_o: stage.w_obst,
+            w_inf: p.weight_inflation,
+        };
+        Self {
+            velocity: terms::velocity::VelocitySpec {
+                max_fwd: p.max_vel_x,
+                max_back: p.max_vel_x_backwards,
+                max_w: p.max_vel_theta,
+                eps: stage.eps,
+                w_v: p.weight_max_vel_x,
+                w_w: p.weight_max_vel_theta,
+            },
+            kinematics: terms::kinematics::KinematicsSpec {
+                r_min,
+                w_nh: p.weight_kinematics_nh,
+                w_fd: p.weight_kinematics_forward_drive,
+                w_tr: stage.w_turn,
+            },
+            acceleration: terms::acceleration::AccelerationSpec {
+                acc: p.acc_lim_x,
+                acc_th: p.acc_lim_theta,
+                eps: stage.eps,
+                w_a: p.weight_acc_lim_x,
+                w_th: p.weight_acc_lim_theta,
+            },
+            clearance,
+            dynamic: terms::obstacle::ClearanceSpec {
+                inflation: p.dynamic_obstacle_inflation_dist,
+                w_o: stage.w_dyn,
+                w_inf: p.weight_dynamic_obstacle_inflation,
+                ..clearance
+            },
+        }
+    }
+}
+
 /// Evaluates the cost of `band`; with `lin`, also fills the gradient and the normal matrix.
-#[allow(clippy::needless_range_loop)] // k indexes poses, intervals and weights together
 pub(crate) fn evaluate(
     band: &Band,
     ctx: &Context,
@@ -54,174 +104,125 @@ pub(crate) fn evaluate(
     scratch: &mut Scratch,
     lin: Option<(&mut BandMatrix, &mut [f64])>,
 ) -> f64 {
-    let p = ctx.params;
-    let eps = stage.eps;
-    let (w_obst, w_turn) = (stage.w_obst, stage.w_turn);
+    let specs = Specs::new(ctx.params, stage, ctx.r_min);
     let mut sink = Sink { cost: 0.0, lin };
-    let n = band.len();
-    let pose = |k: usize| band.poses[k];
-    // Each pose's sin/cos and each interval's speed and turn rate, once per evaluation.
-    scratch.trig.clear();
-    scratch.trig.extend(band.poses.iter().map(|q| q.theta.sin_cos()));
-    scratch.rates.clear();
-    for k in 0..n - 1 {
-        let (a, b, dt) = (pose(k), pose(k + 1), band.dts[k]);
-        let (s0, c0) = scratch.trig[k];
-        let r = terms::velocity::rates(&[a.x, a.y, a.theta, b.x, b.y, b.theta, dt], c0, s0);
-        scratch.rates.push(r);
+    scratch.fill(band);
+    motion_pass(&mut sink, band, ctx, weights, &specs, scratch);
+    clearance_pass(&mut sink, band, ctx, &specs, frozen_t);
+    path_pass(&mut sink, band, ctx);
+    sink.cost
+}
+
+impl Scratch {
+    /// Each pose's sin/cos and each interval's speed and turn rate, once per evaluation.
+    fn fill(&mut self, band: &Band) {
+        self.trig.clear();
+        self.trig.extend(band.poses.iter().map(|q| q.theta.sin_cos()));
+        self.rates.clear();
+        for k in 0..band.len() - 1 {
+            let (a, b, dt) = (band.poses[k], band.poses[k + 1], band.dts[k]);
+            let (s0, c0) = self.trig[k];
+            let r = terms::velocity::rates(&[a.x, a.y, a.theta, b.x, b.y, b.theta, dt], c0, s0);
+            self.rates.push(r);
+        }
     }
+}
+
+/// The variables of interval k: x_k y_k θ_k x_k+1 y_k+1 θ_k+1 ΔT_k.
+fn interval_vars(k: usize) -> [usize; 7] {
+    [px(k), px(k) + 1, px(k) + 2, px(k + 1), px(k + 1) + 1, px(k + 1) + 2, pdt(k)]
+}
+
+/// Velocity, kinematics, time and acceleration terms of every interval.
+#[allow(clippy::needless_range_loop)] // k indexes poses, intervals and weights together
+fn motion_pass(sink: &mut Sink, band: &Band, ctx: &Context, weights: &[f64], specs: &Specs, scratch: &Scratch) {
+    use terms::acceleration::{add_boundary_rates, add_rates, Boundary};
+    let p = ctx.params;
+    let n = band.len();
     let (trig, rates) = (&scratch.trig, &scratch.rates);
     for k in 0..n - 1 {
-        let (a, b, dt) = (pose(k), pose(k + 1), band.dts[k]);
-        let i7 = [
-            px(k),
-            px(k) + 1,
-            px(k) + 2,
-            px(k + 1),
-            px(k + 1) + 1,
-            px(k + 1) + 2,
-            pdt(k),
-        ];
+        let (a, b, dt) = (band.poses[k], band.poses[k + 1], band.dts[k]);
+        let i7 = interval_vars(k);
         let r = &rates[k];
-        terms::velocity::add_rates(
-            &mut sink,
-            r,
-            i7,
-            p.max_vel_x,
-            p.max_vel_x_backwards,
-            p.max_vel_theta,
-            eps,
-            p.weight_max_vel_x,
-            p.weight_max_vel_theta,
-        );
+        terms::velocity::add_rates(sink, r, i7, &specs.velocity);
         let z6 = [a.x, a.y, a.theta, b.x, b.y, b.theta];
         let i6 = [i7[0], i7[1], i7[2], i7[3], i7[4], i7[5]];
         let ((s0, c0), (s1, c1)) = (trig[k], trig[k + 1]);
-        terms::kinematics::add_sc(
-            &mut sink,
-            &z6,
-            [s0, c0, s1, c1],
-            i6,
-            ctx.r_min,
-            p.weight_kinematics_nh,
-            p.weight_kinematics_forward_drive,
-            w_turn,
-        );
-        terms::time_optimal::add(&mut sink, dt, pdt(k), p.weight_optimaltime, weights[k]);
+        terms::kinematics::add_sc(sink, &z6, [s0, c0, s1, c1], i6, &specs.kinematics);
+        terms::time_optimal::add(sink, dt, pdt(k), p.weight_optimaltime, weights[k]);
         if k == 0 {
-            terms::acceleration::add_boundary_rates(
-                &mut sink,
-                r,
-                dt,
-                i7,
-                ctx.start_vel.0,
-                ctx.start_vel.1,
-                true,
-                p.acc_lim_x,
-                p.acc_lim_theta,
-                eps,
-                p.weight_acc_lim_x,
-                p.weight_acc_lim_theta,
-            );
+            let start = Boundary {
+                v: ctx.start_vel.0,
+                w: ctx.start_vel.1,
+                at_start: true,
+            };
+            add_boundary_rates(sink, r, dt, i7, start, &specs.acceleration);
         }
         if k == n - 2 && !p.free_goal_vel {
-            terms::acceleration::add_boundary_rates(
-                &mut sink,
-                r,
-                dt,
-                i7,
-                0.0,
-                0.0,
-                false,
-                p.acc_lim_x,
-                p.acc_lim_theta,
-                eps,
-                p.weight_acc_lim_x,
-                p.weight_acc_lim_theta,
-            );
+            let goal = Boundary {
+                v: 0.0,
+                w: 0.0,
+                at_start: false,
+            };
+            add_boundary_rates(sink, r, dt, i7, goal, &specs.acceleration);
         }
         if k + 2 < n {
             let b0 = px(k);
-            let i11 = [
-                b0,
-                b0 + 1,
-                b0 + 2,
-                b0 + 3,
-                b0 + 4,
-                b0 + 5,
-                b0 + 6,
-                b0 + 7,
-                b0 + 8,
-                b0 + 9,
-                b0 + 10,
-            ];
-            terms::acceleration::add_rates(
-                &mut sink,
-                r,
-                &rates[k + 1],
-                dt,
-                band.dts[k + 1],
-                i11,
-                p.acc_lim_x,
-                p.acc_lim_theta,
-                eps,
-                p.weight_acc_lim_x,
-                p.weight_acc_lim_theta,
-            );
+            let i11: [usize; 11] = std::array::from_fn(|i| b0 + i);
+            add_rates(sink, (r, &rates[k + 1]), (dt, band.dts[k + 1]), i11, &specs.acceleration);
         }
     }
-    let cutoff = p.obstacle_association_cutoff_factor * p.min_obstacle_dist;
-    let spec = terms::obstacle::ClearanceSpec {
-        min_dist: p.min_obstacle_dist,
-        inflation: p.inflation_dist,
-        eps: stage.eps_obst,
-        w_o: w_obst,
-        w_inf: p.weight_inflation,
-    };
-    let dyn_spec = terms::obstacle::ClearanceSpec {
-        inflation: p.dynamic_obstacle_inflation_dist,
-        w_o: stage.w_dyn,
-        w_inf: p.weight_dynamic_obstacle_inflation,
-        ..spec
-    };
+}
+
+/// Clearance of every interior pose from the obstacles it is associated with (moving ones at the
+/// pose's time, or the frozen time) and from the walls.
+fn clearance_pass(sink: &mut Sink, band: &Band, ctx: &Context, specs: &Specs, frozen_t: Option<&[f64]>) {
+    let p = ctx.params;
+    let n = band.len();
+    let reach = p.obstacle_association_cutoff_factor * p.min_obstacle_dist + ctx.footprint.bounding_radius();
     let predict = p.include_dynamic_obstacles;
     let mut t_k = 0.0;
     for k in 1..n - 1 {
         t_k += band.dts[k - 1];
-        let q = pose(k);
+        let q = band.poses[k];
         let idx = [px(k), px(k) + 1, px(k) + 2];
-        let reach = cutoff + ctx.footprint.bounding_radius();
         for o in ctx.obstacles {
             if predict && o.is_dynamic() {
                 let t = frozen_t.map_or(t_k, |f| f[k]);
                 if o.shape.distance(o.at(t), q.pos()).0 <= reach {
                     let with_time = frozen_t.is_none();
-                    terms::dynamic_obstacle::add(&mut sink, ctx.footprint, q, k, o, t, idx, &dyn_spec, with_time);
+                    terms::dynamic_obstacle::add(sink, ctx.footprint, q, k, o, t, idx, &specs.dynamic, with_time);
                 }
             } else if o.shape.distance(o.position, q.pos()).0 <= reach {
-                terms::obstacle::add(&mut sink, ctx.footprint, q, &o.shape, o.position, idx, &spec);
+                terms::obstacle::add(sink, ctx.footprint, q, &o.shape, o.position, idx, &specs.clearance);
             }
         }
         if let Some(f) = ctx.field {
-            terms::costmap::add(&mut sink, ctx.footprint, f, q, idx, &spec);
+            terms::costmap::add(sink, ctx.footprint, f, q, idx, &specs.clearance);
         }
     }
+}
+
+/// The shortest-path term and the via-points (each pulls its nearest interior pose, teb's
+/// association redone per evaluation).
+fn path_pass(sink: &mut Sink, band: &Band, ctx: &Context) {
+    let p = ctx.params;
+    let n = band.len();
+    let pose = |k: usize| band.poses[k];
     if p.weight_shortest_path > 0.0 {
         for k in 0..n - 1 {
             let i = [px(k), px(k) + 1, px(k + 1), px(k + 1) + 1];
-            terms::path::add_length(&mut sink, pose(k).pos(), pose(k + 1).pos(), i, p.weight_shortest_path);
+            terms::path::add_length(sink, pose(k).pos(), pose(k + 1).pos(), i, p.weight_shortest_path);
         }
     }
-    // Each via-point pulls its nearest interior pose (teb's association, redone per evaluation).
     if n > 2 {
         for &v in ctx.via_points {
             let k = (1..n - 1)
                 .min_by(|&a, &b| pose(a).pos().dist(v).total_cmp(&pose(b).pos().dist(v)))
                 .unwrap_or(1);
-            terms::path::add_via(&mut sink, pose(k).pos(), v, [px(k), px(k) + 1], p.weight_viapoint);
+            terms::path::add_via(sink, pose(k).pos(), v, [px(k), px(k) + 1], p.weight_viapoint);
         }
     }
-    sink.cost
 }
 
 #[cfg(test)]

@@ -4,18 +4,25 @@
 
 mod assemble;
 mod band;
-pub mod check;
-pub mod init;
-pub mod optimizer;
+pub mod clearance;
+pub(crate) mod init;
+mod limits;
 mod local;
+mod optimizer;
 mod params;
 mod penalty;
 mod planner;
 mod problem;
+mod retime;
+#[cfg(feature = "internals")]
 pub mod solver;
-pub mod terms;
+#[cfg(not(feature = "internals"))]
+mod solver;
+mod terms;
 
 pub use band::Band;
+pub use limits::Figures;
+pub use optimizer::OptStats;
 
 pub use params::{TebParamError, TebParams};
 pub(crate) use local::INFEASIBLE_COST;

@@ -2,7 +2,9 @@
 //! by time scaling, checks the dense clearance, and reports a status — never a silent bad band.
 
 use super::band::Band;
-use super::check::{dense_clearance_with, dense_predicted_clearance, figures, stretch, time_scale, Figures};
+use super::clearance::{dense_clearance_with, dense_predicted_clearance};
+use super::limits::{figures, Figures};
+use super::retime::{stretch, time_scale};
 use super::init::{detour, encounters, push_out};
 use super::local::Budget;
 use super::optimizer::{optimize, Context, OptStats, Workspace};
@@ -356,7 +358,7 @@ impl TebPlanner {
             // and only stretch where a limit is exceeded.
             let mut kept = band;
             stretch(&mut kept, p, req.start_vel, 100);
-            let f = super::check::figures(&kept, p, req.start_vel, req.obstacles, req.field, &req.footprint);
+            let f = super::limits::figures(&kept, p, req.start_vel, req.obstacles, req.field, &req.footprint);
             if f.min_predicted_clearance_m > figures.min_predicted_clearance_m {
                 out = kept;
                 figures = f;

@@ -22,6 +22,7 @@ impl BandMatrix {
     }
 
     /// Dimension.
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))]
     pub fn dim(&self) -> usize {
         self.n
     }

@@ -183,10 +183,19 @@ impl Tracker {
         i
     }
 
-    /// Advances all tracks by `dt` [s] and incorporates `detections`; non-finite detections are
-    /// ignored.
+    /// Advances all tracks by `dt` (s) and incorporates `detections`; non-finite detections are
+    /// ignored. Stages: predict, gate, associate, correct, maintain (birth confirmation,
+    /// static/moving classification, death), and birth of tracks from unused detections.
     pub fn update(&mut self, dt: f64, detections: &[Detection]) {
-        let p = self.params.clone();
+        self.predict(dt);
+        self.gate(detections);
+        let assigned = self.associate(detections.len());
+        let hit = self.correct(detections, &assigned);
+        self.maintain(&hit);
+        self.birth(detections);
+    }
+
+    fn predict(&mut self, dt: f64) {
         for t in &mut self.tracks {
             t.fx.predict(dt);
             t.fy.predict(dt);
@@ -195,7 +204,12 @@ impl Tracker {
             t.age += 1;
             t.hits <<= 1;
         }
-        let (nt, nd) = (self.tracks.len(), detections.len());
+    }
+
+    /// Gated (track, detection, squared Mahalanobis distance) pairs into `self.pairs`.
+    fn gate(&mut self, detections: &[Detection]) {
+        let p = &self.params;
+        let nd = detections.len();
         // Gating: detections sorted by x; each track scans the strip its gate can reach.
         self.order.clear();
         self.order.extend((0..nd as u32).filter(|&j| {
@@ -228,6 +242,13 @@ impl Tracker {
                 }
             }
         }
+    }
+
+    /// The (track, detection) assignment: single pairs directly, each cluster of tracks and
+    /// detections joined by gated pairs by the Hungarian method.
+    fn associate(&mut self, nd: usize) -> Vec<(u32, u32)> {
+        let nt = self.tracks.len();
+        let gate = self.params.gate;
         // Clusters of tracks and detections joined by gated pairs (union-find over nt + nd nodes).
         self.parent.clear();
         self.parent.extend(0..(nt + nd) as u32);
@@ -268,7 +289,7 @@ impl Tracker {
                 self.cost.clear();
                 self.cost.resize(n * m, 1e12);
                 for (r, _) in rows.iter().enumerate() {
-                    self.cost[r * m + cols.len() + r] = p.gate;
+                    self.cost[r * m + cols.len() + r] = gate;
                 }
                 for e in group {
                     let r = rows
@@ -288,10 +309,16 @@ impl Tracker {
             }
             k = end;
         }
+        assigned
+    }
+
+    /// Updates each assigned track with its detection; which tracks were hit.
+    fn correct(&mut self, detections: &[Detection], assigned: &[(u32, u32)]) -> Vec<bool> {
+        let (nt, nd) = (self.tracks.len(), detections.len());
         self.det_used.clear();
         self.det_used.resize(nd, false);
         let mut hit = vec![false; nt];
-        for &(i, j) in &assigned {
+        for &(i, j) in assigned {
             let t = &mut self.tracks[i as usize];
             let d = detections[j as usize];
             // Gated detections are within the filter's own gate (infinite here), so these succeed.
@@ -305,7 +332,13 @@ impl Tracker {
             hit[i as usize] = true;
             self.det_used[j as usize] = true;
         }
-        for (t, h) in self.tracks.iter_mut().zip(&hit) {
+        hit
+    }
+
+    /// Misses, birth confirmation, static/moving classification, and death.
+    fn maintain(&mut self, hit: &[bool]) {
+        let p = &self.params;
+        for (t, h) in self.tracks.iter_mut().zip(hit) {
             if !h {
                 t.misses += 1;
             }
@@ -325,6 +358,11 @@ impl Tracker {
                 t.hit_count(p.birth_window) + remaining >= p.birth_hits && t.misses < p.death_misses
             }
         });
+    }
+
+    /// New tentative tracks from the detections no track took.
+    fn birth(&mut self, detections: &[Detection]) {
+        let p = self.params.clone();
         let r = p.measurement_std * p.measurement_std;
         let p0 = Matrix3::from_diagonal(&Vector3::new(
             r,

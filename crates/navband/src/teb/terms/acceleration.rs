@@ -3,10 +3,13 @@
 //! a = (v_0 − v_start) / ΔT_0; at the goal a = (v_goal − v_last) / ΔT_last with v_goal = 0
 //! unless free_goal_vel. Residuals √w · pen(a; ±acc_lim), margin penalty_epsilon.
 
-use super::velocity::{rates, turn_rate, Rates};
+use super::velocity::Rates;
+#[cfg(test)]
+use super::velocity::{rates, turn_rate};
 use super::Sink;
 use crate::teb::penalty::interval;
 
+#[cfg(test)]
 /// Acceleration [m/s²] over two intervals and its partials over
 /// (x0, y0, θ0, ΔT0, x1, y1, θ1, ΔT1, x2, y2, θ2) — the variable order of the band.
 pub fn linear(z: &[f64; 11]) -> (f64, [f64; 11]) {
@@ -14,6 +17,7 @@ pub fn linear(z: &[f64; 11]) -> (f64, [f64; 11]) {
     linear_from(&r1, &r2, z[3], z[7])
 }
 
+#[cfg(test)]
 /// The [`Rates`] of the two intervals of `z` (the variable order of [`linear`]).
 fn pair_rates(z: &[f64; 11]) -> (Rates, Rates) {
     let a7 = [z[0], z[1], z[2], z[4], z[5], z[6], z[3]];
@@ -41,6 +45,7 @@ pub fn linear_from(r1: &Rates, r2: &Rates, dt0: f64, dt1: f64) -> (f64, [f64; 11
     (a, j)
 }
 
+#[cfg(test)]
 /// Angular acceleration [rad/s²] and its partials over (θ0, ΔT0, θ1, ΔT1, θ2).
 pub fn angular(z: &[f64; 5]) -> (f64, [f64; 5]) {
     let (w1, d1) = turn_rate(z[0], z[2], z[1]);
@@ -75,23 +80,38 @@ pub fn angular_from(r1: &Rates, r2: &Rates, dt0: f64, dt1: f64) -> (f64, [f64; 5
     (a, j)
 }
 
+/// The acceleration limits and their weights.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AccelerationSpec {
+    /// acc_lim_x (m/s²).
+    pub acc: f64,
+    /// acc_lim_theta (rad/s²).
+    pub acc_th: f64,
+    /// Margin inside the limits (m/s², rad/s²).
+    pub eps: f64,
+    /// weight_acc_lim_x.
+    pub w_a: f64,
+    /// weight_acc_lim_theta.
+    pub w_th: f64,
+}
+
+/// A fixed velocity at one end of the band: forward speed (m/s) and turn rate (rad/s); `at_start`
+/// orders the difference (start: interval − fixed; goal: fixed − interval).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Boundary {
+    /// Forward speed (m/s).
+    pub v: f64,
+    /// Turn rate (rad/s).
+    pub w: f64,
+    /// Whether this is the start (else the goal).
+    pub at_start: bool,
+}
+
 /// Adds the interior acceleration residuals (variables at `idx`, the 11 of [`linear`]) from the
-/// two intervals' precomputed [`Rates`] and lengths ΔT0, ΔT1 [s].
-#[allow(clippy::too_many_arguments)]
+/// two intervals' precomputed [`Rates`] and lengths ΔT0, ΔT1 (s).
 #[inline]
-pub fn add_rates(
-    sink: &mut Sink,
-    r1: &Rates,
-    r2: &Rates,
-    dt0: f64,
-    dt1: f64,
-    idx: [usize; 11],
-    acc: f64,
-    acc_th: f64,
-    eps: f64,
-    w_a: f64,
-    w_th: f64,
-) {
+pub fn add_rates(sink: &mut Sink, (r1, r2): (&Rates, &Rates), (dt0, dt1): (f64, f64), idx: [usize; 11], spec: &AccelerationSpec) {
+    let AccelerationSpec { acc, acc_th, eps, w_a, w_th } = *spec;
     // The accelerations are cheap; their Jacobians are built only for an active penalty.
     let sum = dt0 + dt1;
     let (p, dp) = interval(2.0 * (r2.v - r1.v) / sum, -acc, acc, eps);
@@ -109,24 +129,14 @@ pub fn add_rates(
 }
 
 /// Adds a boundary acceleration residual of an interval (variables at `idx`: x0 y0 θ0 x1 y1 θ1 ΔT)
-/// from its precomputed [`Rates`] and length ΔT [s], against a fixed velocity `v_fixed` [m/s] and
-/// turn rate `w_fixed` [rad/s]; `at_start` orders the difference (start: interval − fixed; goal:
-/// fixed − interval).
-#[allow(clippy::too_many_arguments)]
-pub fn add_boundary_rates(
-    sink: &mut Sink,
-    r: &Rates,
-    dt: f64,
-    idx: [usize; 7],
-    v_fixed: f64,
-    w_fixed: f64,
-    at_start: bool,
-    acc: f64,
-    acc_th: f64,
-    eps: f64,
-    w_a: f64,
-    w_th: f64,
-) {
+/// from its precomputed [`Rates`] and length ΔT (s), against the fixed velocity of `end`.
+pub fn add_boundary_rates(sink: &mut Sink, r: &Rates, dt: f64, idx: [usize; 7], end: Boundary, spec: &AccelerationSpec) {
+    let AccelerationSpec { acc, acc_th, eps, w_a, w_th } = *spec;
+    let Boundary {
+        v: v_fixed,
+        w: w_fixed,
+        at_start,
+    } = end;
     let sgn = if at_start { 1.0 } else { -1.0 };
     let a = sgn * (r.v - v_fixed) / dt;
     let mut j = r.dv.map(|d| sgn * d / dt);

@@ -8,6 +8,7 @@
 use super::Sink;
 use crate::geom::normalize_angle;
 
+#[cfg(test)]
 /// The non-holonomic residual (unweighted) and its partials over (x0, y0, θ0, x1, y1, θ1).
 pub fn nh(z: &[f64; 6]) -> (f64, [f64; 6]) {
     let ((s0, c0), (s1, c1)) = (z[2].sin_cos(), z[5].sin_cos());
@@ -34,6 +35,7 @@ pub fn nh_sc(z: &[f64; 6], trig: [f64; 4]) -> (f64, [f64; 6]) {
     )
 }
 
+#[cfg(test)]
 /// Backward travel along the heading of pose k, max(0, −d·h_k), and its partials.
 pub fn backward(z: &[f64; 6]) -> (f64, [f64; 6]) {
     let (s, c) = z[2].sin_cos();
@@ -66,27 +68,30 @@ pub fn turning(z: &[f64; 6], r_min: f64) -> (f64, [f64; 6]) {
     (v, [dx / dist, dy / dist, -sg, -dx / dist, -dy / dist, sg])
 }
 
-/// Adds the kinematic residuals of an interval given [sin θ0, cos θ0, sin θ1, cos θ1]; `r_min` > 0
-/// selects the car-like turning term, otherwise the differential-drive forward preference.
-#[allow(clippy::too_many_arguments)]
+/// The kinematic constraints' weights and the minimum turning radius.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KinematicsSpec {
+    /// Minimum turning radius (m); > 0 selects the car-like turning term, otherwise the
+    /// differential-drive forward preference.
+    pub r_min: f64,
+    /// weight_kinematics_nh.
+    pub w_nh: f64,
+    /// weight_kinematics_forward_drive.
+    pub w_fd: f64,
+    /// weight_kinematics_turning_radius (adapted).
+    pub w_tr: f64,
+}
+
+/// Adds the kinematic residuals of an interval given (sin θ0, cos θ0, sin θ1, cos θ1).
 #[inline]
-pub fn add_sc(
-    sink: &mut Sink,
-    z: &[f64; 6],
-    trig: [f64; 4],
-    idx: [usize; 6],
-    r_min: f64,
-    w_nh: f64,
-    w_fd: f64,
-    w_tr: f64,
-) {
+pub fn add_sc(sink: &mut Sink, z: &[f64; 6], trig: [f64; 4], idx: [usize; 6], spec: &KinematicsSpec) {
     let (r, j) = nh_sc(z, trig);
-    let s = w_nh.sqrt();
+    let s = spec.w_nh.sqrt();
     sink.add(s * r, idx, j.map(|d| s * d));
-    let ((r, jac), w) = if r_min > 0.0 {
-        (turning(z, r_min), w_tr)
+    let ((r, jac), w) = if spec.r_min > 0.0 {
+        (turning(z, spec.r_min), spec.w_tr)
     } else {
-        (backward_sc(z, trig[0], trig[1]), w_fd)
+        (backward_sc(z, trig[0], trig[1]), spec.w_fd)
     };
     if r != 0.0 {
         let s = w.sqrt();

@@ -57,28 +57,34 @@ pub fn turn_rate(t0: f64, t1: f64, dt: f64) -> (f64, [f64; 3]) {
     (w, [-1.0 / dt, 1.0 / dt, -w / dt])
 }
 
+/// The velocity limits and their weights.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VelocitySpec {
+    /// max_vel_x (m/s).
+    pub max_fwd: f64,
+    /// max_vel_x_backwards (m/s).
+    pub max_back: f64,
+    /// max_vel_theta (rad/s).
+    pub max_w: f64,
+    /// Margin inside the limits (m/s, rad/s).
+    pub eps: f64,
+    /// weight_max_vel_x.
+    pub w_v: f64,
+    /// weight_max_vel_theta.
+    pub w_w: f64,
+}
+
 /// Adds the velocity residuals of an interval (its variables at `idx`) from its precomputed [`Rates`].
-#[allow(clippy::too_many_arguments)]
 #[inline]
-pub fn add_rates(
-    sink: &mut Sink,
-    r: &Rates,
-    idx: [usize; 7],
-    max_fwd: f64,
-    max_back: f64,
-    max_w: f64,
-    eps: f64,
-    w_v: f64,
-    w_w: f64,
-) {
-    let (pv, dp) = interval(r.v, -max_back, max_fwd, eps);
+pub fn add_rates(sink: &mut Sink, r: &Rates, idx: [usize; 7], spec: &VelocitySpec) {
+    let (pv, dp) = interval(r.v, -spec.max_back, spec.max_fwd, spec.eps);
     if pv != 0.0 {
-        let s = w_v.sqrt();
+        let s = spec.w_v.sqrt();
         sink.add(s * pv, idx, r.dv.map(|d| s * dp * d));
     }
-    let (pw, dpw) = interval(r.w, -max_w, max_w, eps);
+    let (pw, dpw) = interval(r.w, -spec.max_w, spec.max_w, spec.eps);
     if pw != 0.0 {
-        let s = w_w.sqrt();
+        let s = spec.w_w.sqrt();
         sink.add(s * pw, [idx[2], idx[5], idx[6]], r.dw.map(|d| s * dpw * d));
     }
 }

@@ -2,7 +2,7 @@
 //! centroids with dropouts (and optional clutter), the other rasterises the obstacles into a
 //! costmap with missed and spurious cells.
 
-use super::Detection;
+use crate::track::Detection;
 use crate::geom::Vec2;
 use crate::map::{cost, Costmap};
 use rand::{Rng, SeedableRng};

@@ -1,8 +1,8 @@
 //! The paper's Fig. 1 comparison: the gradient path and the grid path over the same potential,
 //! with length and smoothness figures for each.
 
-use super::path::{smoothness, Smoothness};
-use super::{GlobalPlan, GlobalPlanner, PlanError, Traceback};
+use crate::global::path::{smoothness, Smoothness};
+use crate::global::{GlobalPlan, GlobalPlanner, PlanError, Traceback};
 use crate::geom::Pose2;
 use crate::map::Costmap;
 

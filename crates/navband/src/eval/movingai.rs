@@ -1,6 +1,6 @@
 //! Runs MovingAI benchmark queries with the octile A* and scores them against the published optima.
 
-use super::{OctileAStar, OctileGrid, OctileJps, OctilePath};
+use crate::global::{OctileAStar, OctileGrid, OctileJps, OctilePath};
 use crate::map::movingai::{load_map, Query};
 use crate::map::MapError;
 use serde::Serialize;

@@ -1,7 +1,6 @@
 //! The truth of the filter experiments: seeded motions integrated exactly with the acceleration
 //! held over each step, and seeded noisy measurements of them.
 
-use super::experiment::Experiment;
 use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
@@ -37,21 +36,20 @@ pub enum Motion {
     },
 }
 
-impl Experiment {
-    /// The truth: per step, position [m], velocity [m/s] and acceleration [m/s²] for x and y,
-    /// integrated exactly with the acceleration held constant over each step; a sample's
-    /// acceleration is the one applied over the step that led to it.
-    pub fn truth(&self) -> Vec<[f64; 6]> {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(self.seed);
-        let mut s = [self.start[0], self.start[1], 0.0, 0.0, 0.0, 0.0];
-        let mut out = Vec::with_capacity(self.steps);
-        let dt = self.dt;
+impl Motion {
+    /// The truth from rest at `start` (m): per step of `dt` (s), position (m), velocity (m/s) and
+    /// acceleration (m/s²) for x and y, integrated exactly with the acceleration held constant
+    /// over each step; a sample's acceleration is the one applied over the step that led to it.
+    pub fn simulate(&self, start: [f64; 2], dt: f64, steps: usize, seed: u64) -> Vec<[f64; 6]> {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut s = [start[0], start[1], 0.0, 0.0, 0.0, 0.0];
+        let mut out = Vec::with_capacity(steps);
         let mut target = 0.0;
         let mut next_change = 0.0;
-        for k in 0..self.steps {
+        for k in 0..steps {
             let t = k as f64 * dt;
             out.push(s);
-            let acc: [f64; 2] = match &self.motion {
+            let acc: [f64; 2] = match self {
                 Motion::RandomVelocity {
                     axis,
                     bounds,
@@ -105,14 +103,15 @@ impl Experiment {
         }
         out
     }
+}
 
-    /// Noisy position measurements of `truth`, seeded.
-    pub fn measurements(&self, truth: &[[f64; 6]]) -> Vec<[f64; 2]> {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(self.seed ^ 0x9e37_79b9_7f4a_7c15);
-        let n = Normal::new(0.0, self.measurement_std).unwrap_or_else(|_| unreachable!("validated std"));
-        truth
-            .iter()
-            .map(|s| [s[0] + n.sample(&mut rng), s[1] + n.sample(&mut rng)])
-            .collect()
-    }
+/// Position measurements of `truth` with Gaussian noise of `std` (m), seeded; `std` must be
+/// finite and >= 0 (validated with the experiment).
+pub fn measure(truth: &[[f64; 6]], std: f64, seed: u64) -> Vec<[f64; 2]> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x9e37_79b9_7f4a_7c15);
+    let n = Normal::new(0.0, std).unwrap_or_else(|_| unreachable!("validated std"));
+    truth
+        .iter()
+        .map(|s| [s[0] + n.sample(&mut rng), s[1] + n.sample(&mut rng)])
+        .collect()
 }

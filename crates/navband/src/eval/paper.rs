@@ -3,7 +3,7 @@
 //! teb's test_optim set-up) planned with the homotopy-class planner, warm-started over a number
 //! of cycles from the fixed start; a table beside the paper's figures and Fig. 5-style figures.
 
-use crate::fsio::write_atomic;
+use crate::fsio::{create_dir, write_file, WriteError};
 use crate::homotopy::HomotopyPlanner;
 use crate::stats::percentile;
 use crate::teb::{run_cycles, LocalPlan};
@@ -17,18 +17,18 @@ use std::path::Path;
 pub const SCENARIOS: [(&str, &str); 5] = [
     (
         "paper-static.toml",
-        include_str!("../../../scenarios/paper-static.toml"),
+        include_str!("../../scenarios/paper-static.toml"),
     ),
     (
         "paper-constant-velocity.toml",
-        include_str!("../../../scenarios/paper-constant-velocity.toml"),
+        include_str!("../../scenarios/paper-constant-velocity.toml"),
     ),
     (
         "paper-constant-acceleration.toml",
-        include_str!("../../../scenarios/paper-constant-acceleration.toml"),
+        include_str!("../../scenarios/paper-constant-acceleration.toml"),
     ),
-    ("paper-all.toml", include_str!("../../../scenarios/paper-all.toml")),
-    ("test-optim.toml", include_str!("../../../scenarios/test-optim.toml")),
+    ("paper-all.toml", include_str!("../../scenarios/paper-all.toml")),
+    ("test-optim.toml", include_str!("../../scenarios/test-optim.toml")),
 ];
 
 /// The paper's Table 2 figures: (states, trajectory duration [s], cycle time [ms] on a 1.8 GHz
@@ -62,6 +62,28 @@ pub struct Row {
     pub limit_violation: f64,
     /// The paper's states, duration [s] and cycle time [ms], where it gives them.
     pub paper: Option<(usize, f64, f64)>,
+}
+
+/// Why an experiment could not be run or written.
+#[derive(Debug, thiserror::Error)]
+pub enum EvalError {
+    /// A built-in scenario did not parse.
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::file::ScenarioError),
+    /// Its planner parameters were refused.
+    #[error(transparent)]
+    Params(#[from] crate::teb::TebParamError),
+    /// The simulator refused it.
+    #[error("{file}: {source}")]
+    Sim {
+        /// The scenario.
+        file: &'static str,
+        /// Why.
+        source: crate::sim::SimError,
+    },
+    /// An output could not be written.
+    #[error(transparent)]
+    Write(#[from] WriteError),
 }
 
 /// Runs one scenario for `cycles` warm-started cycles; the row and the last cycle's plan.
@@ -118,8 +140,8 @@ pub fn markdown(rows: &[Row]) -> String {
 
 /// Runs every built-in scenario for `cycles` cycles, writes `dir/table.md`, `dir/table.json`,
 /// and per scenario `dir/NAME-fig5.svg` and `dir/NAME-xyt.svg`; `progress` hears each name.
-pub fn write_report(dir: &Path, cycles: usize, progress: &mut dyn FnMut(&str)) -> anyhow::Result<Vec<Row>> {
-    std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("{}: cannot create: {e}", dir.display()))?;
+pub fn write_report(dir: &Path, cycles: usize, progress: &mut dyn FnMut(&str)) -> Result<Vec<Row>, EvalError> {
+    create_dir(dir)?;
     let mut rows = Vec::new();
     for (file, text) in SCENARIOS {
         let sc = Scenario::parse(Path::new(file), text)?;
@@ -136,7 +158,7 @@ pub fn write_report(dir: &Path, cycles: usize, progress: &mut dyn FnMut(&str)) -
         let best = &out.best().band;
         let write = |name: String, body: String| {
             let path = dir.join(name);
-            write_atomic(&path, body.as_bytes()).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+            write_file(&path, body.as_bytes())
         };
         write(
             format!("{}-fig5.svg", sc.name),
@@ -153,21 +175,20 @@ pub fn write_report(dir: &Path, cycles: usize, progress: &mut dyn FnMut(&str)) -
         cycles,
         markdown(&rows)
     );
-    let json = serde_json::to_string_pretty(&rows)?;
-    write_atomic(&dir.join("table.md"), md.as_bytes())?;
-    write_atomic(&dir.join("table.json"), json.as_bytes())?;
+    write_file(&dir.join("table.md"), md.as_bytes())?;
+    crate::fsio::write_json(&dir.join("table.json"), &rows)?;
     Ok(rows)
 }
 
 /// The paper's motion-planning scenarios driven closed-loop (static, constant velocity,
 /// constant acceleration, then all three and test_optim): each run's files into `dir/NAME/`
 /// (see [`crate::report::run_report::write_run`]); the metrics in order.
-pub fn closed_loop(dir: &Path, progress: &mut dyn FnMut(&str)) -> anyhow::Result<Vec<crate::sim::Metrics>> {
+pub fn closed_loop(dir: &Path, progress: &mut dyn FnMut(&str)) -> Result<Vec<crate::sim::Metrics>, EvalError> {
     let mut out = Vec::new();
     for (file, text) in SCENARIOS {
         let sc = Scenario::parse(Path::new(file), text)?;
         progress(&sc.name);
-        let log = crate::sim::run(&sc, None).map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+        let log = crate::sim::run(&sc, None).map_err(|source| EvalError::Sim { file, source })?;
         crate::report::run_report::write_run(
             &dir.join(&sc.name),
             &log,

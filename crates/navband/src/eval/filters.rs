@@ -5,8 +5,9 @@
 //!
 //! Scenario files are TOML (`scenarios/kf-*.toml`, documented in docs/tracking.md).
 
-use super::kalman::{CaFilter, CvFilter, Formulation};
+use super::truth::measure;
 pub use super::truth::Motion;
+use crate::track::kalman::{CaFilter, CvFilter, Formulation};
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -44,6 +45,16 @@ pub struct Experiment {
 pub type ExperimentError = crate::fsio::FileError;
 
 impl Experiment {
+    /// The truth of the experiment (see [`Motion::simulate`]).
+    pub fn truth(&self) -> Vec<[f64; 6]> {
+        self.motion.simulate(self.start, self.dt, self.steps, self.seed)
+    }
+
+    /// Its seeded noisy position measurements of `truth` (m).
+    pub fn measurements(&self, truth: &[[f64; 6]]) -> Vec<[f64; 2]> {
+        measure(truth, self.measurement_std, self.seed)
+    }
+
     /// Reads and validates an experiment file.
     pub fn load(path: &Path) -> Result<Self, ExperimentError> {
         let e: Experiment = crate::fsio::parse_toml(path, &crate::fsio::read_text(path)?)?;
@@ -114,15 +125,15 @@ pub fn builtin() -> Vec<Experiment> {
     [
         (
             "kf-vertical.toml",
-            include_str!("../../../../scenarios/kf-vertical.toml"),
+            include_str!("../../scenarios/kf-vertical.toml"),
         ),
         (
             "kf-horizontal.toml",
-            include_str!("../../../../scenarios/kf-horizontal.toml"),
+            include_str!("../../scenarios/kf-horizontal.toml"),
         ),
         (
             "kf-accelerating.toml",
-            include_str!("../../../../scenarios/kf-accelerating.toml"),
+            include_str!("../../scenarios/kf-accelerating.toml"),
         ),
     ]
     .into_iter()
@@ -247,7 +258,7 @@ pub fn run(e: &Experiment, filter: FilterKind) -> RunReport {
             for r in res {
                 match r {
                     Ok(()) => {}
-                    Err(super::Rejection::Diverged) => {
+                    Err(crate::track::Rejection::Diverged) => {
                         diverged_at_s.get_or_insert(k as f64 * e.dt);
                     }
                     Err(_) => rejected += 1,

@@ -1,0 +1,11 @@
+//! Experiments and benchmarks over the library: the paper's motion-planning table and its
+//! closed-loop runs, its Kalman filter experiments with their seeded truth, the gradient and grid
+//! tracebacks compared (Fig. 1), MovingAI scenarios scored against their published optima, and the
+//! trajectory density measured. Nothing here is on a robot's path; everything here reports.
+
+pub mod density;
+pub mod filters;
+pub mod movingai;
+pub mod paper;
+pub mod tracebacks;
+pub mod truth;

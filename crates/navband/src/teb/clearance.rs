@@ -1,0 +1,131 @@
+//! The one clearance sampler of a band: the footprint along the interpolated trajectory (each
+//! interval sampled at most 5 cm and, for a footprint that is not round, 0.05 rad apart), from the
+//! walls of a map and from the obstacles — frozen at their t = 0 positions (along the path), or
+//! at their predicted positions at every instant (over time, also at most `dt` s apart).
+
+use super::band::Band;
+use crate::geom::{normalize_angle, Pose2};
+use crate::map::DistanceField;
+use crate::obstacle::PredictedObstacle;
+use crate::vehicle::Footprint;
+
+/// How the sampler treats time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Sampling {
+    /// Along the path: obstacles frozen at t = 0, samples at most `step_m` (m) apart.
+    Path {
+        /// Largest distance between samples (m).
+        step_m: f64,
+    },
+    /// Over time: obstacles at their predicted position at each sample's instant, samples at most
+    /// `dt_s` (s) and 5 cm apart.
+    Time {
+        /// Largest time between samples (s).
+        dt_s: f64,
+    },
+}
+
+/// The sampler's figures (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clearance {
+    /// From the static obstacles and the walls (every obstacle, frozen, along the path).
+    pub fixed: f64,
+    /// From every obstacle and the walls.
+    pub all: f64,
+}
+
+/// Largest heading change between samples of a footprint that is not round (rad).
+const TURN_STEP_RAD: f64 = 0.05;
+/// Largest distance between samples over time (m).
+const TIME_STEP_M: f64 = 0.05;
+
+/// Samples the clearance of `b`'s footprint as `sampling` says.
+pub fn sample(
+    b: &Band,
+    obstacles: &[PredictedObstacle],
+    field: Option<&DistanceField>,
+    footprint: &Footprint,
+    sampling: Sampling,
+) -> Clearance {
+    let (mut fixed, mut all) = (f64::INFINITY, f64::INFINITY);
+    let mut t0 = 0.0;
+    let reach = footprint.bounding_radius();
+    let over_time = matches!(sampling, Sampling::Time { .. });
+    let at = |o: &PredictedObstacle, t: f64| if over_time { o.at(t) } else { o.position };
+    let moving = |o: &PredictedObstacle| over_time && o.is_dynamic();
+    let mut skip: Vec<bool> = Vec::with_capacity(obstacles.len());
+    for k in 0..b.dts.len() {
+        let (a, c) = (b.poses[k], b.poses[k + 1]);
+        let dth = normalize_angle(c.theta - a.theta);
+        let turn = if footprint.is_round() { 0.0 } else { dth.abs() / TURN_STEP_RAD };
+        let len = a.pos().dist(c.pos());
+        let m = match sampling {
+            Sampling::Path { step_m } => (len / step_m).max(turn),
+            Sampling::Time { dt_s } => (b.dts[k] / dt_s).max(len / TIME_STEP_M).max(turn),
+        };
+        let m = (m.ceil() as usize).max(1);
+        // An obstacle whose distance at the interval's start exceeds the best clearance so far
+        // (of the figure it counts in) by more than both can move during the interval cannot
+        // lower it: skip its samples.
+        let t1 = t0 + b.dts[k];
+        skip.clear();
+        skip.extend(obstacles.iter().map(|o| {
+            let moves = if moving(o) {
+                let (p0, p1) = (o.at(t0), o.at(t1));
+                p0.dist(p1)
+                    .max(o.velocity(t0).norm() * b.dts[k])
+                    .max(o.velocity(t1).norm() * b.dts[k])
+            } else {
+                0.0
+            };
+            let d = o.shape.distance(at(o, t0), a.pos()).0 - reach;
+            let best = if moving(o) { all } else { fixed };
+            best.is_finite() && d - 1.5 * moves - len > best
+        }));
+        for i in 0..=m {
+            let f = i as f64 / m as f64;
+            let q = a.pos() + (c.pos() - a.pos()) * f;
+            let pose = Pose2::new(q.x, q.y, a.theta + dth * f);
+            let t = t0 + f * b.dts[k];
+            for (o, far) in obstacles.iter().zip(&skip) {
+                if !far {
+                    let d = footprint.clearance(pose, &o.shape, at(o, t)).0;
+                    all = all.min(d);
+                    if !moving(o) {
+                        fixed = fixed.min(d);
+                    }
+                }
+            }
+            if let Some(fl) = field {
+                let d = footprint.field_clearance(pose, fl).0;
+                fixed = fixed.min(d);
+                all = all.min(d);
+            }
+        }
+        t0 += b.dts[k];
+    }
+    Clearance { fixed, all }
+}
+
+/// Clearance along the path (m), obstacles frozen at t = 0, samples at most `step` (m) apart.
+pub fn dense_clearance_with(
+    b: &Band,
+    obstacles: &[PredictedObstacle],
+    field: Option<&DistanceField>,
+    footprint: &Footprint,
+    step: f64,
+) -> f64 {
+    sample(b, obstacles, field, footprint, Sampling::Path { step_m: step }).fixed
+}
+
+/// Clearance over time (m): every obstacle at its predicted position at each instant, samples at
+/// most `dt` (s) and 5 cm apart, walls included.
+pub fn dense_predicted_clearance(
+    b: &Band,
+    obstacles: &[PredictedObstacle],
+    field: Option<&DistanceField>,
+    footprint: &Footprint,
+    dt: f64,
+) -> f64 {
+    sample(b, obstacles, field, footprint, Sampling::Time { dt_s: dt }).all
+}
