@@ -8,13 +8,13 @@ use std::path::Path;
 /// Costmap options (costmap_2d names).
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct CostmapArgs {
-    /// Inscribed radius of the robot [m] (costmap_2d robot_radius; default 0.46, 0 for MovingAI maps).
+    /// Inscribed radius of the robot (m) (costmap_2d robot_radius; default 0.46, 0 for MovingAI maps).
     #[arg(long, allow_hyphen_values = true)]
     pub robot_radius: Option<f64>,
-    /// Inflation radius [m] (default 0.55, 0 for MovingAI maps).
+    /// Inflation radius (m) (default 0.55, 0 for MovingAI maps).
     #[arg(long, allow_hyphen_values = true)]
     pub inflation_radius: Option<f64>,
-    /// Exponential decay of inflated costs [1/m] (default 10).
+    /// Exponential decay of inflated costs (1/m) (default 10).
     #[arg(long, allow_hyphen_values = true)]
     pub cost_scaling_factor: Option<f64>,
 }

@@ -32,7 +32,7 @@ pub struct Args {
     /// Also write every scenario (not only the failing ones) into OUT/scenarios/.
     #[arg(long)]
     keep_all: bool,
-    /// Override every scenario's compute deadline per cycle [ms] (a long one makes runs
+    /// Override every scenario's compute deadline per cycle (ms) (a long one makes runs
     /// reproducible on a loaded machine).
     #[arg(long)]
     deadline_ms: Option<f64>,

@@ -32,7 +32,7 @@ pub fn run(a: Args) -> Outcome {
     let mut rows = Vec::new();
     for density in [false, true] {
         let mut params = sc.planner.clone();
-        params.trajectory_density = density;
+        params.navband.trajectory_density = density;
         let mut planner = TebPlanner::new(params)?;
         let mut plan = planner.plan(&req);
         for _ in 1..a.cycles.max(1) {

@@ -65,13 +65,13 @@ pub fn run(a: Args) -> Outcome {
     }
     anyhow::ensure!(a.cycles >= 1, "--cycles: expected at least 1");
     if let Some(n) = a.max_classes {
-        params.max_number_classes = n;
+        params.homotopy.max_number_classes = n;
     }
     let obstacles = sc.predicted_obstacles();
     let field = sc.distance_field(&a.scenario)?;
     let vias = sc.via_point_list();
     let req = sc.request(&obstacles, field.as_ref(), &vias);
-    let min_dist = params.min_obstacle_dist;
+    let min_dist = params.obstacles.min_obstacle_dist;
     let mut planner: Box<dyn LocalPlanner> = match a.planner {
         PlannerKind::Teb => Box::new(TebPlanner::new(params)?),
         PlannerKind::Homotopy => Box::new(HomotopyPlanner::new(params)?),

@@ -47,7 +47,7 @@ pub struct Args {
     /// global_planner parameter YAML (top level or under `GlobalPlanner:`).
     #[arg(long)]
     params: Option<PathBuf>,
-    /// Goal tolerance [m] (global_planner default_tolerance).
+    /// Goal tolerance (m) (global_planner default_tolerance).
     #[arg(long)]
     tolerance: Option<f64>,
     /// Print one JSON object.

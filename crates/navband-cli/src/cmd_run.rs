@@ -16,7 +16,7 @@ pub struct Args {
     /// Also print metrics.json.
     #[arg(long)]
     json: bool,
-    /// Override the scenario's compute deadline per cycle [ms] (a long one makes the run
+    /// Override the scenario's compute deadline per cycle (ms) (a long one makes the run
     /// reproducible on a loaded machine or under a profiler).
     #[arg(long)]
     deadline_ms: Option<f64>,
@@ -41,7 +41,7 @@ pub fn run(a: Args) -> Outcome {
         &log,
         cm.as_ref(),
         sc.vehicle.footprint.bounding_radius(),
-        sc.planner.min_obstacle_dist,
+        sc.planner.obstacles.min_obstacle_dist,
     )?;
     let m = &log.metrics;
     if a.json {

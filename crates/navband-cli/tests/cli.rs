@@ -74,7 +74,21 @@ fn plan_prints_the_documented_json() {
     assert_eq!((last[0].as_f64(), last[1].as_f64()), (Some(24.25), Some(17.6)));
     assert!(v["length_m"].as_f64().unwrap() > 30.0);
     assert!(v["expanded_cells"].as_u64().unwrap() > 100);
-    assert!(v["plan_ms"].as_f64().unwrap() >= 0.0);
+    // The documented keys, all there; the length is the path's own.
+    let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    keys.sort_unstable();
+    assert_eq!(
+        keys,
+        ["expanded_cells", "goal_used", "length_m", "path", "plan_ms", "smoothness", "status"]
+    );
+    assert!(v["plan_ms"].as_f64().is_some_and(f64::is_finite), "{}", v["plan_ms"]);
+    let xy: Vec<(f64, f64)> = path
+        .iter()
+        .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+        .collect();
+    let walked: f64 = xy.windows(2).map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1)).sum();
+    let length = v["length_m"].as_f64().unwrap();
+    assert!((walked - length).abs() < 0.01 * length, "{walked} vs {length}");
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.starts_with("<svg") && text.contains("grid path") && text.contains("gradient path"));
 }

@@ -22,6 +22,52 @@
 //!   experiments, the gradient-vs-grid comparison, MovingAI scoring, trajectory density.
 //!
 //! All units are SI: metres, seconds, radians.
+//!
+//! # A global path and a band on a map, in code
+//!
+//! A 10 m × 6 m room with a wall across the middle that leaves a 2 m gap: the potential-field
+//! planner finds the way through the gap, and a Timed Elastic Band is optimised along it.
+//!
+//! ```
+//! use navband::geom::{Pose2, Vec2};
+//! use navband::global::{GlobalPlanner, GlobalPlannerParams};
+//! use navband::map::{Costmap, CostmapParams, DistanceField, GridInfo, OccupancyGrid};
+//! use navband::teb::{Request, Status, TebParams, TebPlanner};
+//! use navband::vehicle::{Footprint, Kinematics};
+//!
+//! // 0.1 m cells; a wall at x = 5 m from y = 0 to 4 m (the gap is y = 4 .. 6 m).
+//! let info = GridInfo { width: 100, height: 60, resolution: 0.1, origin: Vec2::new(0.0, 0.0), origin_yaw: 0.0 };
+//! let mut data = vec![0i8; info.len()];
+//! for y in 0..40 {
+//!     data[info.index(50, y)] = 100;
+//! }
+//! let grid = OccupancyGrid { info, data };
+//! let costmap = Costmap::from_occupancy(&grid, &CostmapParams { robot_radius: 0.2, ..CostmapParams::default() });
+//!
+//! // Global plan: A* fills the potential, gradient descent reads the path.
+//! let mut global = GlobalPlanner::new(GlobalPlannerParams::default()).unwrap();
+//! let (start, goal) = (Pose2::new(1.0, 1.0, 0.0), Pose2::new(9.0, 1.0, 0.0));
+//! let plan = global.plan(&costmap, start, goal).unwrap();
+//! assert!(plan.poses.iter().any(|p| p.y > 4.0), "the path goes through the gap");
+//!
+//! // Local plan: a band seeded with the global path, clear of the walls.
+//! let walls = DistanceField::from_costmap(&costmap, true);
+//! let path = plan.points();
+//! let mut params = TebParams::default();
+//! params.obstacles.min_obstacle_dist = 0.3;
+//! let mut teb = TebPlanner::new(params).unwrap();
+//! let req = Request::new(start, goal)
+//!     .with_vehicle(Kinematics::DiffDrive, Footprint::Circular { radius: 0.2 })
+//!     .with_initial_path(Some(&path))
+//!     .with_field(Some(&walls));
+//! let band = teb.plan(&req);
+//! assert_eq!(band.status, Status::Ok, "{:?}", band.status);
+//! assert!(band.figures.min_clearance_m >= 0.99 * 0.3);
+//! let (v, omega, _) = band.command(Kinematics::DiffDrive);
+//! assert!(v <= 0.4 + 1e-9 && omega.abs() <= 0.3 + 1e-9);
+//! ```
+
+#![warn(missing_docs)]
 
 // `!(x > 0.0)` is deliberate throughout: it rejects NaN along with the out-of-range values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

@@ -14,7 +14,7 @@ fn run(name: &str, cycles: usize, threads: Option<usize>) -> (LocalPlan, Vec<Sig
     let vias = sc.via_point_list();
     let req = sc.request(&obstacles, None, &vias);
     let mut params = sc.planner.clone();
-    params.enable_multithreading = threads.is_some();
+    params.homotopy.enable_multithreading = threads.is_some();
     let mut planner = HomotopyPlanner::new(params).unwrap();
     let mut go = || {
         let mut out = None;

@@ -9,7 +9,7 @@ use serde_json::json;
 use std::path::Path;
 
 /// (navband's duration, IPOPT's with intervals up to 2 s if it converged, IPOPT's with intervals
-/// up to dt_ref + dt_hysteresis) [s].
+/// up to dt_ref + dt_hysteresis) (s).
 fn compare(name: &str) -> Option<(f64, Option<f64>, f64)> {
     let py = common::python()?;
     let sc = Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name)).unwrap();
@@ -24,8 +24,8 @@ fn compare(name: &str) -> Option<(f64, Option<f64>, f64)> {
             "poses": init.poses.iter().map(|p| [p.x, p.y, p.theta]).collect::<Vec<_>>(),
             "dts": init.dts,
             "start_vel": sc.start_velocity[0],
-            "limits": {"max_vel_x": lim.max_vel_x, "max_vel_theta": lim.max_vel_theta, "acc_lim_x": lim.acc_lim_x, "acc_lim_theta": lim.acc_lim_theta},
-            "min_obstacle_dist": lim.min_obstacle_dist,
+            "limits": {"max_vel_x": lim.robot.max_vel_x, "max_vel_theta": lim.robot.max_vel_theta, "acc_lim_x": lim.robot.acc_lim_x, "acc_lim_theta": lim.robot.acc_lim_theta},
+            "min_obstacle_dist": lim.obstacles.min_obstacle_dist,
             "radius": sc.vehicle.footprint.bounding_radius(),
             "obstacles": sc.obstacles.iter().map(|o| o.position).collect::<Vec<_>>(),
             "max_dt": max_dt,
@@ -34,7 +34,7 @@ fn compare(name: &str) -> Option<(f64, Option<f64>, f64)> {
     };
     let loose = common::run_reference(&py, "teb_ipopt.py", &input(2.0));
     let loose = (loose["status"] == "ok").then(|| loose["duration_s"].as_f64().unwrap());
-    let banded = common::run_reference(&py, "teb_ipopt.py", &input(lim.dt_ref + lim.dt_hysteresis));
+    let banded = common::run_reference(&py, "teb_ipopt.py", &input(lim.trajectory.dt_ref + lim.trajectory.dt_hysteresis));
     assert_eq!(banded["status"], "ok", "IPOPT did not solve {name}");
     let mut plan = planner.plan(&req);
     for _ in 0..9 {

@@ -148,6 +148,6 @@ fn the_turtlebot_sandbox_with_a_clearance_that_fits_reaches_the_goal() {
         m.outcome, m.reason, m.min_clearance_m, m.path_length_m
     );
     assert_eq!(m.outcome, Outcome::Reached, "{}", m.reason);
-    assert!(m.min_clearance_m >= 0.99 * sc.planner.min_obstacle_dist, "{}", m.min_clearance_m);
+    assert!(m.min_clearance_m >= 0.99 * sc.planner.obstacles.min_obstacle_dist, "{}", m.min_clearance_m);
     assert!(m.limit_violation <= 0.01, "{}", m.limit_violation);
 }

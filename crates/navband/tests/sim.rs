@@ -37,7 +37,7 @@ fn the_paper_scenarios_are_driven_to_the_goal_within_every_limit() {
         // The goal within tolerance at the end.
         let last = log.steps.last().unwrap().state.pose;
         let sc = scenario(name);
-        assert!(last.pos().dist(sc.goal_pose().pos()) <= sc.planner.xy_goal_tolerance + 0.05);
+        assert!(last.pos().dist(sc.goal_pose().pos()) <= sc.planner.goal_tolerance.xy_goal_tolerance + 0.05);
     }
 }
 

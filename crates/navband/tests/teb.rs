@@ -46,26 +46,26 @@ fn limits_and_clearance_hold_on_every_scenario() {
             let (a, c) = (b.poses[k], b.poses[k + 1]);
             let v = a.pos().dist(c.pos()) / b.dts[k];
             let w = navband::geom::normalize_angle(c.theta - a.theta).abs() / b.dts[k];
-            assert!(v <= lim.max_vel_x * 1.01, "{name}: speed {v} at interval {k}");
-            assert!(w <= lim.max_vel_theta * 1.01, "{name}: turn rate {w} at interval {k}");
+            assert!(v <= lim.robot.max_vel_x * 1.01, "{name}: speed {v} at interval {k}");
+            assert!(w <= lim.robot.max_vel_theta * 1.01, "{name}: turn rate {w} at interval {k}");
             let dt = if k == 0 {
                 b.dts[0]
             } else {
                 0.5 * (b.dts[k - 1] + b.dts[k])
             };
             assert!(
-                ((v - prev_v) / dt).abs() <= lim.acc_lim_x * 1.01,
+                ((v - prev_v) / dt).abs() <= lim.robot.acc_lim_x * 1.01,
                 "{name}: acceleration at {k}"
             );
             prev_v = v;
         }
         assert!(
-            (prev_v / b.dts[b.dts.len() - 1]).abs() <= lim.acc_lim_x * 1.01,
+            (prev_v / b.dts[b.dts.len() - 1]).abs() <= lim.robot.acc_lim_x * 1.01,
             "{name}: stop at the goal"
         );
         assert!(f.limit_violation <= 0.01, "{name}: {}", f.limit_violation);
         let c = dense_clearance_with(b, &sc.frozen_obstacles(), None, &sc.vehicle.footprint, 0.01);
-        assert!(c >= 0.99 * lim.min_obstacle_dist, "{name}: clearance {c}");
+        assert!(c >= 0.99 * lim.obstacles.min_obstacle_dist, "{name}: clearance {c}");
         assert_eq!(b.poses[0], sc.start_pose());
         assert_eq!(*b.poses.last().unwrap(), sc.goal_pose());
     }
@@ -200,7 +200,7 @@ fn footprints_keep_their_outline_clear() {
         let p = plan(&sc, 5);
         assert_eq!(p.status, Status::Ok, "{fp}: {:?}", p.status);
         let c = dense_clearance_with(&p.band, &sc.frozen_obstacles(), None, &sc.vehicle.footprint, 0.01);
-        assert!(c >= 0.99 * sc.planner.min_obstacle_dist, "{fp}: clearance {c}");
+        assert!(c >= 0.99 * sc.planner.obstacles.min_obstacle_dist, "{fp}: clearance {c}");
     }
     let bad = format!("{base}\n[vehicle]\nfootprint = {{ type = \"polygon\", vertices = [[0.3, 0.2], [0.1, 0.1]] }}\n");
     let e = Scenario::parse(Path::new("fp.toml"), &bad).unwrap_err().to_string();

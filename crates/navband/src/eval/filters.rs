@@ -21,19 +21,19 @@ pub struct Experiment {
     /// One sentence for people.
     #[serde(default)]
     pub description: String,
-    /// Sampling period [s].
+    /// Sampling period (s).
     pub dt: f64,
     /// Number of measurements.
     pub steps: usize,
     /// Seed of the truth and of the measurement noise.
     pub seed: u64,
-    /// Initial position [m].
+    /// Initial position (m).
     pub start: [f64; 2],
-    /// Standard deviation of the position measurement noise [m].
+    /// Standard deviation of the position measurement noise (m).
     pub measurement_std: f64,
-    /// Filter process noise: white acceleration standard deviation [m/s²].
+    /// Filter process noise: white acceleration standard deviation (m/s²).
     pub sigma_a: f64,
-    /// Process noise of the constant-velocity filter [m/s²], which models every manoeuvre as
+    /// Process noise of the constant-velocity filter (m/s²), which models every manoeuvre as
     /// noise and needs more; `sigma_a` when absent.
     #[serde(default)]
     pub sigma_a_cv: Option<f64>,
@@ -158,11 +158,11 @@ pub enum FilterKind {
 /// One sample of a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Sample {
-    /// Time [s].
+    /// Time (s).
     pub t: f64,
-    /// px, py [m], vx, vy [m/s], ax, ay [m/s²].
+    /// px, py (m), vx, vy (m/s), ax, ay (m/s²).
     pub truth: [f64; 6],
-    /// Measured px, py [m].
+    /// Measured px, py (m).
     pub measured: [f64; 2],
     /// Estimated px, py, vx, vy, ax, ay.
     pub estimate: [f64; 6],
@@ -171,13 +171,13 @@ pub struct Sample {
 /// Root-mean-square errors per axis [x, y].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Rmse {
-    /// Of the raw measurement [m].
+    /// Of the raw measurement (m).
     pub measured_pos: [f64; 2],
-    /// Of the estimated position [m].
+    /// Of the estimated position (m).
     pub pos: [f64; 2],
-    /// Of the estimated velocity [m/s].
+    /// Of the estimated velocity (m/s).
     pub vel: [f64; 2],
-    /// Of the estimated acceleration [m/s²].
+    /// Of the estimated acceleration (m/s²).
     pub acc: [f64; 2],
 }
 
@@ -186,17 +186,17 @@ pub struct Rmse {
 pub struct RunReport {
     /// Measurements processed.
     pub steps: usize,
-    /// Sampling period [s].
+    /// Sampling period (s).
     pub dt: f64,
-    /// Filter process noise [m/s²] (standard deviation).
+    /// Filter process noise (m/s²) (standard deviation).
     pub sigma_a: f64,
-    /// Measurement variance [m²].
+    /// Measurement variance (m²).
     pub r: f64,
     /// Errors, over all steps but the first second (the filter's start-up).
     pub rmse: Rmse,
     /// Measurements rejected as outliers or non-finite.
     pub rejected: usize,
-    /// Time of the first update the filter refused because it would diverge [s] (the
+    /// Time of the first update the filter refused because it would diverge (s) (the
     /// as-printed equations only); from then on that axis only predicts.
     pub diverged_at_s: Option<f64>,
     /// Every step.

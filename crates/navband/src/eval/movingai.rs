@@ -20,9 +20,9 @@ pub struct MovingAiReport {
     pub solved: usize,
     /// Queries whose length matches the optimum within [`OPTIMAL_RTOL`].
     pub optimal: usize,
-    /// Largest |length - optimum| over solved queries [cells].
+    /// Largest |length - optimum| over solved queries (cells).
     pub max_abs_error: f64,
-    /// Median time per query [µs].
+    /// Median time per query (µs).
     pub median_us: f64,
     /// Nodes expanded per second over all queries.
     pub expansions_per_s: f64,

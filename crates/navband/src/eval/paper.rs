@@ -31,7 +31,7 @@ pub const SCENARIOS: [(&str, &str); 5] = [
     ("test-optim.toml", include_str!("../../scenarios/test-optim.toml")),
 ];
 
-/// The paper's Table 2 figures: (states, trajectory duration [s], cycle time [ms] on a 1.8 GHz
+/// The paper's Table 2 figures: (states, trajectory duration (s), cycle time (ms) on a 1.8 GHz
 /// dual core) for the static, constant-velocity and constant-acceleration scenarios.
 pub const PAPER: [(&str, usize, f64, f64); 3] = [
     ("paper-static", 81, 20.14, 14.91),
@@ -50,17 +50,17 @@ pub struct Row {
     pub classes: usize,
     /// Poses ("states") of the selected band.
     pub states: usize,
-    /// Its duration [s].
+    /// Its duration (s).
     pub duration_s: f64,
-    /// Median cycle time [ms].
+    /// Median cycle time (ms).
     pub cycle_ms_median: f64,
-    /// 90th-percentile cycle time [ms].
+    /// 90th-percentile cycle time (ms).
     pub cycle_ms_p90: f64,
-    /// Dense clearance over time from the predicted obstacles [m].
+    /// Dense clearance over time from the predicted obstacles (m).
     pub min_predicted_clearance_m: f64,
     /// Largest relative limit excess.
     pub limit_violation: f64,
-    /// The paper's states, duration [s] and cycle time [ms], where it gives them.
+    /// The paper's states, duration (s) and cycle time (ms), where it gives them.
     pub paper: Option<(usize, f64, f64)>,
 }
 
@@ -162,7 +162,7 @@ pub fn write_report(dir: &Path, cycles: usize, progress: &mut dyn FnMut(&str)) -
         };
         write(
             format!("{}-fig5.svg", sc.name),
-            band_svg(&sc.name, best, &alts, &obstacles, sc.planner.min_obstacle_dist),
+            band_svg(&sc.name, best, &alts, &obstacles, sc.planner.obstacles.min_obstacle_dist),
         )?;
         write(
             format!("{}-xyt.svg", sc.name),
@@ -194,7 +194,7 @@ pub fn closed_loop(dir: &Path, progress: &mut dyn FnMut(&str)) -> Result<Vec<cra
             &log,
             None,
             sc.vehicle.footprint.bounding_radius(),
-            sc.planner.min_obstacle_dist,
+            sc.planner.obstacles.min_obstacle_dist,
         )?;
         out.push(log.metrics);
     }

@@ -20,7 +20,7 @@ pub struct Comparison {
 }
 
 /// Plans `start` -> `goal` once per traceback; smoothness is measured after resampling at
-/// `spacing` [m] (one cell is a fair choice: both paths get the same treatment).
+/// `spacing` (m) (one cell is a fair choice: both paths get the same treatment).
 pub fn compare_tracebacks(
     planner: &mut GlobalPlanner,
     cm: &Costmap,

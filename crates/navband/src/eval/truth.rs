@@ -10,28 +10,28 @@ use serde::{Deserialize, Serialize};
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Motion {
     /// Along one axis, a velocity target redrawn uniformly in [-max_speed, max_speed] after a
-    /// random hold in `hold` [s], approached with at most `max_acc`; near the bounds the target
+    /// random hold in `hold` (s), approached with at most `max_acc`; near the bounds the target
     /// points back inside, so the obstacle reverses at them. The other axis stays still.
     RandomVelocity {
         /// `"x"` or `"y"`.
         axis: String,
-        /// Lower and upper bound of the moving coordinate [m].
+        /// Lower and upper bound of the moving coordinate (m).
         bounds: [f64; 2],
-        /// Largest speed [m/s].
+        /// Largest speed (m/s).
         max_speed: f64,
-        /// Largest acceleration [m/s²].
+        /// Largest acceleration (m/s²).
         max_acc: f64,
-        /// Range of the hold between target changes [s].
+        /// Range of the hold between target changes (s).
         hold: [f64; 2],
     },
     /// Both axes: velocity = amplitude · triangle(t / period + phase) per axis, so that the
     /// acceleration is piecewise constant (±4 amplitude / period).
     Triangular {
-        /// Velocity amplitude per axis [m/s].
+        /// Velocity amplitude per axis (m/s).
         amplitude: [f64; 2],
-        /// Period per axis [s].
+        /// Period per axis (s).
         period: [f64; 2],
-        /// Phase per axis [periods].
+        /// Phase per axis (periods).
         phase: [f64; 2],
     },
 }

@@ -5,25 +5,25 @@ mod hull;
 pub use hull::convex_hull;
 use serde::{Deserialize, Serialize};
 
-/// A 2-D vector or point [m].
+/// A 2-D vector or point (m).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Vec2 {
-    /// x coordinate [m].
+    /// x coordinate (m).
     pub x: f64,
-    /// y coordinate [m].
+    /// y coordinate (m).
     pub y: f64,
 }
 
 impl Vec2 {
-    /// Builds a vector from its coordinates [m].
+    /// Builds a vector from its coordinates (m).
     pub const fn new(x: f64, y: f64) -> Self {
         Self { x, y }
     }
-    /// Euclidean norm [m].
+    /// Euclidean norm (m).
     pub fn norm(self) -> f64 {
         (self.x * self.x + self.y * self.y).sqrt()
     }
-    /// Distance to another point [m].
+    /// Distance to another point (m).
     pub fn dist(self, o: Vec2) -> f64 {
         (self - o).norm()
     }
@@ -35,7 +35,7 @@ impl Vec2 {
     pub fn cross(self, o: Vec2) -> f64 {
         self.x * o.y - self.y * o.x
     }
-    /// Direction angle atan2(y, x) [rad].
+    /// Direction angle atan2(y, x) (rad).
     pub fn angle(self) -> f64 {
         self.y.atan2(self.x)
     }
@@ -60,29 +60,29 @@ impl std::ops::Mul<f64> for Vec2 {
     }
 }
 
-/// A planar pose: position [m] and heading `theta` [rad].
+/// A planar pose: position (m) and heading `theta` (rad).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Pose2 {
-    /// x position [m].
+    /// x position (m).
     pub x: f64,
-    /// y position [m].
+    /// y position (m).
     pub y: f64,
-    /// Heading [rad], in (-pi, pi].
+    /// Heading (rad), in (-pi, pi].
     pub theta: f64,
 }
 
 impl Pose2 {
-    /// Builds a pose from position [m] and heading [rad].
+    /// Builds a pose from position (m) and heading (rad).
     pub const fn new(x: f64, y: f64, theta: f64) -> Self {
         Self { x, y, theta }
     }
-    /// The position part [m].
+    /// The position part (m).
     pub fn pos(self) -> Vec2 {
         Vec2::new(self.x, self.y)
     }
 }
 
-/// Wraps an angle into (-pi, pi] [rad].
+/// Wraps an angle into (-pi, pi] (rad).
 pub fn normalize_angle(a: f64) -> f64 {
     use std::f64::consts::PI;
     // Angles the planner produces are almost always within one turn: skip the division then.

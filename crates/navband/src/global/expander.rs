@@ -15,7 +15,7 @@ use super::potential::{PotentialCalculator, POT_HIGH};
 /// Which search fills the potential.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Expansion {
-    /// A*: ordered by potential + neutral_cost · Euclidean distance to the goal [cells].
+    /// A*: ordered by potential + neutral_cost · Euclidean distance to the goal (cells).
     AStar,
     /// Dijkstra: ordered by potential alone.
     Dijkstra,

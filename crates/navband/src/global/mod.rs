@@ -82,19 +82,19 @@ impl PlanError {
 /// A global plan.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GlobalPlan {
-    /// Poses from start to goal, world [m, rad].
+    /// Poses from start to goal, world (m, rad).
     pub poses: Vec<Pose2>,
-    /// Path length [m].
+    /// Path length (m).
     pub length_m: f64,
     /// Cells expanded by the search.
     pub expanded_cells: usize,
     /// The goal actually planned to: the requested one, or the nearest free cell within
-    /// `default_tolerance` [m].
+    /// `default_tolerance` (m).
     pub goal: Pose2,
 }
 
 impl GlobalPlan {
-    /// The positions of the poses [m].
+    /// The positions of the poses (m).
     pub fn points(&self) -> Vec<Vec2> {
         self.poses.iter().map(|p| p.pos()).collect()
     }

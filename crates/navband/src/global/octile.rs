@@ -43,11 +43,11 @@ impl OctileGrid {
     pub(super) fn raw(&self) -> (&[bool], usize) {
         (&self.free, self.pw)
     }
-    /// Grid width [cells].
+    /// Grid width (cells).
     pub fn width(&self) -> usize {
         self.width
     }
-    /// Grid height [cells].
+    /// Grid height (cells).
     pub fn height(&self) -> usize {
         self.height
     }
@@ -56,7 +56,7 @@ impl OctileGrid {
 /// A shortest path found by [`OctileAStar`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct OctilePath {
-    /// Length [cells]: straight moves + sqrt(2) · diagonal moves.
+    /// Length (cells): straight moves + sqrt(2) · diagonal moves.
     pub length: f64,
     /// Cells from start to goal.
     pub cells: Vec<(usize, usize)>,

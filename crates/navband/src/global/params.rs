@@ -21,11 +21,11 @@ pub struct GlobalPlannerParams {
     pub use_grid_path: bool,
     /// Whether unknown cells (255) may be planned through.
     pub allow_unknown: bool,
-    /// When the goal is blocked or unreachable, plan to the nearest reachable cell this close [m].
+    /// When the goal is blocked or unreachable, plan to the nearest reachable cell this close (m).
     pub default_tolerance: f64,
     /// Heading assignment, global_planner's numbering 0..=6 (see [`super::OrientationMode`]).
     pub orientation_mode: i64,
-    /// Look-ahead for the direction of travel [poses].
+    /// Look-ahead for the direction of travel (poses).
     pub orientation_window_size: usize,
     /// When the gradient traceback steps to the lowest neighbour instead (navband's own; see
     /// [`super::GradientFallback`]): `landing` (default) or `neighbourhood` (global_planner).

@@ -40,8 +40,8 @@ impl OrientationMode {
     }
 }
 
-/// Sets headings on `points` (world [m]) from the start heading `start_yaw` and goal heading
-/// `goal_yaw` [rad]; `window` is the look-ahead in poses for the direction of travel.
+/// Sets headings on `points` (world (m)) from the start heading `start_yaw` and goal heading
+/// `goal_yaw` (rad); `window` is the look-ahead in poses for the direction of travel.
 pub fn orient(points: &[Vec2], start_yaw: f64, goal_yaw: f64, mode: OrientationMode, window: usize) -> Vec<Pose2> {
     let n = points.len();
     let mut poses: Vec<Pose2> = points.iter().map(|p| Pose2::new(p.x, p.y, goal_yaw)).collect();
@@ -99,12 +99,12 @@ pub fn orient(points: &[Vec2], start_yaw: f64, goal_yaw: f64, mode: OrientationM
     poses
 }
 
-/// Total length of a polyline [m].
+/// Total length of a polyline (m).
 pub fn length(points: &[Vec2]) -> f64 {
     points.windows(2).map(|s| s[0].dist(s[1])).sum()
 }
 
-/// The polyline resampled at arc-length `spacing` [m] (endpoints kept; the last gap may be shorter).
+/// The polyline resampled at arc-length `spacing` (m) (endpoints kept; the last gap may be shorter).
 pub fn resample(points: &[Vec2], spacing: f64) -> Vec<Vec2> {
     if points.len() < 2 || !(spacing > 0.0) {
         return points.to_vec();
@@ -133,17 +133,17 @@ pub fn resample(points: &[Vec2], spacing: f64) -> Vec<Vec2> {
 /// Smoothness figures of a path, computed on it resampled at a fixed spacing.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Smoothness {
-    /// Path length [m].
+    /// Path length (m).
     pub length_m: f64,
-    /// Sum of |change of heading| between consecutive resampled segments [rad].
+    /// Sum of |change of heading| between consecutive resampled segments (rad).
     pub total_turn_rad: f64,
-    /// Largest discrete curvature |Δheading| / mean segment length [1/m].
+    /// Largest discrete curvature |Δheading| / mean segment length (1/m).
     pub max_curvature: f64,
     /// Number of heading changes larger than 0.2 rad.
     pub kinks: usize,
 }
 
-/// Smoothness of `points` [m] after resampling at `spacing` [m].
+/// Smoothness of `points` (m) after resampling at `spacing` (m).
 pub fn smoothness(points: &[Vec2], spacing: f64) -> Smoothness {
     let r = resample(points, spacing);
     let mut total = 0.0;

@@ -57,10 +57,21 @@ mod tests {
     use super::*;
 
     #[test]
-    fn quadratic_reduces_to_simple_with_one_neighbour() {
+    fn quadratic_is_simple_with_one_neighbour_and_eikonal_with_two() {
         assert_eq!(quadratic(10.0, POT_HIGH, 50.0), 60.0);
-        // Two equal neighbours: the diagonal front advances by about hf / sqrt(2).
-        let p = quadratic(10.0, 10.0, 50.0);
-        assert!((p - (10.0 + 50.0 * 0.704)).abs() < 1e-4);
+        // Below one step apart, the update approximates the two-neighbour Eikonal solution
+        // (u − ta)² + (u − tc)² = hf² — the front of a distance field — to half a per cent of a
+        // step, and it grows with the gap between the neighbours.
+        let hf = 50.0f32;
+        let mut last = 0.0;
+        for i in 0..100 {
+            let dc = hf * i as f32 / 100.0;
+            let (ta, tc) = (10.0, 10.0 + dc);
+            let exact = 0.5 * (ta + tc) + 0.5 * (2.0 * hf * hf - dc * dc).sqrt();
+            let u = quadratic(tc, ta, hf);
+            assert!((u - exact).abs() <= 0.005 * hf, "gap {dc}: {u} vs Eikonal {exact}");
+            assert!(u >= last && u > tc, "gap {dc}: {u}");
+            last = u;
+        }
     }
 }

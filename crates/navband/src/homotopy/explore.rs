@@ -15,17 +15,17 @@ use rand::{Rng, SeedableRng};
 /// What an exploration needs.
 #[derive(Debug, Clone, Copy)]
 pub struct Exploration<'a> {
-    /// Start [m].
+    /// Start (m).
     pub start: Vec2,
-    /// Goal [m].
+    /// Goal (m).
     pub goal: Vec2,
     /// Obstacles with their predicted motion.
     pub obstacles: &'a [PredictedObstacle],
     /// Walls, if any.
     pub field: Option<&'a DistanceField>,
-    /// Bounding radius of the footprint [m].
+    /// Bounding radius of the footprint (m).
     pub radius: f64,
-    /// Nominal speed along a candidate, for the signature and the encounters [m/s].
+    /// Nominal speed along a candidate, for the signature and the encounters (m/s).
     pub speed: f64,
     /// Seed of this exploration's roadmap samples.
     pub seed: u64,
@@ -38,7 +38,7 @@ const MAX_EXPANSIONS: usize = 3_000;
 /// Most complete paths whose signature is computed per exploration.
 const MAX_PATHS: usize = 32;
 
-/// Distance [m] from the shape at `at` to the segment a-b: exact for points and circles,
+/// Distance (m) from the shape at `at` to the segment a-b: exact for points and circles,
 /// 5 cm samples otherwise.
 fn segment_distance(shape: &Shape, at: Vec2, a: Vec2, b: Vec2) -> f64 {
     match shape {
@@ -67,7 +67,7 @@ fn segment_distance(shape: &Shape, at: Vec2, a: Vec2, b: Vec2) -> f64 {
 }
 
 /// Up to `want` paths from start to goal whose signatures differ from each other and from
-/// `known`; each path is a polyline [m] with its signature.
+/// `known`; each path is a polyline (m) with its signature.
 pub fn explore(e: &Exploration, p: &TebParams, known: &[Signature], want: usize) -> Vec<(Vec<Vec2>, Signature)> {
     if want == 0 {
         return Vec::new();
@@ -81,24 +81,24 @@ pub fn explore(e: &Exploration, p: &TebParams, known: &[Signature], want: usize)
     let along = |q: Vec2| (q - e.start).dot(u);
     let across = |q: Vec2| (q - e.start).dot(nrm);
     let met = crate::teb::init::encounters(e.start, e.goal, e.obstacles, e.speed);
-    let clear = p.min_obstacle_dist + e.radius;
-    let lo = -0.5 * (p.roadmap_graph_area_length_scale - 1.0) * len;
+    let clear = p.obstacles.min_obstacle_dist + e.radius;
+    let lo = -0.5 * (p.homotopy.roadmap_graph_area_length_scale - 1.0) * len;
     let hi = len - lo;
-    let half_w = 0.5 * p.roadmap_graph_area_width;
+    let half_w = 0.5 * p.homotopy.roadmap_graph_area_width;
     let in_area = |q: Vec2| {
         let (a, c) = (along(q), across(q));
         a > lo && a < hi && c.abs() <= half_w
     };
     let clear_at = |q: Vec2| {
         met.iter().all(|o| o.shape.distance(o.position, q).0 >= clear)
-            && e.field.is_none_or(|f| f.query(q).0 - e.radius >= p.min_obstacle_dist)
+            && e.field.is_none_or(|f| f.query(q).0 - e.radius >= p.obstacles.min_obstacle_dist)
     };
     let mut nodes = vec![e.start];
     for o in &met {
         if !in_area(o.position) {
             continue;
         }
-        let off = clear + o.shape.extent() + p.penalty_epsilon + p.obstacle_keypoint_offset;
+        let off = clear + o.shape.extent() + p.optim.penalty_epsilon + p.homotopy.obstacle_keypoint_offset;
         for side in [1.0, -1.0] {
             let k = o.position + nrm * (side * off);
             if in_area(k) && clear_at(k) {
@@ -108,7 +108,7 @@ pub fn explore(e: &Exploration, p: &TebParams, known: &[Signature], want: usize)
     }
     let keypoints = nodes.len();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(e.seed);
-    for _ in 0..p.roadmap_graph_no_samples {
+    for _ in 0..p.homotopy.roadmap_graph_no_samples {
         let a = rng.random_range(lo..hi);
         let c = rng.random_range(-half_w..=half_w);
         let q = e.start + u * a + nrm * c;
@@ -124,7 +124,7 @@ pub fn explore(e: &Exploration, p: &TebParams, known: &[Signature], want: usize)
             .all(|o| segment_distance(&o.shape, o.position, a, b) >= 0.9 * clear)
             && e.field.is_none_or(|f| {
                 let m = ((a.dist(b) / 0.05).ceil() as usize).max(1);
-                (0..=m).all(|i| f.query(a + (b - a) * (i as f64 / m as f64)).0 - e.radius >= 0.9 * p.min_obstacle_dist)
+                (0..=m).all(|i| f.query(a + (b - a) * (i as f64 / m as f64)).0 - e.radius >= 0.9 * p.obstacles.min_obstacle_dist)
             })
     };
     // Two passes: the keypoints alone first (a small graph enumerated whole: the classes of

@@ -106,7 +106,7 @@ impl HomotopyPlanner {
         self.next_id += 1;
     }
 
-    /// Plans a cycle for `req` at time `now_s` [s] (for switching_blocking_period).
+    /// Plans a cycle for `req` at time `now_s` (s) (for switching_blocking_period).
     pub fn plan(&mut self, req: &Request, now_s: f64) -> LocalPlan {
         let p = self.params.clone();
         if self.goal.is_some_and(|g| g.pos().dist(req.goal.pos()) > 1e-9) {
@@ -117,7 +117,7 @@ impl HomotopyPlanner {
         if !self.slots.iter().any(|s| s.initial) {
             self.add_slot(req.initial_path.map(<[Vec2]>::to_vec), true, Signature::default());
         }
-        if self.slots.len() < p.max_number_classes && self.cycle >= self.next_explore {
+        if self.slots.len() < p.homotopy.max_number_classes && self.cycle >= self.next_explore {
             self.explore_new(req, &p);
         }
         // A detour that stayed infeasible park_infeasible_after_cycles cycles is parked: it keeps
@@ -126,11 +126,11 @@ impl HomotopyPlanner {
         let cycle = self.cycle;
         let selected = self.selected;
         for s in &mut self.slots {
-            let parked = p.park_infeasible_after_cycles > 0
+            let parked = p.navband.park_infeasible_after_cycles > 0
                 && !s.initial
                 && Some(s.id) != selected
-                && s.infeasible_cycles >= p.park_infeasible_after_cycles;
-            s.stale = parked && cycle.wrapping_add(s.id) % p.parked_replan_period as u64 != 0;
+                && s.infeasible_cycles >= p.navband.park_infeasible_after_cycles;
+            s.stale = parked && cycle.wrapping_add(s.id) % p.navband.parked_replan_period as u64 != 0;
         }
         // Optimise every candidate (in parallel when enabled); each is independent. The selected
         // candidate (before the first selection: the initial plan's), and a new one in its first
@@ -147,8 +147,8 @@ impl HomotopyPlanner {
                 all
             } else {
                 Budget {
-                    outer: share(p.alternative_outer_iterations, all.outer),
-                    inner: share(p.alternative_inner_iterations, all.inner),
+                    outer: share(p.navband.alternative_outer_iterations, all.outer),
+                    inner: share(p.navband.alternative_inner_iterations, all.inner),
                 }
             };
             let r = req.clone().with_initial_path(s.path.as_deref().or(req.initial_path));
@@ -156,7 +156,7 @@ impl HomotopyPlanner {
             s.signature = Signature::of_band(&plan.band, req.obstacles);
             s.cost = selection_cost(&plan, &p)
                 * if s.initial {
-                    p.selection_prefer_initial_plan
+                    p.homotopy.selection_prefer_initial_plan
                 } else {
                     1.0
                 };
@@ -167,7 +167,7 @@ impl HomotopyPlanner {
             };
             s.plan = Some(plan);
         };
-        if p.enable_multithreading {
+        if p.homotopy.enable_multithreading {
             self.slots.par_iter_mut().for_each(run);
         } else {
             self.slots.iter_mut().for_each(run);
@@ -203,8 +203,8 @@ impl HomotopyPlanner {
             obstacles: req.obstacles,
             field: req.field,
             radius: req.footprint.bounding_radius(),
-            speed: 0.9 * p.max_vel_x,
-            seed: p.roadmap_seed.wrapping_add(self.cycle),
+            speed: 0.9 * p.robot.max_vel_x,
+            seed: p.navband.roadmap_seed.wrapping_add(self.cycle),
             // Exploring may take at most half the optimiser's budget.
             deadline: req.deadline.map(|d| {
                 let now = std::time::Instant::now();
@@ -220,15 +220,15 @@ impl HomotopyPlanner {
             .map(|s| s.signature.clone())
             .chain(self.blocked.iter().map(|(sig, _)| sig.clone()))
             .collect();
-        let want = p.max_number_classes - self.slots.len();
+        let want = p.homotopy.max_number_classes - self.slots.len();
         let found = explore(&e, p, &known, want);
         // Fruitless explorations back off exponentially; a new class resets the wait.
         self.explore_backoff = if found.is_empty() {
-            (2 * self.explore_backoff).clamp(1, p.max_exploration_backoff_cycles.max(1) as u64)
+            (2 * self.explore_backoff).clamp(1, p.navband.max_exploration_backoff_cycles.max(1) as u64)
         } else {
             0
         };
-        if p.max_exploration_backoff_cycles == 0 {
+        if p.navband.max_exploration_backoff_cycles == 0 {
             self.explore_backoff = 0;
         }
         self.next_explore = self.cycle + self.explore_backoff;
@@ -263,13 +263,13 @@ impl HomotopyPlanner {
             .fold(f64::INFINITY, f64::min);
         for (i, s) in self.slots.iter().enumerate() {
             let d = s.plan.as_ref().map_or(f64::INFINITY, |pl| pl.band.duration());
-            if !s.initial && best.is_finite() && d > p.max_ratio_detours_duration_best_duration * best {
+            if !s.initial && best.is_finite() && d > p.homotopy.max_ratio_detours_duration_best_duration * best {
                 keep[i] = false;
             }
         }
         // A dropped detour's class is not proposed again for a while: the exploration would
         // find the same path, and its band would merge or lose the same way.
-        let until = self.cycle + p.dropped_class_block_cycles as u64;
+        let until = self.cycle + p.navband.dropped_class_block_cycles as u64;
         for (s, _) in self.slots.iter().zip(&keep).filter(|(s, k)| !**k && !s.initial) {
             self.blocked.push((s.explored.clone(), until));
         }
@@ -291,8 +291,8 @@ impl HomotopyPlanner {
             .and_then(|id| self.slots.iter().position(|s| s.id == id && !s.stale));
         let pick = match previous {
             Some(prev) if prev != cheapest => {
-                let blocked = now_s - self.last_switch_s < p.switching_blocking_period;
-                let better = self.slots[cheapest].cost < p.selection_cost_hysteresis * self.slots[prev].cost;
+                let blocked = now_s - self.last_switch_s < p.homotopy.switching_blocking_period;
+                let better = self.slots[cheapest].cost < p.homotopy.selection_cost_hysteresis * self.slots[prev].cost;
                 let prev_ok = self.slots[prev].cost < INFEASIBLE_COST;
                 if prev_ok && (blocked || !better) {
                     prev
@@ -329,11 +329,11 @@ impl LocalPlanner for HomotopyPlanner {
 pub fn selection_cost(plan: &Plan, p: &TebParams) -> f64 {
     let f = &plan.figures;
     let c = f.min_clearance_m.min(f.min_predicted_clearance_m);
-    let short = (p.min_obstacle_dist - c).max(0.0);
+    let short = (p.obstacles.min_obstacle_dist - c).max(0.0);
     let infeasible = if plan.status == Status::Ok {
         0.0
     } else {
         INFEASIBLE_COST
     };
-    plan.band.duration() + p.selection_obst_cost_scale * short * short + infeasible
+    plan.band.duration() + p.homotopy.selection_obst_cost_scale * short * short + infeasible
 }

@@ -2,7 +2,7 @@
 //!
 //! For each obstacle, the signature holds the angle the vector from the obstacle to the vehicle
 //! sweeps along the trajectory, with the obstacle taken at its predicted position *at the same
-//! instant* [rad]. For a static point obstacle this is the winding angle whose difference between
+//! instant* (rad). For a static point obstacle this is the winding angle whose difference between
 //! two paths with the same ends is 2π times an integer — the complex-analysis H-signature's
 //! information (Bhattacharya's Im ∫ dz / (z − o), one per obstacle). For a moving obstacle it is
 //! the winding in the obstacle's frame, i.e. the space-time (x, y, t) class: passing in front of a
@@ -17,14 +17,14 @@ use crate::obstacle::PredictedObstacle;
 use crate::teb::Band;
 use std::f64::consts::PI;
 
-/// A trajectory's signature: one swept angle per obstacle [rad].
+/// A trajectory's signature: one swept angle per obstacle (rad).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Signature(pub Vec<f64>);
 
 impl Signature {
-    /// The signature of timed samples (t [s], position [m]). Between two samples the vector
+    /// The signature of timed samples (t (s), position (m)). Between two samples the vector
     /// from an obstacle to the vehicle must turn by less than π per sub-step: the stretch is cut
-    /// into pieces at most `step` [m] long, or longer where the relative path stays far from the
+    /// into pieces at most `step` (m) long, or longer where the relative path stays far from the
     /// obstacle (half its distance, less the bow an accelerating obstacle adds) — the far
     /// obstacles of a band then cost one angle per sample.
     pub fn of_samples(samples: &[(f64, Vec2)], obstacles: &[PredictedObstacle], step: f64) -> Self {
@@ -81,7 +81,7 @@ impl Signature {
         Self::of_samples(&samples, obstacles, 0.1)
     }
 
-    /// The signature of an untimed path driven at `speed` [m/s] from t = 0 (subdivided 0.1 m
+    /// The signature of an untimed path driven at `speed` (m/s) from t = 0 (subdivided 0.1 m
     /// apart).
     pub fn of_path(path: &[Vec2], speed: f64, obstacles: &[PredictedObstacle]) -> Self {
         let mut s = 0.0;

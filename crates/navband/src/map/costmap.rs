@@ -1,7 +1,7 @@
 //! A costmap with costmap_2d's cost values, built from an occupancy grid by the static layer's
 //! rules and inflated by the inflation layer's exponential decay.
 //!
-//! Inflation: a cell at distance `d` [m] from the nearest lethal cell (centre to centre, exact
+//! Inflation: a cell at distance `d` (m) from the nearest lethal cell (centre to centre, exact
 //! Euclidean) gets 254 at `d = 0`, 253 for `d <= inscribed_radius`, and
 //! `floor(252 * exp(-cost_scaling_factor * (d - inscribed_radius)))` for
 //! `d <= inflation_radius`; it keeps the larger of that and its own cost. An unknown cell (255)
@@ -32,11 +32,11 @@ pub struct CostmapParams {
     pub track_unknown_space: bool,
     /// Map every non-lethal known cell to free rather than scaling its occupancy.
     pub trinary_costmap: bool,
-    /// Inscribed radius of the robot [m].
+    /// Inscribed radius of the robot (m).
     pub robot_radius: f64,
-    /// Distance to which obstacle costs are inflated [m].
+    /// Distance to which obstacle costs are inflated (m).
     pub inflation_radius: f64,
-    /// Exponential decay rate of the inflated cost [1/m].
+    /// Exponential decay rate of the inflated cost (1/m).
     pub cost_scaling_factor: f64,
 }
 
@@ -170,7 +170,7 @@ impl Costmap {
     }
 }
 
-/// The inflation layer's cost at distance `d` [m] from a lethal cell.
+/// The inflation layer's cost at distance `d` (m) from a lethal cell.
 pub fn inflation_cost(d: f64, p: &CostmapParams) -> u8 {
     if d <= 0.0 {
         cost::LETHAL

@@ -1,6 +1,6 @@
 //! Signed Euclidean distance field with bilinear interpolation and its gradient.
 //!
-//! Each cell centre holds the distance [m] to the boundary of the obstacle region, approximated
+//! Each cell centre holds the distance (m) to the boundary of the obstacle region, approximated
 //! as (centre-to-centre distance to the nearest cell of the other kind) - resolution/2: positive
 //! in free space, negative inside obstacles, zero on the shared edge of a free and an obstacle
 //! cell. Queries interpolate bilinearly between centres; outside the grid the border value holds.
@@ -8,12 +8,12 @@
 use super::{cost, squared_edt, Costmap, GridInfo};
 use crate::geom::Vec2;
 
-/// A signed distance field over a grid [m].
+/// A signed distance field over a grid (m).
 #[derive(Debug, Clone)]
 pub struct DistanceField {
     /// Grid geometry.
     pub info: GridInfo,
-    /// Signed distance at each cell centre [m], row-major, row 0 at the bottom.
+    /// Signed distance at each cell centre (m), row-major, row 0 at the bottom.
     pub dist: Vec<f32>,
 }
 
@@ -55,7 +55,7 @@ impl DistanceField {
         Self::from_mask(cm.info, &mask)
     }
 
-    /// Signed distance [m] at a world point and its gradient [m/m] in world axes.
+    /// Signed distance (m) at a world point and its gradient (m/m) in world axes.
     pub fn query(&self, p: Vec2) -> (f64, Vec2) {
         let (w, h) = (self.info.width, self.info.height);
         let (mx, my) = self.info.world_to_map_f(p);
@@ -82,7 +82,7 @@ impl DistanceField {
         (d, Vec2::new(c * gu - s * gv, s * gu + c * gv))
     }
 
-    /// Signed distance [m] at a world point.
+    /// Signed distance (m) at a world point.
     pub fn distance(&self, p: Vec2) -> f64 {
         self.query(p).0
     }

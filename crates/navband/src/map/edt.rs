@@ -1,7 +1,7 @@
 //! Exact Euclidean distance transform (Felzenszwalb and Huttenlocher, 2012): two passes of the
 //! 1-D lower-envelope-of-parabolas transform, O(cells).
 
-/// Squared Euclidean distance [cells²] from each cell centre to the nearest source cell centre;
+/// Squared Euclidean distance (cells²) from each cell centre to the nearest source cell centre;
 /// `f64::INFINITY` everywhere when there is no source. `sources` is row-major `width` x `height`.
 pub fn squared_edt(width: usize, height: usize, sources: &[bool]) -> Vec<f64> {
     assert_eq!(sources.len(), width * height, "source mask has the wrong size");

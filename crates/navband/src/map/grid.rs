@@ -2,8 +2,8 @@
 
 use crate::geom::Vec2;
 
-/// Geometry of a grid: `width` x `height` cells of `resolution` [m], cell (0, 0) at the lower
-/// left, its lower-left corner at `origin` [m] rotated by `origin_yaw` [rad] (map_server's
+/// Geometry of a grid: `width` x `height` cells of `resolution` (m), cell (0, 0) at the lower
+/// left, its lower-left corner at `origin` (m) rotated by `origin_yaw` (rad) (map_server's
 /// `origin: [x, y, yaw]`). Cell index is `y * width + x`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GridInfo {
@@ -11,11 +11,11 @@ pub struct GridInfo {
     pub width: usize,
     /// Cells along y.
     pub height: usize,
-    /// Cell side [m].
+    /// Cell side (m).
     pub resolution: f64,
-    /// World position of the lower-left corner of cell (0, 0) [m].
+    /// World position of the lower-left corner of cell (0, 0) (m).
     pub origin: Vec2,
-    /// Rotation of the grid in the world [rad].
+    /// Rotation of the grid in the world (rad).
     pub origin_yaw: f64,
 }
 
@@ -39,14 +39,14 @@ impl GridInfo {
     pub fn coords(&self, i: usize) -> (usize, usize) {
         (i % self.width, i / self.width)
     }
-    /// World point [m] to continuous map coordinates in cells (cell (i, j) spans [i, i+1) x [j, j+1)).
+    /// World point (m) to continuous map coordinates in cells (cell (i, j) spans [i, i+1) x [j, j+1)).
     pub fn world_to_map_f(&self, p: Vec2) -> (f64, f64) {
         let d = p - self.origin;
         let (s, c) = (-self.origin_yaw).sin_cos();
         let (lx, ly) = (c * d.x - s * d.y, s * d.x + c * d.y);
         (lx / self.resolution, ly / self.resolution)
     }
-    /// World point [m] to the cell that contains it, or None outside the grid.
+    /// World point (m) to the cell that contains it, or None outside the grid.
     pub fn world_to_cell(&self, p: Vec2) -> Option<(usize, usize)> {
         let (mx, my) = self.world_to_map_f(p);
         if !(mx >= 0.0 && my >= 0.0) {
@@ -55,13 +55,13 @@ impl GridInfo {
         let (x, y) = (mx.floor() as usize, my.floor() as usize);
         (x < self.width && y < self.height).then_some((x, y))
     }
-    /// Continuous map coordinates [cells] to a world point [m].
+    /// Continuous map coordinates (cells) to a world point (m).
     pub fn map_f_to_world(&self, mx: f64, my: f64) -> Vec2 {
         let (lx, ly) = (mx * self.resolution, my * self.resolution);
         let (s, c) = self.origin_yaw.sin_cos();
         self.origin + Vec2::new(c * lx - s * ly, s * lx + c * ly)
     }
-    /// Centre of cell (x, y) in the world [m].
+    /// Centre of cell (x, y) in the world (m).
     pub fn cell_center(&self, x: usize, y: usize) -> Vec2 {
         self.map_f_to_world(x as f64 + 0.5, y as f64 + 0.5)
     }

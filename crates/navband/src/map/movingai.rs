@@ -30,7 +30,7 @@ pub struct Query {
     pub start: (usize, usize),
     /// Goal cell (x, y), benchmark coordinates.
     pub goal: (usize, usize),
-    /// Published optimal octile length [cells].
+    /// Published optimal octile length (cells).
     pub optimal: f64,
 }
 
@@ -193,7 +193,7 @@ impl MovingAiMap {
             data,
         }
     }
-    /// World point [m] of the centre of benchmark cell (x, y) in [`Self::to_occupancy`]'s frame.
+    /// World point (m) of the centre of benchmark cell (x, y) in [`Self::to_occupancy`]'s frame.
     pub fn cell_to_world(&self, x: usize, y: usize) -> Vec2 {
         Vec2::new(x as f64 + 0.5, (self.height - 1 - y) as f64 + 0.5)
     }

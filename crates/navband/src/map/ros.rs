@@ -28,9 +28,9 @@ pub enum MapMode {
 pub struct RosMapMeta {
     /// The image file, resolved against the YAML's folder.
     pub image: PathBuf,
-    /// Cell side [m].
+    /// Cell side (m).
     pub resolution: f64,
-    /// Pose of the lower-left pixel: x [m], y [m], yaw [rad].
+    /// Pose of the lower-left pixel: x (m), y (m), yaw (rad).
     pub origin: [f64; 3],
     /// Whether white means occupied.
     pub negate: bool,

@@ -203,8 +203,8 @@ impl Navigator {
     pub fn goal_reached(&self, odom: &Odometry) -> bool {
         let p = self.local.params();
         self.goal.is_some_and(|g| {
-            odom.pose.pos().dist(g.pos()) <= p.xy_goal_tolerance
-                && normalize_angle(odom.pose.theta - g.theta).abs() <= p.yaw_goal_tolerance
+            odom.pose.pos().dist(g.pos()) <= p.goal_tolerance.xy_goal_tolerance
+                && normalize_angle(odom.pose.theta - g.theta).abs() <= p.goal_tolerance.yaw_goal_tolerance
         })
     }
 
@@ -294,7 +294,7 @@ impl Navigator {
 
     /// The shrink-horizon goal while it holds (it lapses at its time or when the robot is near it).
     fn local_goal(&mut self, now_s: f64, at: Pose2) -> Option<Pose2> {
-        let tol = self.local.params().xy_goal_tolerance;
+        let tol = self.local.params().goal_tolerance.xy_goal_tolerance;
         if let Some((g, until)) = self.local_goal {
             if now_s >= until || at.pos().dist(g.pos()) <= 2.0 * tol {
                 self.local_goal = None;
@@ -382,10 +382,10 @@ impl Navigator {
         let p = self.local.params();
         // Shrink the horizon: plan for a while to the pose halfway along the band.
         let n = best.band.len();
-        if p.shrink_horizon_backup && self.local_goal.is_none() && n >= 6 {
+        if p.recovery.shrink_horizon_backup && self.local_goal.is_none() && n >= 6 {
             let mid = best.band.poses[n / 2];
             if mid.pos().dist(odom.pose.pos()) > 0.5 {
-                self.local_goal = Some((mid, now_s + p.shrink_horizon_min_duration));
+                self.local_goal = Some((mid, now_s + p.recovery.shrink_horizon_min_duration));
                 self.stats.shrink_horizon_backups += 1;
             }
         }
@@ -456,7 +456,7 @@ impl Navigator {
         infeasibility: Option<crate::teb::Infeasibility>,
     ) -> Blockage {
         let tp = self.local.params();
-        let needed = 2.0 * (tp.min_obstacle_dist + self.footprint.bounding_radius());
+        let needed = 2.0 * (tp.obstacles.min_obstacle_dist + self.footprint.bounding_radius());
         let line = [here, goal.pos()];
         let rest = self.route.rest(here);
         let path = rest.as_deref().unwrap_or(&line);

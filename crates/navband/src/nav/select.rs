@@ -54,7 +54,7 @@ impl Situation<'_> {
     /// Predicted clearance of a band's first feasibility_check_no_poses poses (m), and the time
     /// they span (s).
     fn head_clearance(&self, pl: &Plan) -> (f64, f64) {
-        let k = self.params.feasibility_check_no_poses.clamp(1, pl.band.dts.len());
+        let k = self.params.trajectory.feasibility_check_no_poses.clamp(1, pl.band.dts.len());
         let head = Band {
             poses: pl.band.poses[..=k].to_vec(),
             dts: pl.band.dts[..k].to_vec(),
@@ -85,7 +85,7 @@ pub(crate) fn choose(out: &LocalPlan, s: &Situation) -> Choice {
             feasible: true,
         };
     }
-    let needed = 0.99 * s.params.min_obstacle_dist;
+    let needed = 0.99 * s.params.obstacles.min_obstacle_dist;
     let mut order: Vec<usize> = (0..out.candidates.len()).collect();
     order.sort_by(|&a, &b| out.candidates[a].cost.total_cmp(&out.candidates[b].cost));
     if let Some(k) = order.iter().copied().find(|&k| {

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ExtractParams {
-    /// DBSCAN neighbourhood radius [m].
+    /// DBSCAN neighbourhood radius (m).
     pub cluster_max_distance: f64,
     /// Points (cells, itself included) within the radius that make a core point.
     pub cluster_min_pts: usize,
@@ -34,11 +34,11 @@ impl Default for ExtractParams {
 pub struct Cluster {
     /// Number of cells.
     pub cells: usize,
-    /// Mean of the cell centres [m].
+    /// Mean of the cell centres (m).
     pub centroid: Vec2,
-    /// Distance from the centroid to the farthest cell centre plus half a cell [m].
+    /// Distance from the centroid to the farthest cell centre plus half a cell (m).
     pub radius: f64,
-    /// Convex hull of the cell corners, counter-clockwise [m].
+    /// Convex hull of the cell corners, counter-clockwise (m).
     pub hull: Vec<Vec2>,
     /// More than `cluster_max_pts` cells: map structure, not an obstacle candidate.
     pub structure: bool,

@@ -1,34 +1,34 @@
-//! Obstacle motion models: where an obstacle is at time t [s] after the model's epoch.
+//! Obstacle motion models: where an obstacle is at time t (s) after the model's epoch.
 
 use crate::geom::Vec2;
 use serde::{Deserialize, Serialize};
 
-/// How an obstacle moves. Times are relative to the model's epoch [s].
+/// How an obstacle moves. Times are relative to the model's epoch (s).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ObstacleMotion {
     /// Does not move.
     Static {
-        /// Position [m].
+        /// Position (m).
         position: Vec2,
     },
     /// Constant velocity: p(t) = p0 + v t.
     ConstantVelocity {
-        /// Position at t = 0 [m].
+        /// Position at t = 0 (m).
         position: Vec2,
-        /// Velocity [m/s].
+        /// Velocity (m/s).
         velocity: Vec2,
     },
     /// Constant acceleration (the paper's eq. 5): p(t) = p0 + v t + a t² / 2.
     ConstantAcceleration {
-        /// Position at t = 0 [m].
+        /// Position at t = 0 (m).
         position: Vec2,
-        /// Velocity at t = 0 [m/s].
+        /// Velocity at t = 0 (m/s).
         velocity: Vec2,
-        /// Acceleration [m/s²].
+        /// Acceleration (m/s²).
         acceleration: Vec2,
     },
-    /// Timed samples (t [s], position [m]) in increasing time, linearly interpolated and held
+    /// Timed samples (t (s), position (m)) in increasing time, linearly interpolated and held
     /// at the ends.
     Samples {
         /// The samples.
@@ -37,7 +37,7 @@ pub enum ObstacleMotion {
 }
 
 impl ObstacleMotion {
-    /// Position at time `t` [s].
+    /// Position at time `t` (s).
     pub fn position_at(&self, t: f64) -> Vec2 {
         match self {
             Self::Static { position } => *position,
@@ -66,7 +66,7 @@ impl ObstacleMotion {
         }
     }
 
-    /// Velocity at time `t` [m/s].
+    /// Velocity at time `t` (m/s).
     pub fn velocity_at(&self, t: f64) -> Vec2 {
         match self {
             Self::Static { .. } => Vec2::default(),

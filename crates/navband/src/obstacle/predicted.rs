@@ -9,14 +9,14 @@ use crate::geom::Vec2;
 pub struct PredictedObstacle {
     /// Shape about `position`.
     pub shape: Shape,
-    /// Position at the planning epoch t = 0 [m].
+    /// Position at the planning epoch t = 0 (m).
     pub position: Vec2,
     /// Predicted motion from the planning epoch; None for a static obstacle.
     pub motion: Option<ObstacleMotion>,
 }
 
 impl PredictedObstacle {
-    /// A static obstacle of `shape` at `position` [m].
+    /// A static obstacle of `shape` at `position` (m).
     pub fn fixed(shape: Shape, position: Vec2) -> Self {
         Self {
             shape,
@@ -44,12 +44,12 @@ impl PredictedObstacle {
         self.motion.is_some()
     }
 
-    /// Predicted position at time `t` after the planning epoch [m].
+    /// Predicted position at time `t` after the planning epoch (m).
     pub fn at(&self, t: f64) -> Vec2 {
         self.motion.as_ref().map_or(self.position, |m| m.position_at(t))
     }
 
-    /// Predicted velocity at time `t` [m/s].
+    /// Predicted velocity at time `t` (m/s).
     pub fn velocity(&self, t: f64) -> Vec2 {
         self.motion.as_ref().map_or(Vec2::default(), |m| m.velocity_at(t))
     }

@@ -1,4 +1,4 @@
-//! Obstacle shapes and their distance kernels: the distance [m] from a point to the shape and
+//! Obstacle shapes and their distance kernels: the distance (m) from a point to the shape and
 //! its gradient with respect to the point (a pure function of shape and point).
 
 use crate::geom::Vec2;
@@ -10,26 +10,26 @@ use serde::{Deserialize, Serialize};
 pub enum Shape {
     /// A point.
     Point,
-    /// A circle of `radius` [m].
+    /// A circle of `radius` (m).
     Circle {
-        /// Radius [m].
+        /// Radius (m).
         radius: f64,
     },
-    /// A segment from `a` to `b`, relative to the reference position [m].
+    /// A segment from `a` to `b`, relative to the reference position (m).
     Segment {
-        /// First end [m].
+        /// First end (m).
         a: Vec2,
-        /// Second end [m].
+        /// Second end (m).
         b: Vec2,
     },
-    /// A convex or simple polygon, vertices relative to the reference position [m].
+    /// A convex or simple polygon, vertices relative to the reference position (m).
     Polygon {
-        /// Vertices [m].
+        /// Vertices (m).
         vertices: Vec<Vec2>,
     },
 }
 
-/// Distance from `p` to segment [a, b] [m] and its gradient with respect to `p`.
+/// Distance from `p` to segment [a, b] (m) and its gradient with respect to `p`.
 pub fn segment(p: Vec2, a: Vec2, b: Vec2) -> (f64, Vec2) {
     let ab = b - a;
     let l2 = ab.dot(ab);
@@ -48,7 +48,7 @@ pub fn segment(p: Vec2, a: Vec2, b: Vec2) -> (f64, Vec2) {
     }
 }
 
-/// Distance [m] from `p` to the polygon with `n` vertices `v(i)` (0 inside) and its gradient
+/// Distance (m) from `p` to the polygon with `n` vertices `v(i)` (0 inside) and its gradient
 /// over p; no allocation (it runs per pose per obstacle).
 pub fn polygon_distance(p: Vec2, n: usize, v: impl Fn(usize) -> Vec2) -> (f64, Vec2) {
     if n == 0 {
@@ -81,7 +81,7 @@ fn inside_polygon(p: Vec2, n: usize, v: &impl Fn(usize) -> Vec2) -> bool {
 }
 
 impl Shape {
-    /// Largest distance of the shape's boundary from its reference position [m].
+    /// Largest distance of the shape's boundary from its reference position (m).
     pub fn extent(&self) -> f64 {
         match self {
             Self::Point => 0.0,
@@ -91,7 +91,7 @@ impl Shape {
         }
     }
 
-    /// Distance [m] from `p` to the shape placed at `at` (0 inside), and d(distance)/dp.
+    /// Distance (m) from `p` to the shape placed at `at` (0 inside), and d(distance)/dp.
     pub fn distance(&self, at: Vec2, p: Vec2) -> (f64, Vec2) {
         match self {
             Self::Point => segment(p, at, at),

@@ -8,7 +8,7 @@ use crate::sim::RunLog;
 use serde_json::json;
 
 /// The replay page of `log`; `walls` from [`super::run_svg::wall_rects`], `radius` the
-/// footprint's bounding radius [m], `safety` min_obstacle_dist [m].
+/// footprint's bounding radius (m), `safety` min_obstacle_dist (m).
 pub fn replay_html(log: &RunLog, walls: &[[f64; 4]], radius: f64, safety: f64) -> String {
     // One frame per planning cycle, with the vehicle and obstacles at that time.
     let mut frames = Vec::with_capacity(log.cycles.len());

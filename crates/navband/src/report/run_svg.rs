@@ -12,7 +12,7 @@ use crate::obstacle::PredictedObstacle;
 use crate::teb::Band;
 use svg::node::element::{Circle, Line, Rectangle};
 
-/// Lethal cells of `cm` merged into runs along each row: [x, y, width, height] [m].
+/// Lethal cells of `cm` merged into runs along each row: [x, y, width, height] (m).
 pub fn wall_rects(cm: &Costmap) -> Vec<[f64; 4]> {
     let i = &cm.info;
     let mut out = Vec::new();

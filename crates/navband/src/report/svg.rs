@@ -7,7 +7,7 @@ use base64::Engine;
 use svg::node::element::{Circle, Group, Image, Line, Polyline, Rectangle, Text};
 use svg::Document;
 
-/// The bounding box (x0, y0, x1, y1) of `points` [m], or (-1, -1, 1, 1) when there are none.
+/// The bounding box (x0, y0, x1, y1) of `points` (m), or (-1, -1, 1, 1) when there are none.
 pub fn bounds(points: impl IntoIterator<Item = Vec2>) -> (f64, f64, f64, f64) {
     let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
     for p in points {
@@ -23,7 +23,7 @@ pub fn bounds(points: impl IntoIterator<Item = Vec2>) -> (f64, f64, f64, f64) {
     }
 }
 
-/// A polyline through page points `pts` [px] in `color`, `width` [px] wide, dashed by `dash`
+/// A polyline through page points `pts` (px) in `color`, `width` (px) wide, dashed by `dash`
 /// (an SVG dash array, `"none"` for solid).
 pub fn polyline(pts: impl IntoIterator<Item = (f64, f64)>, color: &str, width: f64, dash: &str) -> Polyline {
     let pts: Vec<String> = pts.into_iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
@@ -51,7 +51,7 @@ pub struct PathLayer<'a> {
     pub label: String,
     /// CSS colour.
     pub color: &'static str,
-    /// World points [m].
+    /// World points (m).
     pub points: &'a [Vec2],
 }
 
@@ -66,9 +66,9 @@ pub struct Panel<'a> {
     pub potential: Option<(&'a [f32], f32)>,
     /// Paths to draw.
     pub paths: Vec<PathLayer<'a>>,
-    /// Start pose [m, rad].
+    /// Start pose (m, rad).
     pub start: Pose2,
-    /// Goal pose [m, rad].
+    /// Goal pose (m, rad).
     pub goal: Pose2,
     /// Extra legend lines (figures).
     pub notes: Vec<String>,
@@ -87,7 +87,7 @@ fn raster_uri(panel: &Panel) -> String {
     format!("data:image/png;base64,{b64}")
 }
 
-/// A sans-serif text element at (x, y) [px].
+/// A sans-serif text element at (x, y) (px).
 pub(crate) fn text(x: f64, y: f64, size: f64, s: &str) -> Text {
     Text::new(s)
         .set("x", x)

@@ -123,7 +123,7 @@ fn panel(p: &TimePanel, t: &[f64], x0: f64, y0: f64) -> Group {
     g
 }
 
-/// Panels in a grid of `columns`, all over the time samples `t` [s].
+/// Panels in a grid of `columns`, all over the time samples `t` (s).
 pub fn grid_svg(title: &str, t: &[f64], panels: &[TimePanel], columns: usize) -> String {
     let columns = columns.max(1);
     let rows = panels.len().div_ceil(columns);

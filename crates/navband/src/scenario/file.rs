@@ -17,12 +17,12 @@ pub struct ObstacleSpec {
     /// Shape; a point when absent.
     #[serde(default = "point")]
     pub shape: Shape,
-    /// Position at t = 0 [m].
+    /// Position at t = 0 (m).
     pub position: [f64; 2],
-    /// Velocity at t = 0 [m/s]; static when absent.
+    /// Velocity at t = 0 (m/s); static when absent.
     #[serde(default)]
     pub velocity: Option<[f64; 2]>,
-    /// Constant acceleration [m/s²].
+    /// Constant acceleration (m/s²).
     #[serde(default)]
     pub acceleration: Option<[f64; 2]>,
     /// Simulation only: how the obstacle really moves, beyond its velocity and acceleration
@@ -38,19 +38,19 @@ pub enum TruthMotion {
     /// Moves by its velocity and acceleration and bounces (velocity component reversed) off the
     /// sides of a box.
     Bounce {
-        /// Lower-left corner [m].
+        /// Lower-left corner (m).
         min: [f64; 2],
-        /// Upper-right corner [m].
+        /// Upper-right corner (m).
         max: [f64; 2],
     },
-    /// Constant velocity, redrawn every `period` [s]: each component gets a seeded normal step of
-    /// `sigma` [m/s], the speed capped at `max_speed` [m/s].
+    /// Constant velocity, redrawn every `period` (s): each component gets a seeded normal step of
+    /// `sigma` (m/s), the speed capped at `max_speed` (m/s).
     RandomVelocity {
-        /// Time between changes [s].
+        /// Time between changes (s).
         period: f64,
-        /// Standard deviation of a change per component [m/s].
+        /// Standard deviation of a change per component (m/s).
         sigma: f64,
-        /// Speed cap [m/s].
+        /// Speed cap (m/s).
         max_speed: f64,
         /// Seed.
         seed: u64,
@@ -75,23 +75,23 @@ pub enum PerceptionKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimSpec {
-    /// Planning (control) rate [Hz].
+    /// Planning (control) rate (Hz).
     pub control_rate: f64,
-    /// Integration step of the vehicle and the obstacles [s].
+    /// Integration step of the vehicle and the obstacles (s).
     pub step_s: f64,
-    /// Give up after this simulated time [s].
+    /// Give up after this simulated time (s).
     pub max_time_s: f64,
-    /// Compute deadline of a planning cycle [ms].
+    /// Compute deadline of a planning cycle (ms).
     pub deadline_ms: f64,
     /// Perception.
     pub perception: PerceptionKind,
-    /// Position noise of the centroid sensor [m].
+    /// Position noise of the centroid sensor (m).
     pub noise_std_m: f64,
     /// Probability that the sensor misses an obstacle in a scan.
     pub dropout: f64,
     /// Seed of the sensor noise.
     pub seed: u64,
-    /// Global re-planning rate [Hz] when the scenario has a map (0: once at the start).
+    /// Global re-planning rate (Hz) when the scenario has a map (0: once at the start).
     pub global_rate: f64,
 }
 
@@ -152,7 +152,7 @@ pub struct Scenario {
     /// Obstacles.
     #[serde(default)]
     pub obstacles: Vec<ObstacleSpec>,
-    /// Via-points [[x, y], ...] the band should pass [m] (weight_viapoint).
+    /// Via-points [[x, y], ...] the band should pass (m) (weight_viapoint).
     #[serde(default)]
     pub via_points: Vec<[f64; 2]>,
     /// A ROS map_server YAML for walls, relative to the scenario file.
@@ -299,7 +299,7 @@ impl Scenario {
             .with_via_points(via_points)
     }
 
-    /// The via-points as points [m].
+    /// The via-points as points (m).
     pub fn via_point_list(&self) -> Vec<Vec2> {
         self.via_points.iter().map(|v| Vec2::new(v[0], v[1])).collect()
     }

@@ -8,15 +8,15 @@ use crate::geom::Pose2;
 use crate::geom::Vec2;
 use crate::map::{CostmapParams, GridInfo, OccupancyGrid};
 
-/// Cell side [m].
+/// Cell side (m).
 pub const RESOLUTION: f64 = 0.1;
-/// Lot width [m].
+/// Lot width (m).
 pub const WIDTH_M: f64 = 40.0;
-/// Lot height [m].
+/// Lot height (m).
 pub const HEIGHT_M: f64 = 30.0;
-/// The default start: just inside the entrance, facing east [m, rad].
+/// The default start: just inside the entrance, facing east (m, rad).
 pub const START: Pose2 = Pose2::new(2.0, 8.0, 0.0);
-/// The default goal: nose-in in an empty stall of the north half of the double row [m, rad].
+/// The default goal: nose-in in an empty stall of the north half of the double row (m, rad).
 pub const GOAL: Pose2 = Pose2::new(24.25, 17.6, -std::f64::consts::FRAC_PI_2);
 
 const WALL: f64 = 0.3;
@@ -25,14 +25,14 @@ const CAR_W: f64 = 1.9;
 const CAR_L: f64 = 4.5;
 const ROW_X0: f64 = 8.0;
 const STALLS: usize = 10;
-/// Rows of stalls: (lower y, upper y) [m] and which stalls are empty.
+/// Rows of stalls: (lower y, upper y) (m) and which stalls are empty.
 const ROWS: [(f64, f64, &[usize]); 4] = [
     (WALL, 5.0, &[3]),
     (11.0, 15.5, &[7]),
     (15.5, 20.0, &[6]),
     (25.2, HEIGHT_M - WALL, &[1, 8]),
 ];
-/// The entrance gap in the west wall (lower y, upper y) [m].
+/// The entrance gap in the west wall (lower y, upper y) (m).
 const ENTRANCE: (f64, f64) = (5.5, 10.5);
 
 /// Costmap parameters for a car-sized robot (inscribed radius 0.9 m).

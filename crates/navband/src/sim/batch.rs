@@ -21,7 +21,7 @@ pub struct Summary {
     pub collisions: usize,
     /// Runs that ended in a safe stop (not at the goal, no collision).
     pub safe_stops: usize,
-    /// Largest per-run 99th-percentile planning time [ms] (wall clock).
+    /// Largest per-run 99th-percentile planning time (ms) (wall clock).
     pub cycle_ms_p99: f64,
     /// Names of the runs that did not reach the goal or collided.
     pub failed_seeds: Vec<String>,
@@ -40,7 +40,7 @@ pub fn run_all(jobs: &[Job], threads: usize, tick: &(dyn Fn() + Sync)) -> Vec<Me
         jobs.par_iter()
             .map(|(sc, cm)| {
                 let mut sc = sc.clone();
-                sc.planner.enable_multithreading = false;
+                sc.planner.homotopy.enable_multithreading = false;
                 let m = match run(&sc, cm.as_ref()) {
                     Ok(log) => log.metrics,
                     Err(e) => failed(&sc, &e.to_string()),

@@ -14,7 +14,7 @@ use crate::track::perception::{CostmapPerception, PerceivedShape};
 use crate::sim::sensor::{CentroidSensor, CostmapSensor};
 use crate::track::{Tracker, TrackerParams};
 
-/// Cell side of the perception costmap [m].
+/// Cell side of the perception costmap (m).
 const COSTMAP_RESOLUTION: f64 = 0.1;
 
 /// The perception stage and its state (sensors, trackers).
@@ -69,7 +69,7 @@ impl Perceiver {
         }
     }
 
-    /// The obstacles as perceived now, `dt` [s] after the previous call.
+    /// The obstacles as perceived now, `dt` (s) after the previous call.
     pub fn perceive(&mut self, truth: &[TrueObstacle], dt: f64) -> Vec<PredictedObstacle> {
         match self {
             Self::Truth => truth.iter().map(true_obstacle).collect(),

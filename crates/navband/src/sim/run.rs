@@ -97,11 +97,11 @@ impl<'a> Plant<'a> {
         let ex = |v: f64, l: f64| if l > 0.0 { (v / l - 1.0).max(0.0) } else { 0.0 };
         self.violation = self
             .violation
-            .max(ex(next.v, p.max_vel_x))
-            .max(ex(-next.v, p.max_vel_x_backwards))
-            .max(ex(next.omega.abs(), p.max_vel_theta))
-            .max(ex(acc, p.acc_lim_x))
-            .max(ex(alpha, p.acc_lim_theta));
+            .max(ex(next.v, p.robot.max_vel_x))
+            .max(ex(-next.v, p.robot.max_vel_x_backwards))
+            .max(ex(next.omega.abs(), p.robot.max_vel_theta))
+            .max(ex(acc, p.robot.acc_lim_x))
+            .max(ex(alpha, p.robot.acc_lim_theta));
         self.path_len += next.pose.pos().dist(self.state.pose.pos());
         self.state = next;
         world::step(&mut self.truth, t, self.dt);

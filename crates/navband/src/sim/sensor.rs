@@ -9,13 +9,13 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-/// A ground-truth circle: centre [m] and radius [m].
+/// A ground-truth circle: centre (m) and radius (m).
 pub type Circle = (Vec2, f64);
 
 /// Noisy centroid detections.
 #[derive(Debug, Clone)]
 pub struct CentroidSensor {
-    /// Position noise standard deviation [m].
+    /// Position noise standard deviation (m).
     pub std: f64,
     /// Probability that an obstacle goes undetected in a scan.
     pub dropout: f64,
@@ -23,7 +23,7 @@ pub struct CentroidSensor {
 }
 
 impl CentroidSensor {
-    /// A sensor with noise `std` [m] and `dropout` probability, seeded.
+    /// A sensor with noise `std` (m) and `dropout` probability, seeded.
     pub fn new(std: f64, dropout: f64, seed: u64) -> Self {
         Self {
             std: std.max(0.0),

@@ -13,11 +13,11 @@ use rand_distr::{Distribution, Normal};
 pub struct TrueObstacle {
     /// Shape about the position.
     pub shape: Shape,
-    /// Position [m].
+    /// Position (m).
     pub position: Vec2,
-    /// Velocity [m/s].
+    /// Velocity (m/s).
     pub velocity: Vec2,
-    /// Acceleration [m/s²].
+    /// Acceleration (m/s²).
     pub acceleration: Vec2,
     truth: Option<TruthMotion>,
     rng: Option<rand_chacha::ChaCha8Rng>,
@@ -25,7 +25,7 @@ pub struct TrueObstacle {
 }
 
 impl TrueObstacle {
-    /// Bounding radius of the shape [m].
+    /// Bounding radius of the shape (m).
     pub fn radius(&self) -> f64 {
         self.shape.extent()
     }
@@ -64,7 +64,7 @@ pub fn obstacles(sc: &Scenario) -> Vec<TrueObstacle> {
         .collect()
 }
 
-/// Advances every obstacle from time `t` [s] by `dt` [s].
+/// Advances every obstacle from time `t` (s) by `dt` (s).
 pub fn step(obs: &mut [TrueObstacle], t: f64, dt: f64) {
     for o in obs {
         o.position = o.position + o.velocity * dt + o.acceleration * (0.5 * dt * dt);

@@ -24,7 +24,7 @@ pub(crate) struct Stage {
     pub w_turn: f64,
     /// Margin of the velocity and acceleration limits [m/s, rad/s, m/s², rad/s²].
     pub eps: f64,
-    /// Margin of the clearance over min_obstacle_dist [m].
+    /// Margin of the clearance over min_obstacle_dist (m).
     pub eps_obst: f64,
     /// Moving-obstacle clearance weight (weight_dynamic_obstacle, adapted).
     pub w_dyn: f64,
@@ -34,11 +34,11 @@ impl Stage {
     /// teb's stage: penalty_epsilon on every limit, the teb weights.
     pub fn teb(p: &TebParams) -> Self {
         Self {
-            w_obst: p.weight_obstacle,
-            w_turn: p.weight_kinematics_turning_radius,
-            eps: p.penalty_epsilon,
-            eps_obst: p.penalty_epsilon,
-            w_dyn: p.weight_dynamic_obstacle,
+            w_obst: p.optim.weight_obstacle,
+            w_turn: p.optim.weight_kinematics_turning_radius,
+            eps: p.optim.penalty_epsilon,
+            eps_obst: p.optim.penalty_epsilon,
+            w_dyn: p.optim.weight_dynamic_obstacle,
         }
     }
 }
@@ -55,39 +55,39 @@ struct Specs {
 impl Specs {
     fn new(p: &TebParams, stage: &Stage, r_min: f64) -> Self {
         let clearance = terms::obstacle::ClearanceSpec {
-            min_dist: p.min_obstacle_dist,
-            inflation: p.inflation_dist,
+            min_dist: p.obstacles.min_obstacle_dist,
+            inflation: p.obstacles.inflation_dist,
             eps: stage.eps_obst,
             w_o: stage.w_obst,
-            w_inf: p.weight_inflation,
+            w_inf: p.optim.weight_inflation,
         };
         Self {
             velocity: terms::velocity::VelocitySpec {
-                max_fwd: p.max_vel_x,
-                max_back: p.max_vel_x_backwards,
-                max_w: p.max_vel_theta,
+                max_fwd: p.robot.max_vel_x,
+                max_back: p.robot.max_vel_x_backwards,
+                max_w: p.robot.max_vel_theta,
                 eps: stage.eps,
-                w_v: p.weight_max_vel_x,
-                w_w: p.weight_max_vel_theta,
+                w_v: p.optim.weight_max_vel_x,
+                w_w: p.optim.weight_max_vel_theta,
             },
             kinematics: terms::kinematics::KinematicsSpec {
                 r_min,
-                w_nh: p.weight_kinematics_nh,
-                w_fd: p.weight_kinematics_forward_drive,
+                w_nh: p.optim.weight_kinematics_nh,
+                w_fd: p.optim.weight_kinematics_forward_drive,
                 w_tr: stage.w_turn,
             },
             acceleration: terms::acceleration::AccelerationSpec {
-                acc: p.acc_lim_x,
-                acc_th: p.acc_lim_theta,
+                acc: p.robot.acc_lim_x,
+                acc_th: p.robot.acc_lim_theta,
                 eps: stage.eps,
-                w_a: p.weight_acc_lim_x,
-                w_th: p.weight_acc_lim_theta,
+                w_a: p.optim.weight_acc_lim_x,
+                w_th: p.optim.weight_acc_lim_theta,
             },
             clearance,
             dynamic: terms::obstacle::ClearanceSpec {
-                inflation: p.dynamic_obstacle_inflation_dist,
+                inflation: p.obstacles.dynamic_obstacle_inflation_dist,
                 w_o: stage.w_dyn,
-                w_inf: p.weight_dynamic_obstacle_inflation,
+                w_inf: p.optim.weight_dynamic_obstacle_inflation,
                 ..clearance
             },
         }
@@ -149,7 +149,7 @@ fn motion_pass(sink: &mut Sink, band: &Band, ctx: &Context, weights: &[f64], spe
         let i6 = [i7[0], i7[1], i7[2], i7[3], i7[4], i7[5]];
         let ((s0, c0), (s1, c1)) = (trig[k], trig[k + 1]);
         terms::kinematics::add_sc(sink, &z6, [s0, c0, s1, c1], i6, &specs.kinematics);
-        terms::time_optimal::add(sink, dt, pdt(k), p.weight_optimaltime, weights[k]);
+        terms::time_optimal::add(sink, dt, pdt(k), p.optim.weight_optimaltime, weights[k]);
         if k == 0 {
             let start = Boundary {
                 v: ctx.start_vel.0,
@@ -158,7 +158,7 @@ fn motion_pass(sink: &mut Sink, band: &Band, ctx: &Context, weights: &[f64], spe
             };
             add_boundary_rates(sink, r, dt, i7, start, &specs.acceleration);
         }
-        if k == n - 2 && !p.free_goal_vel {
+        if k == n - 2 && !p.goal_tolerance.free_goal_vel {
             let goal = Boundary {
                 v: 0.0,
                 w: 0.0,
@@ -179,8 +179,8 @@ fn motion_pass(sink: &mut Sink, band: &Band, ctx: &Context, weights: &[f64], spe
 fn clearance_pass(sink: &mut Sink, band: &Band, ctx: &Context, specs: &Specs, frozen_t: Option<&[f64]>) {
     let p = ctx.params;
     let n = band.len();
-    let reach = p.obstacle_association_cutoff_factor * p.min_obstacle_dist + ctx.footprint.bounding_radius();
-    let predict = p.include_dynamic_obstacles;
+    let reach = p.obstacles.obstacle_association_cutoff_factor * p.obstacles.min_obstacle_dist + ctx.footprint.bounding_radius();
+    let predict = p.obstacles.include_dynamic_obstacles;
     let mut t_k = 0.0;
     for k in 1..n - 1 {
         t_k += band.dts[k - 1];
@@ -209,10 +209,10 @@ fn path_pass(sink: &mut Sink, band: &Band, ctx: &Context) {
     let p = ctx.params;
     let n = band.len();
     let pose = |k: usize| band.poses[k];
-    if p.weight_shortest_path > 0.0 {
+    if p.optim.weight_shortest_path > 0.0 {
         for k in 0..n - 1 {
             let i = [px(k), px(k) + 1, px(k + 1), px(k + 1) + 1];
-            terms::path::add_length(sink, pose(k).pos(), pose(k + 1).pos(), i, p.weight_shortest_path);
+            terms::path::add_length(sink, pose(k).pos(), pose(k + 1).pos(), i, p.optim.weight_shortest_path);
         }
     }
     if n > 2 {
@@ -220,7 +220,7 @@ fn path_pass(sink: &mut Sink, band: &Band, ctx: &Context) {
             let k = (1..n - 1)
                 .min_by(|&a, &b| pose(a).pos().dist(v).total_cmp(&pose(b).pos().dist(v)))
                 .unwrap_or(1);
-            terms::path::add_via(sink, pose(k).pos(), v, [px(k), px(k) + 1], p.weight_viapoint);
+            terms::path::add_via(sink, pose(k).pos(), v, [px(k), px(k) + 1], p.optim.weight_viapoint);
         }
     }
 }
@@ -249,11 +249,9 @@ mod tests {
         for dt in &mut band.dts {
             *dt = rng.random_range(0.2..0.5);
         }
-        let params = TebParams {
-            max_vel_x: 0.3,
-            weight_shortest_path: 0.5,
-            ..TebParams::default()
-        };
+        let mut params = TebParams::default();
+        params.robot.max_vel_x = 0.3;
+        params.optim.weight_shortest_path = 0.5;
         let obstacles = [
             PredictedObstacle::fixed(Shape::Circle { radius: 0.1 }, Vec2::new(0.2, 0.45)),
             PredictedObstacle::moving(

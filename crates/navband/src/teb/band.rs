@@ -4,24 +4,24 @@
 
 use crate::geom::{normalize_angle, Pose2, Vec2};
 
-/// Poses and time intervals: `dts[k]` [s] is the time from `poses[k]` to `poses[k + 1]`.
+/// Poses and time intervals: `dts[k]` (s) is the time from `poses[k]` to `poses[k + 1]`.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Band {
     /// Poses [m, m, rad]; the first and the last are fixed during optimisation.
     pub poses: Vec<Pose2>,
-    /// Time intervals [s], one fewer than poses.
+    /// Time intervals (s), one fewer than poses.
     pub dts: Vec<f64>,
 }
 
 impl Band {
-    /// A straight band from `start` to `goal`, poses every `step` [m] heading along the line
-    /// (the ends keep their headings), each interval `dt` [s]; at least `min_samples` poses.
+    /// A straight band from `start` to `goal`, poses every `step` (m) heading along the line
+    /// (the ends keep their headings), each interval `dt` (s); at least `min_samples` poses.
     pub fn straight(start: Pose2, goal: Pose2, step: f64, dt: f64, min_samples: usize) -> Self {
         Self::through(&[start.pos(), goal.pos()], start, goal, step, dt, min_samples)
     }
 
-    /// A band along the polyline `path` [m] (first point = start, last = goal), resampled every
-    /// `step` [m], with intervals `dt` [s].
+    /// A band along the polyline `path` (m) (first point = start, last = goal), resampled every
+    /// `step` (m), with intervals `dt` (s).
     pub fn through(path: &[Vec2], start: Pose2, goal: Pose2, step: f64, dt: f64, min_samples: usize) -> Self {
         let total = crate::global::path::length(path);
         let n_seg = ((total / step.max(1e-6)).ceil() as usize).max(min_samples.max(2) - 1);
@@ -85,12 +85,12 @@ impl Band {
         self.poses.is_empty()
     }
 
-    /// Total duration [s].
+    /// Total duration (s).
     pub fn duration(&self) -> f64 {
         self.dts.iter().sum()
     }
 
-    /// Curvature of interval k, |Δθ_k| / ‖d_k‖ [1/m]: the paper's 1/ρ_k of eq. 3. An interval
+    /// Curvature of interval k, |Δθ_k| / ‖d_k‖ (1/m): the paper's 1/ρ_k of eq. 3. An interval
     /// shorter than 1 cm is a turn on the spot, not a bend of the path: 0 (else heading noise
     /// between coincident poses makes their weights huge and the resize never merges them).
     pub fn curvature(&self, k: usize) -> f64 {
@@ -162,7 +162,7 @@ impl Band {
     }
 }
 
-/// Curvature between two poses, |Δθ| / distance [1/m]; 0 below 1 cm (a turn on the spot).
+/// Curvature between two poses, |Δθ| / distance (1/m); 0 below 1 cm (a turn on the spot).
 fn curvature_between(a: Pose2, b: Pose2) -> f64 {
     let d = a.pos().dist(b.pos());
     if d < 0.01 {

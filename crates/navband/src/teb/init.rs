@@ -9,7 +9,7 @@ use super::terms::obstacle::clearance;
 use crate::geom::Vec2;
 
 /// The largest shortfall of the polyline's clearance, sampled every 5 cm, below each obstacle's
-/// `clears` [m], with the obstacle and segment.
+/// `clears` (m), with the obstacle and segment.
 fn worst(path: &[Vec2], obstacles: &[PredictedObstacle], radius: f64, clears: &[f64]) -> Option<(f64, usize, usize)> {
     let mut best: Option<(f64, usize, usize)> = None;
     for s in 0..path.len() - 1 {
@@ -28,7 +28,7 @@ fn worst(path: &[Vec2], obstacles: &[PredictedObstacle], radius: f64, clears: &[
     best
 }
 
-/// A polyline from `start` to `goal` [m] keeping at least `clears[j]` [m] from obstacle j where
+/// A polyline from `start` to `goal` (m) keeping at least `clears[j]` (m) from obstacle j where
 /// a few waypoints can achieve it (at most 8); the straight line when it is already clear. Each
 /// waypoint stands 1.1 times the clearance (plus the obstacle's extent) from the obstacle: a
 /// margin for the corner the optimiser rounds.
@@ -63,7 +63,7 @@ pub fn detour(start: Vec2, goal: Vec2, obstacles: &[PredictedObstacle], radius: 
 }
 
 /// Where each obstacle stands when a robot driving straight from `start` to `goal` at `speed`
-/// [m/s] comes closest to it: moving obstacles are replaced by a static copy at that predicted
+/// (m/s) comes closest to it: moving obstacles are replaced by a static copy at that predicted
 /// position (static ones are kept), so that a detour or keypoints can be placed around the
 /// encounter rather than around where the obstacle starts.
 pub fn encounters(start: Vec2, goal: Vec2, obstacles: &[PredictedObstacle], speed: f64) -> Vec<PredictedObstacle> {
@@ -94,7 +94,7 @@ pub fn encounters(start: Vec2, goal: Vec2, obstacles: &[PredictedObstacle], spee
 }
 
 /// Moves the interior poses of `band` out along the wall field's gradient until each keeps
-/// `clear` [m] (a few projection rounds), so that a cold band starts clear of the map's walls.
+/// `clear` (m) (a few projection rounds), so that a cold band starts clear of the map's walls.
 pub fn push_out(band: &mut super::Band, field: &crate::map::DistanceField, radius: f64, clear: f64) {
     let n = band.len();
     for _ in 0..5 {

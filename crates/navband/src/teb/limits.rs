@@ -13,21 +13,21 @@ use serde::Serialize;
 /// Figures of a band.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Figures {
-    /// Largest |speed| [m/s].
+    /// Largest |speed| (m/s).
     pub max_speed_mps: f64,
-    /// Largest |turn rate| [rad/s].
+    /// Largest |turn rate| (rad/s).
     pub max_abs_omega: f64,
-    /// Largest |translational acceleration| [m/s²], start and goal included.
+    /// Largest |translational acceleration| (m/s²), start and goal included.
     pub max_abs_acc: f64,
-    /// Largest |angular acceleration| [rad/s²].
+    /// Largest |angular acceleration| (rad/s²).
     pub max_abs_alpha: f64,
     /// Largest relative excess over any limit (0 when none).
     pub limit_violation: f64,
-    /// Smallest footprint clearance along the interpolated trajectory [m] from the static
+    /// Smallest footprint clearance along the interpolated trajectory (m) from the static
     /// obstacles and walls (moving obstacles count here only when frozen).
     pub min_clearance_m: f64,
     /// Smallest footprint clearance at every instant (samples at most 0.05 s and 5 cm apart) from
-    /// every obstacle at its predicted position then, walls included [m].
+    /// every obstacle at its predicted position then, walls included (m).
     pub min_predicted_clearance_m: f64,
 }
 
@@ -58,7 +58,7 @@ pub(crate) fn accelerations(b: &Band, vw: &[(f64, f64)], v0: (f64, f64), free_go
     out
 }
 
-/// The limit figures of a band: largest |v| [m/s], |ω| [rad/s], |a| [m/s²], |α| [rad/s²] and the
+/// The limit figures of a band: largest |v| (m/s), |ω| (rad/s), |a| (m/s²), |α| (rad/s²) and the
 /// largest relative excess over a limit.
 pub(crate) struct Limits {
     max_speed: f64,
@@ -70,7 +70,7 @@ pub(crate) struct Limits {
 
 pub(crate) fn limits(b: &Band, p: &TebParams, v0: (f64, f64)) -> Limits {
     let vw = speeds(b);
-    let acc = accelerations(b, &vw, v0, p.free_goal_vel);
+    let acc = accelerations(b, &vw, v0, p.goal_tolerance.free_goal_vel);
     let max_speed = vw.iter().map(|v| v.0.abs()).fold(0.0, f64::max);
     let max_fwd = vw.iter().map(|v| v.0).fold(0.0, f64::max);
     let max_back = vw.iter().map(|v| -v.0).fold(0.0, f64::max);
@@ -78,21 +78,21 @@ pub(crate) fn limits(b: &Band, p: &TebParams, v0: (f64, f64)) -> Limits {
     let max_a = acc.iter().map(|a| a.0.abs()).fold(0.0, f64::max);
     let max_al = acc.iter().map(|a| a.1.abs()).fold(0.0, f64::max);
     let excess = |v: f64, lim: f64| if lim > 0.0 { (v / lim - 1.0).max(0.0) } else { 0.0 };
-    let mut viol = excess(max_fwd, p.max_vel_x)
-        .max(if p.max_vel_x_backwards > 0.0 {
-            excess(max_back, p.max_vel_x_backwards)
+    let mut viol = excess(max_fwd, p.robot.max_vel_x)
+        .max(if p.robot.max_vel_x_backwards > 0.0 {
+            excess(max_back, p.robot.max_vel_x_backwards)
         } else {
             0.0
         })
-        .max(excess(max_w, p.max_vel_theta))
-        .max(excess(max_a, p.acc_lim_x))
-        .max(excess(max_al, p.acc_lim_theta));
-    if p.min_turning_radius > 0.0 {
+        .max(excess(max_w, p.robot.max_vel_theta))
+        .max(excess(max_a, p.robot.acc_lim_x))
+        .max(excess(max_al, p.robot.acc_lim_theta));
+    if p.robot.min_turning_radius > 0.0 {
         for k in 0..b.dts.len() {
             let (a, c) = (b.poses[k], b.poses[k + 1]);
             let dth = normalize_angle(c.theta - a.theta).abs();
             if dth > 1e-9 {
-                viol = viol.max(excess(p.min_turning_radius, a.pos().dist(c.pos()) / dth));
+                viol = viol.max(excess(p.robot.min_turning_radius, a.pos().dist(c.pos()) / dth));
             }
         }
     }
@@ -118,7 +118,7 @@ pub fn figures(
     // One pass over time gives both clearances; frozen moving obstacles need their own.
     let c = sample(b, obstacles, field, footprint, Sampling::Time { dt_s: 0.05 });
     let min_predicted_clearance_m = c.all;
-    let min_clearance_m = if obstacles.iter().any(PredictedObstacle::is_dynamic) && !p.include_dynamic_obstacles {
+    let min_clearance_m = if obstacles.iter().any(PredictedObstacle::is_dynamic) && !p.obstacles.include_dynamic_obstacles {
         sample(b, obstacles, field, footprint, Sampling::Path { step_m: 0.05 }).fixed
     } else {
         c.fixed

@@ -20,8 +20,8 @@ impl Budget {
     /// The whole budget of `p`.
     pub fn of(p: &TebParams) -> Self {
         Self {
-            outer: p.no_outer_iterations,
-            inner: p.no_inner_iterations,
+            outer: p.optim.no_outer_iterations,
+            inner: p.optim.no_inner_iterations,
         }
     }
 }

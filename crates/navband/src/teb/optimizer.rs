@@ -33,7 +33,7 @@ pub struct Workspace {
     delta: Vec<f64>,
     trial: Band,
     weights: Vec<f64>,
-    /// Pose times frozen at the start of an outer iteration (teb's behaviour) [s].
+    /// Pose times frozen at the start of an outer iteration (teb's behaviour) (s).
     frozen_t: Vec<f64>,
 }
 
@@ -80,14 +80,14 @@ pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats 
     // (light damping for a cold band): a warm band then needs few rejected steps.
     let lambda_start = if ws.lambda0 > 0.0 { ws.lambda0 } else { 1e-4 };
     for outer in 0..ctx.budget.outer {
-        let resized = p.teb_autosize
+        let resized = p.trajectory.teb_autosize
             && band.resize(
-                p.dt_ref,
-                p.dt_hysteresis,
-                p.min_samples,
-                p.max_samples,
-                p.trajectory_density,
-                p.trajectory_density_gain,
+                p.trajectory.dt_ref,
+                p.trajectory.dt_hysteresis,
+                p.trajectory.min_samples,
+                p.trajectory.max_samples,
+                p.navband.trajectory_density,
+                p.navband.trajectory_density_gain,
             );
         // A warm band that neither changed size nor moved in the last inner loop is done.
         if converged && !resized {
@@ -99,8 +99,8 @@ pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats 
             ws.lambda0 = lambda.clamp(LAMBDA_LO, LAMBDA_HI);
         }
         if !converged {
-            stage.w_obst *= p.weight_adapt_factor;
-            stage.w_dyn *= p.weight_adapt_factor;
+            stage.w_obst *= p.optim.weight_adapt_factor;
+            stage.w_dyn *= p.optim.weight_adapt_factor;
         }
         // The turning radius is a length residual that teb's weight (1) barely feels; like an
         // augmented-Lagrangian update, its weight grows tenfold after each outer iteration that
@@ -129,10 +129,10 @@ fn inner_loop(
     let n = band.len();
     ws.weights.clear();
     ws.weights
-        .extend((0..n - 1).map(|k| band.density_weight(k, p.trajectory_density, p.trajectory_density_gain)));
+        .extend((0..n - 1).map(|k| band.density_weight(k, p.navband.trajectory_density, p.navband.trajectory_density_gain)));
     let dim = 4 * n - 1;
     // teb's behaviour: the pose times of the moving-obstacle terms are fixed for this stage.
-    let frozen = !p.dynamic_obstacle_time_derivative && ctx.obstacles.iter().any(PredictedObstacle::is_dynamic);
+    let frozen = !p.navband.dynamic_obstacle_time_derivative && ctx.obstacles.iter().any(PredictedObstacle::is_dynamic);
     ws.frozen_t.clear();
     if frozen {
         ws.frozen_t.push(0.0);

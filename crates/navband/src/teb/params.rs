@@ -4,13 +4,101 @@
 
 use serde::{Deserialize, Serialize};
 
-/// TEB parameters. Units: m, s, rad.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+/// TEB parameters, grouped as teb_local_planner's TebConfig groups them; each group is flattened,
+/// so the YAML and TOML names stay teb's flat ones (`max_vel_x`, not `robot.max_vel_x`).
+/// Units: m, s, rad.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema, Default)]
 #[serde(default)]
 pub struct TebParams {
-    /// Reference time between poses [s].
+    /// The robot: velocity and acceleration limits, turning radius (teb's robot group).
+    #[serde(flatten)]
+    pub robot: RobotParams,
+    /// When the goal counts as reached, and the speed there (teb's goal tolerance group).
+    #[serde(flatten)]
+    pub goal_tolerance: GoalToleranceParams,
+    /// The band's discretisation and the controller's feasibility check (teb's trajectory group).
+    #[serde(flatten)]
+    pub trajectory: TrajectoryParams,
+    /// Clearance from obstacles and which obstacles act on a pose (teb's obstacles group).
+    #[serde(flatten)]
+    pub obstacles: ObstacleParams,
+    /// Iterations, the penalty margin and every weight of the cost (teb's optimization group).
+    #[serde(flatten)]
+    pub optim: OptimParams,
+    /// The homotopy-class planner: classes, selection, exploration roadmap (teb's homotopy group).
+    #[serde(flatten)]
+    pub homotopy: HomotopyParams,
+    /// Closed-loop recoveries (teb's recovery group).
+    #[serde(flatten)]
+    pub recovery: RecoveryParams,
+    /// navband's own extensions: the moving-obstacle time derivative, the trajectory density and the homotopy planner's budget and memory.
+    #[serde(flatten)]
+    pub navband: NavbandParams,
+}
+
+/// The robot: velocity and acceleration limits, turning radius (teb's robot group).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default)]
+pub struct RobotParams {
+    /// Maximum forward speed (m/s).
+    pub max_vel_x: f64,
+    /// Maximum backward speed (m/s).
+    pub max_vel_x_backwards: f64,
+    /// Maximum turn rate (rad/s).
+    pub max_vel_theta: f64,
+    /// Maximum translational acceleration (m/s²).
+    pub acc_lim_x: f64,
+    /// Maximum angular acceleration (rad/s²).
+    pub acc_lim_theta: f64,
+    /// Minimum turning radius of a car-like robot (m) (0: differential drive).
+    pub min_turning_radius: f64,
+    /// Axle distance of a car-like robot (m).
+    pub wheelbase: f64,
+}
+
+impl Default for RobotParams {
+    fn default() -> Self {
+        Self {
+            max_vel_x: 0.4,
+            max_vel_x_backwards: 0.2,
+            max_vel_theta: 0.3,
+            acc_lim_x: 0.5,
+            acc_lim_theta: 0.5,
+            min_turning_radius: 0.0,
+            wheelbase: 1.0,
+        }
+    }
+}
+
+/// When the goal counts as reached, and the speed there (teb's goal tolerance group).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default)]
+pub struct GoalToleranceParams {
+    /// Distance to the goal accepted as arrived (m).
+    pub xy_goal_tolerance: f64,
+    /// Heading error accepted as arrived (rad).
+    pub yaw_goal_tolerance: f64,
+    /// Allow a non-zero speed at the goal.
+    pub free_goal_vel: bool,
+}
+
+impl Default for GoalToleranceParams {
+    fn default() -> Self {
+        Self {
+            xy_goal_tolerance: 0.2,
+            yaw_goal_tolerance: 0.1,
+            free_goal_vel: false,
+        }
+    }
+}
+
+/// The band's discretisation and the controller's feasibility check (teb's trajectory group).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default)]
+pub struct TrajectoryParams {
+    /// Reference time between poses (s).
     pub dt_ref: f64,
-    /// Hysteresis of the resize around dt_ref [s].
+    /// Hysteresis of the resize around dt_ref (s).
     pub dt_hysteresis: f64,
     /// Fewest poses.
     pub min_samples: usize,
@@ -18,36 +106,59 @@ pub struct TebParams {
     pub max_samples: usize,
     /// Whether the band is resized between outer iterations.
     pub teb_autosize: bool,
-    /// Maximum forward speed [m/s].
-    pub max_vel_x: f64,
-    /// Maximum backward speed [m/s].
-    pub max_vel_x_backwards: f64,
-    /// Maximum turn rate [rad/s].
-    pub max_vel_theta: f64,
-    /// Maximum translational acceleration [m/s²].
-    pub acc_lim_x: f64,
-    /// Maximum angular acceleration [rad/s²].
-    pub acc_lim_theta: f64,
-    /// Minimum turning radius of a car-like robot [m] (0: differential drive).
-    pub min_turning_radius: f64,
-    /// Axle distance of a car-like robot [m].
-    pub wheelbase: f64,
-    /// Allow a non-zero speed at the goal.
-    pub free_goal_vel: bool,
-    /// Distance to the goal accepted as arrived [m].
-    pub xy_goal_tolerance: f64,
-    /// Heading error accepted as arrived [rad].
-    pub yaw_goal_tolerance: f64,
-    /// Minimum clearance from obstacles [m].
+    /// Poses of the band's start whose clearance a controller checks before following a band
+    /// that is not feasible over its whole horizon (teb's feasibility check).
+    pub feasibility_check_no_poses: usize,
+}
+
+impl Default for TrajectoryParams {
+    fn default() -> Self {
+        Self {
+            dt_ref: 0.3,
+            dt_hysteresis: 0.1,
+            min_samples: 3,
+            max_samples: 500,
+            teb_autosize: true,
+            feasibility_check_no_poses: 5,
+        }
+    }
+}
+
+/// Clearance from obstacles and which obstacles act on a pose (teb's obstacles group).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default)]
+pub struct ObstacleParams {
+    /// Minimum clearance from obstacles (m).
     pub min_obstacle_dist: f64,
-    /// Clearance below which a small inflation penalty applies [m].
+    /// Clearance below which a small inflation penalty applies (m).
     pub inflation_dist: f64,
-    /// As inflation_dist, for moving obstacles [m].
+    /// As inflation_dist, for moving obstacles (m).
     pub dynamic_obstacle_inflation_dist: f64,
+    /// Predict moving obstacles along their motion (false: freeze them at t = 0).
+    pub include_dynamic_obstacles: bool,
     /// Obstacles within this multiple of min_obstacle_dist of a pose always act on it.
     pub obstacle_association_force_inclusion_factor: f64,
     /// Obstacles beyond this multiple of min_obstacle_dist of a pose never act on it.
     pub obstacle_association_cutoff_factor: f64,
+}
+
+impl Default for ObstacleParams {
+    fn default() -> Self {
+        Self {
+            min_obstacle_dist: 0.5,
+            inflation_dist: 0.6,
+            dynamic_obstacle_inflation_dist: 0.6,
+            include_dynamic_obstacles: true,
+            obstacle_association_force_inclusion_factor: 1.5,
+            obstacle_association_cutoff_factor: 5.0,
+        }
+    }
+}
+
+/// Iterations, the penalty margin and every weight of the cost (teb's optimization group).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default)]
+pub struct OptimParams {
     /// Solver iterations per outer iteration.
     pub no_inner_iterations: usize,
     /// Outer iterations (resize, re-linearise, adapt weights).
@@ -80,23 +191,41 @@ pub struct TebParams {
     pub weight_dynamic_obstacle: f64,
     /// Weight of the inflation penalty of moving obstacles.
     pub weight_dynamic_obstacle_inflation: f64,
-    /// Predict moving obstacles along their motion (false: freeze them at t = 0).
-    pub include_dynamic_obstacles: bool,
-    /// navband: differentiate the moving-obstacle clearance with respect to every ΔT before the
-    /// pose (false: teb's behaviour, pose times frozen at each outer iteration).
-    pub dynamic_obstacle_time_derivative: bool,
     /// Weight of the via-points.
     pub weight_viapoint: f64,
     /// Factor applied to weight_obstacle at each outer iteration.
     pub weight_adapt_factor: f64,
-    /// Poses of the band's start whose clearance a controller checks before following a band
-    /// that is not feasible over its whole horizon (teb's feasibility check).
-    pub feasibility_check_no_poses: usize,
-    /// Closed loop: when no band is feasible, plan for a while to a nearer goal on the band
-    /// (teb's shrink-horizon backup).
-    pub shrink_horizon_backup: bool,
-    /// Closed loop: how long the shrunk horizon is kept at least [s].
-    pub shrink_horizon_min_duration: f64,
+}
+
+impl Default for OptimParams {
+    fn default() -> Self {
+        Self {
+            no_inner_iterations: 5,
+            no_outer_iterations: 4,
+            penalty_epsilon: 0.1,
+            weight_max_vel_x: 2.0,
+            weight_max_vel_theta: 1.0,
+            weight_acc_lim_x: 1.0,
+            weight_acc_lim_theta: 1.0,
+            weight_kinematics_nh: 1000.0,
+            weight_kinematics_forward_drive: 1.0,
+            weight_kinematics_turning_radius: 1.0,
+            weight_optimaltime: 1.0,
+            weight_shortest_path: 0.0,
+            weight_obstacle: 50.0,
+            weight_inflation: 0.1,
+            weight_dynamic_obstacle: 50.0,
+            weight_dynamic_obstacle_inflation: 0.1,
+            weight_viapoint: 1.0,
+            weight_adapt_factor: 2.0,
+        }
+    }
+}
+
+/// The homotopy-class planner: classes, selection, exploration roadmap (teb's homotopy group).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default)]
+pub struct HomotopyParams {
     /// Homotopy planner: most candidate bands (classes) kept at once.
     pub max_number_classes: usize,
     /// Homotopy planner: a candidate replaces the selected one only if its cost is below this
@@ -104,22 +233,73 @@ pub struct TebParams {
     pub selection_cost_hysteresis: f64,
     /// Homotopy planner: factor on the cost of the candidate in the initial plan's class.
     pub selection_prefer_initial_plan: f64,
-    /// Homotopy planner: weight of the clearance shortfall in the selection cost [s/m²].
+    /// Homotopy planner: weight of the clearance shortfall in the selection cost (s/m²).
     pub selection_obst_cost_scale: f64,
-    /// Homotopy planner: no switch of class within this time after the last switch [s].
+    /// Homotopy planner: no switch of class within this time after the last switch (s).
     pub switching_blocking_period: f64,
     /// Homotopy planner: roadmap samples per exploration.
     pub roadmap_graph_no_samples: usize,
-    /// Homotopy planner: width of the sampled area across the start-goal line [m].
+    /// Homotopy planner: width of the sampled area across the start-goal line (m).
     pub roadmap_graph_area_width: f64,
     /// Homotopy planner: length of the sampled area relative to the start-goal distance.
     pub roadmap_graph_area_length_scale: f64,
-    /// Homotopy planner: keypoint distance beside an obstacle beyond the clearance [m].
+    /// Homotopy planner: keypoint distance beside an obstacle beyond the clearance (m).
     pub obstacle_keypoint_offset: f64,
     /// Homotopy planner: candidates slower than this factor times the best are dropped.
     pub max_ratio_detours_duration_best_duration: f64,
     /// Homotopy planner: optimise the candidates in parallel (rayon); results do not depend on it.
     pub enable_multithreading: bool,
+}
+
+impl Default for HomotopyParams {
+    fn default() -> Self {
+        Self {
+            max_number_classes: 5,
+            selection_cost_hysteresis: 1.0,
+            selection_prefer_initial_plan: 0.95,
+            selection_obst_cost_scale: 100.0,
+            switching_blocking_period: 0.0,
+            roadmap_graph_no_samples: 15,
+            roadmap_graph_area_width: 6.0,
+            roadmap_graph_area_length_scale: 1.0,
+            obstacle_keypoint_offset: 0.1,
+            max_ratio_detours_duration_best_duration: 3.0,
+            enable_multithreading: true,
+        }
+    }
+}
+
+/// Closed-loop recoveries (teb's recovery group).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default)]
+pub struct RecoveryParams {
+    /// Closed loop: when no band is feasible, plan for a while to a nearer goal on the band
+    /// (teb's shrink-horizon backup).
+    pub shrink_horizon_backup: bool,
+    /// Closed loop: how long the shrunk horizon is kept at least (s).
+    pub shrink_horizon_min_duration: f64,
+}
+
+impl Default for RecoveryParams {
+    fn default() -> Self {
+        Self {
+            shrink_horizon_backup: true,
+            shrink_horizon_min_duration: 10.0,
+        }
+    }
+}
+
+/// navband's own extensions: the moving-obstacle time derivative, the trajectory density and the homotopy planner's budget and memory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default)]
+pub struct NavbandParams {
+    /// navband: differentiate the moving-obstacle clearance with respect to every ΔT before the
+    /// pose (false: teb's behaviour, pose times frozen at each outer iteration).
+    pub dynamic_obstacle_time_derivative: bool,
+    /// navband: the paper's trajectory density (eq. 2-4); false is the plain eq. 1.
+    pub trajectory_density: bool,
+    /// navband: curvature gain of the density weight w_k = 1 + gain · |Δβ_k| / ‖d_k‖ (m).
+    pub trajectory_density_gain: f64,
     /// navband: seed of the roadmap samples (each exploration draws from seed + cycle number).
     pub roadmap_seed: u64,
     /// navband, homotopy planner: a detour candidate infeasible this many consecutive cycles is
@@ -140,66 +320,14 @@ pub struct TebParams {
     /// navband, homotopy planner: inner iterations per outer iteration for the candidates other
     /// than the selected one (0: no_inner_iterations).
     pub alternative_inner_iterations: usize,
-    /// navband: the paper's trajectory density (eq. 2-4); false is the plain eq. 1.
-    pub trajectory_density: bool,
-    /// navband: curvature gain of the density weight w_k = 1 + gain · |Δβ_k| / ‖d_k‖ [m].
-    pub trajectory_density_gain: f64,
 }
 
-impl Default for TebParams {
+impl Default for NavbandParams {
     fn default() -> Self {
         Self {
-            dt_ref: 0.3,
-            dt_hysteresis: 0.1,
-            min_samples: 3,
-            max_samples: 500,
-            teb_autosize: true,
-            max_vel_x: 0.4,
-            max_vel_x_backwards: 0.2,
-            max_vel_theta: 0.3,
-            acc_lim_x: 0.5,
-            acc_lim_theta: 0.5,
-            min_turning_radius: 0.0,
-            wheelbase: 1.0,
-            free_goal_vel: false,
-            xy_goal_tolerance: 0.2,
-            yaw_goal_tolerance: 0.1,
-            min_obstacle_dist: 0.5,
-            inflation_dist: 0.6,
-            dynamic_obstacle_inflation_dist: 0.6,
-            obstacle_association_force_inclusion_factor: 1.5,
-            obstacle_association_cutoff_factor: 5.0,
-            no_inner_iterations: 5,
-            no_outer_iterations: 4,
-            penalty_epsilon: 0.1,
-            weight_max_vel_x: 2.0,
-            weight_max_vel_theta: 1.0,
-            weight_acc_lim_x: 1.0,
-            weight_acc_lim_theta: 1.0,
-            weight_kinematics_nh: 1000.0,
-            weight_kinematics_forward_drive: 1.0,
-            weight_kinematics_turning_radius: 1.0,
-            weight_optimaltime: 1.0,
-            weight_shortest_path: 0.0,
-            weight_obstacle: 50.0,
-            weight_inflation: 0.1,
-            weight_dynamic_obstacle: 50.0,
-            weight_dynamic_obstacle_inflation: 0.1,
-            include_dynamic_obstacles: true,
-            feasibility_check_no_poses: 5,
-            shrink_horizon_backup: true,
-            shrink_horizon_min_duration: 10.0,
-            max_number_classes: 5,
-            selection_cost_hysteresis: 1.0,
-            selection_prefer_initial_plan: 0.95,
-            selection_obst_cost_scale: 100.0,
-            switching_blocking_period: 0.0,
-            roadmap_graph_no_samples: 15,
-            roadmap_graph_area_width: 6.0,
-            roadmap_graph_area_length_scale: 1.0,
-            obstacle_keypoint_offset: 0.1,
-            max_ratio_detours_duration_best_duration: 3.0,
-            enable_multithreading: true,
+            dynamic_obstacle_time_derivative: true,
+            trajectory_density: true,
+            trajectory_density_gain: 1.0,
             roadmap_seed: 1,
             park_infeasible_after_cycles: 3,
             parked_replan_period: 5,
@@ -207,14 +335,11 @@ impl Default for TebParams {
             max_exploration_backoff_cycles: 8,
             alternative_outer_iterations: 1,
             alternative_inner_iterations: 2,
-            dynamic_obstacle_time_derivative: true,
-            weight_viapoint: 1.0,
-            weight_adapt_factor: 2.0,
-            trajectory_density: true,
-            trajectory_density_gain: 1.0,
         }
     }
 }
+
+
 
 /// A parameter problem, naming the parameter.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -246,10 +371,10 @@ impl TebParams {
     /// m/s², rad/s²).
     pub fn limits(&self, kin: crate::vehicle::Kinematics) -> crate::vehicle::Limits {
         crate::vehicle::Limits::new(
-            self.max_vel_x,
-            self.max_vel_x_backwards,
-            self.max_vel_theta,
-            (self.acc_lim_x, self.acc_lim_theta),
+            self.robot.max_vel_x,
+            self.robot.max_vel_x_backwards,
+            self.robot.max_vel_theta,
+            (self.robot.acc_lim_x, self.robot.acc_lim_theta),
             kin,
         )
     }
@@ -267,72 +392,72 @@ impl TebParams {
         let pos = |v: f64| v.is_finite() && v > 0.0;
         let nonneg = |v: f64| v.is_finite() && v >= 0.0;
         for (name, v) in [
-            ("dt_ref", self.dt_ref),
-            ("max_vel_x", self.max_vel_x),
-            ("max_vel_theta", self.max_vel_theta),
-            ("acc_lim_x", self.acc_lim_x),
-            ("acc_lim_theta", self.acc_lim_theta),
+            ("dt_ref", self.trajectory.dt_ref),
+            ("max_vel_x", self.robot.max_vel_x),
+            ("max_vel_theta", self.robot.max_vel_theta),
+            ("acc_lim_x", self.robot.acc_lim_x),
+            ("acc_lim_theta", self.robot.acc_lim_theta),
         ] {
             if !pos(v) {
                 return bad(name, "a positive number", v);
             }
         }
         for (name, v) in [
-            ("dt_hysteresis", self.dt_hysteresis),
-            ("max_vel_x_backwards", self.max_vel_x_backwards),
-            ("min_turning_radius", self.min_turning_radius),
-            ("min_obstacle_dist", self.min_obstacle_dist),
-            ("inflation_dist", self.inflation_dist),
-            ("penalty_epsilon", self.penalty_epsilon),
-            ("trajectory_density_gain", self.trajectory_density_gain),
-            ("weight_optimaltime", self.weight_optimaltime),
-            ("weight_obstacle", self.weight_obstacle),
-            ("selection_obst_cost_scale", self.selection_obst_cost_scale),
-            ("switching_blocking_period", self.switching_blocking_period),
-            ("roadmap_graph_area_width", self.roadmap_graph_area_width),
-            ("obstacle_keypoint_offset", self.obstacle_keypoint_offset),
+            ("dt_hysteresis", self.trajectory.dt_hysteresis),
+            ("max_vel_x_backwards", self.robot.max_vel_x_backwards),
+            ("min_turning_radius", self.robot.min_turning_radius),
+            ("min_obstacle_dist", self.obstacles.min_obstacle_dist),
+            ("inflation_dist", self.obstacles.inflation_dist),
+            ("penalty_epsilon", self.optim.penalty_epsilon),
+            ("trajectory_density_gain", self.navband.trajectory_density_gain),
+            ("weight_optimaltime", self.optim.weight_optimaltime),
+            ("weight_obstacle", self.optim.weight_obstacle),
+            ("selection_obst_cost_scale", self.homotopy.selection_obst_cost_scale),
+            ("switching_blocking_period", self.homotopy.switching_blocking_period),
+            ("roadmap_graph_area_width", self.homotopy.roadmap_graph_area_width),
+            ("obstacle_keypoint_offset", self.homotopy.obstacle_keypoint_offset),
         ] {
             if !nonneg(v) {
                 return bad(name, "a finite number >= 0", v);
             }
         }
         for (name, v) in [
-            ("selection_cost_hysteresis", self.selection_cost_hysteresis),
-            ("selection_prefer_initial_plan", self.selection_prefer_initial_plan),
-            ("roadmap_graph_area_length_scale", self.roadmap_graph_area_length_scale),
+            ("selection_cost_hysteresis", self.homotopy.selection_cost_hysteresis),
+            ("selection_prefer_initial_plan", self.homotopy.selection_prefer_initial_plan),
+            ("roadmap_graph_area_length_scale", self.homotopy.roadmap_graph_area_length_scale),
             (
                 "max_ratio_detours_duration_best_duration",
-                self.max_ratio_detours_duration_best_duration,
+                self.homotopy.max_ratio_detours_duration_best_duration,
             ),
         ] {
             if !pos(v) {
                 return bad(name, "a positive number", v);
             }
         }
-        if self.max_number_classes == 0 {
+        if self.homotopy.max_number_classes == 0 {
             return bad("max_number_classes", "at least 1", 0.0);
         }
-        if self.parked_replan_period == 0 {
+        if self.navband.parked_replan_period == 0 {
             return bad("parked_replan_period", "at least 1", 0.0);
         }
-        if self.dt_hysteresis >= self.dt_ref {
-            return bad("dt_hysteresis", "less than dt_ref", self.dt_hysteresis);
+        if self.trajectory.dt_hysteresis >= self.trajectory.dt_ref {
+            return bad("dt_hysteresis", "less than dt_ref", self.trajectory.dt_hysteresis);
         }
-        if self.min_samples < 2 || self.max_samples < self.min_samples {
+        if self.trajectory.min_samples < 2 || self.trajectory.max_samples < self.trajectory.min_samples {
             return bad(
                 "min_samples",
                 "at least 2 and at most max_samples",
-                self.min_samples as f64,
+                self.trajectory.min_samples as f64,
             );
         }
-        if self.no_inner_iterations == 0 || self.no_outer_iterations == 0 {
+        if self.optim.no_inner_iterations == 0 || self.optim.no_outer_iterations == 0 {
             return bad("no_inner_iterations", "at least 1 (and no_outer_iterations too)", 0.0);
         }
-        if self.penalty_epsilon * 2.0 >= self.max_vel_x.min(self.max_vel_theta) {
+        if self.optim.penalty_epsilon * 2.0 >= self.robot.max_vel_x.min(self.robot.max_vel_theta) {
             return bad(
                 "penalty_epsilon",
                 "below half of max_vel_x and max_vel_theta",
-                self.penalty_epsilon,
+                self.optim.penalty_epsilon,
             );
         }
         Ok(())
@@ -386,8 +511,8 @@ mod tests {
                 "TebLocalPlannerROS:\n  max_vel_x: 0.6\n  odom_topic: odom\n  dt_ref: 0.25\n  enable_homotopy_class_planning: true\n",
             )
             .unwrap();
-        assert_eq!(p.max_vel_x, 0.6);
-        assert_eq!(p.dt_ref, 0.25);
+        assert_eq!(p.robot.max_vel_x, 0.6);
+        assert_eq!(p.trajectory.dt_ref, 0.25);
         assert_eq!(unknown, vec!["enable_homotopy_class_planning", "odom_topic"]);
         let e = TebParams::default()
             .merge_yaml("teb.yaml", "max_vel_x: -1\n")

@@ -171,8 +171,8 @@ pub struct Plan {
 }
 
 impl Plan {
-    /// The velocity command from the band's first interval: forward speed v [m/s] and turn rate
-    /// ω [rad/s]; for a car-like robot also the steering angle atan(wheelbase / R) [rad].
+    /// The velocity command from the band's first interval: forward speed v (m/s) and turn rate
+    /// ω (rad/s); for a car-like robot also the steering angle atan(wheelbase / R) (rad).
     pub fn command(&self, kinematics: Kinematics) -> (f64, f64, Option<f64>) {
         let b = &self.band;
         let (a, c) = (b.poses[0], b.poses[1]);
@@ -189,7 +189,7 @@ impl Plan {
         (v, w, steer)
     }
 
-    /// The trajectory as (t [s], x [m], y [m], θ [rad]) per pose.
+    /// The trajectory as (t (s), x (m), y (m), θ (rad)) per pose.
     pub fn trajectory(&self) -> Vec<[f64; 4]> {
         let mut t = 0.0;
         let mut out = Vec::with_capacity(self.band.len());
@@ -203,11 +203,11 @@ impl Plan {
     }
 }
 
-/// Clearance of a warm band's poses for `req` [m]: each pose from every obstacle at the pose's
+/// Clearance of a warm band's poses for `req` (m): each pose from every obstacle at the pose's
 /// time (or frozen), and from the walls. Only decides whether the warm band is kept; the returned
 /// band is checked densely.
 fn warm_clearance(b: &Band, req: &Request, p: &TebParams) -> f64 {
-    let predict = p.include_dynamic_obstacles;
+    let predict = p.obstacles.include_dynamic_obstacles;
     let mut t = 0.0;
     let mut best = f64::INFINITY;
     for (k, q) in b.poses.iter().enumerate() {
@@ -225,9 +225,9 @@ fn warm_clearance(b: &Band, req: &Request, p: &TebParams) -> f64 {
     best
 }
 
-/// Dense clearance of a warm band for `req`: over time when obstacles move, else along the path [m].
+/// Dense clearance of a warm band for `req`: over time when obstacles move, else along the path (m).
 fn dense_warm_clearance(b: &Band, req: &Request, p: &TebParams) -> f64 {
-    if p.include_dynamic_obstacles && req.obstacles.iter().any(PredictedObstacle::is_dynamic) {
+    if p.obstacles.include_dynamic_obstacles && req.obstacles.iter().any(PredictedObstacle::is_dynamic) {
         dense_predicted_clearance(b, req.obstacles, req.field, &req.footprint, 0.05)
     } else {
         dense_clearance_with(b, req.obstacles, req.field, &req.footprint, 0.05)
@@ -271,31 +271,31 @@ impl TebPlanner {
     /// resampled every dt_ref · max_vel_x, then pushed clear of the map's walls.
     pub fn initial_band(&self, req: &Request) -> Band {
         let p = &self.params;
-        let step = p.dt_ref * p.max_vel_x;
+        let step = p.trajectory.dt_ref * p.robot.max_vel_x;
         let radius = req.footprint.bounding_radius();
         // Static obstacles get the clearance the obstacle penalty aims at (the band then starts
         // next to the optimum of its own problem). Moving ones are only predicted: their
         // inflation distance and a fifth more, for the prediction's error.
-        let clear = p.min_obstacle_dist + p.penalty_epsilon;
+        let clear = p.obstacles.min_obstacle_dist + p.optim.penalty_epsilon;
         let path: Vec<Vec2> = match req.initial_path {
             Some(path) if path.len() >= 2 => path.to_vec(),
             _ => {
                 let moving_clear =
-                    1.2 * (p.dynamic_obstacle_inflation_dist.max(p.min_obstacle_dist) + p.penalty_epsilon);
+                    1.2 * (p.obstacles.dynamic_obstacle_inflation_dist.max(p.obstacles.min_obstacle_dist) + p.optim.penalty_epsilon);
                 let clears: Vec<f64> = req
                     .obstacles
                     .iter()
                     .map(|o| if o.is_dynamic() { moving_clear } else { clear })
                     .collect();
-                let at = if p.include_dynamic_obstacles {
-                    encounters(req.start.pos(), req.goal.pos(), req.obstacles, 0.9 * p.max_vel_x)
+                let at = if p.obstacles.include_dynamic_obstacles {
+                    encounters(req.start.pos(), req.goal.pos(), req.obstacles, 0.9 * p.robot.max_vel_x)
                 } else {
                     req.obstacles.to_vec()
                 };
                 detour(req.start.pos(), req.goal.pos(), &at, radius, &clears)
             }
         };
-        let mut b = Band::through(&path, req.start, req.goal, step, p.dt_ref, p.min_samples);
+        let mut b = Band::through(&path, req.start, req.goal, step, p.trajectory.dt_ref, p.trajectory.min_samples);
         if let Some(f) = req.field {
             push_out(&mut b, f, radius, clear);
         }
@@ -313,8 +313,8 @@ impl TebPlanner {
     pub fn plan_with_budget(&mut self, req: &Request, budget: Budget) -> Plan {
         let p = &self.params;
         let r_min = match req.kinematics {
-            Kinematics::CarLike { min_turning_radius, .. } => min_turning_radius.max(p.min_turning_radius),
-            Kinematics::DiffDrive => p.min_turning_radius,
+            Kinematics::CarLike { min_turning_radius, .. } => min_turning_radius.max(p.robot.min_turning_radius),
+            Kinematics::DiffDrive => p.robot.min_turning_radius,
         };
         let warm = self.band.take().filter(|b| {
             b.poses.last().is_some_and(|g| g.pos().dist(req.goal.pos()) < 1e-9)
@@ -322,11 +322,11 @@ impl TebPlanner {
                     warm_clearance(b, req, p)
                 } else {
                     dense_warm_clearance(b, req, p)
-                } >= 0.99 * p.min_obstacle_dist
+                } >= 0.99 * p.obstacles.min_obstacle_dist
         });
         let mut band = match warm {
             Some(mut b) => {
-                b.prune_to(req.start, 10, p.min_samples);
+                b.prune_to(req.start, 10, p.trajectory.min_samples);
                 let last = b.len() - 1;
                 b.poses[last] = req.goal;
                 b
@@ -349,11 +349,11 @@ impl TebPlanner {
         };
         let stats = optimize(&mut band, &ctx, &mut self.ws);
         self.band = Some(band.clone());
-        let dynamic = p.include_dynamic_obstacles && req.obstacles.iter().any(PredictedObstacle::is_dynamic);
+        let dynamic = p.obstacles.include_dynamic_obstacles && req.obstacles.iter().any(PredictedObstacle::is_dynamic);
         let mut out = band.clone();
         time_scale(&mut out, p, req.start_vel, 100);
         let mut figures = figures(&out, p, req.start_vel, req.obstacles, req.field, &req.footprint);
-        if dynamic && figures.min_predicted_clearance_m < 0.99 * p.min_obstacle_dist {
+        if dynamic && figures.min_predicted_clearance_m < 0.99 * p.obstacles.min_obstacle_dist {
             // Re-timing moved the band into a moving obstacle's way: keep the optimiser's timing
             // and only stretch where a limit is exceeded.
             let mut kept = band;
@@ -369,10 +369,10 @@ impl TebPlanner {
             Status::Infeasible(Infeasibility::Limits {
                 excess: figures.limit_violation,
             })
-        } else if clearance < 0.99 * p.min_obstacle_dist {
+        } else if clearance < 0.99 * p.obstacles.min_obstacle_dist {
             Status::Infeasible(Infeasibility::Clearance {
                 got_m: clearance,
-                needed_m: p.min_obstacle_dist,
+                needed_m: p.obstacles.min_obstacle_dist,
             })
         } else {
             Status::Ok

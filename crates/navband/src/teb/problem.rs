@@ -15,13 +15,13 @@ pub struct Context<'a> {
     pub obstacles: &'a [PredictedObstacle],
     /// The vehicle's footprint.
     pub footprint: &'a crate::vehicle::Footprint,
-    /// Velocity at the start: forward speed [m/s] and turn rate [rad/s].
+    /// Velocity at the start: forward speed (m/s) and turn rate (rad/s).
     pub start_vel: (f64, f64),
-    /// Minimum turning radius [m] (0: differential drive).
+    /// Minimum turning radius (m) (0: differential drive).
     pub r_min: f64,
     /// The walls of a map as a signed distance field, if any.
     pub field: Option<&'a crate::map::DistanceField>,
-    /// Via-points the band should pass [m].
+    /// Via-points the band should pass (m).
     pub via_points: &'a [Vec2],
     /// Stop with the best band so far once this instant has passed.
     pub deadline: Option<std::time::Instant>,

@@ -31,8 +31,8 @@ pub fn stretch(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) -> f6
     for _r in 0..rounds {
         let mut changed = false;
         for (k, &(len, dth)) in geo.iter().enumerate() {
-            let vmax = if len < 0.0 { p.max_vel_x_backwards } else { p.max_vel_x };
-            let need = (len.abs() / (tight * vmax)).max(dth.abs() / (tight * p.max_vel_theta));
+            let vmax = if len < 0.0 { p.robot.max_vel_x_backwards } else { p.robot.max_vel_x };
+            let need = (len.abs() / (tight * vmax)).max(dth.abs() / (tight * p.robot.max_vel_theta));
             if b.dts[k] < need {
                 b.dts[k] = need;
                 changed = true;
@@ -40,10 +40,10 @@ pub fn stretch(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) -> f6
         }
         vw.clear();
         vw.extend(geo.iter().zip(&b.dts).map(|(&(len, dth), &dt)| (len / dt, dth / dt)));
-        let acc = accelerations(b, &vw, v0, p.free_goal_vel);
+        let acc = accelerations(b, &vw, v0, p.goal_tolerance.free_goal_vel);
         let n = b.dts.len();
         for (j, &(a, al)) in acc.iter().enumerate() {
-            let r = (a.abs() / (tight * p.acc_lim_x)).max(al.abs() / (tight * p.acc_lim_theta));
+            let r = (a.abs() / (tight * p.robot.acc_lim_x)).max(al.abs() / (tight * p.robot.acc_lim_theta));
             // Rounding leaves r a few ulps above 1 at a junction already at the tight bound.
             if r > 1.0 + 1e-9 {
                 // Junction j joins intervals j-1 and j (start: 0; goal: n-1).
@@ -82,14 +82,14 @@ pub fn retime(b: &mut Band, p: &TebParams, v0: (f64, f64), tight: f64) {
             return;
         }
         let dth = normalize_angle(c.theta - a.theta).abs();
-        let mut cap = tight * p.max_vel_x;
+        let mut cap = tight * p.robot.max_vel_x;
         if dth > 1e-12 {
-            cap = cap.min(tight * p.max_vel_theta * l / dth);
+            cap = cap.min(tight * p.robot.max_vel_theta * l / dth);
         }
         len.push(l);
         s.push(cap);
     }
-    let a = tight * p.acc_lim_x;
+    let a = tight * p.robot.acc_lim_x;
     // Forward: from v0, s_{k+1} - s_k <= a (L_k / s_k + L_{k+1} / s_{k+1}) / 2.
     let v0 = v0.0.max(0.0);
     s[0] = s[0].min(0.5 * (v0 + (v0 * v0 + 4.0 * a * len[0]).sqrt()));
@@ -98,7 +98,7 @@ pub fn retime(b: &mut Band, p: &TebParams, v0: (f64, f64), tight: f64) {
         s[k + 1] = s[k + 1].min(0.5 * (c + (c * c + 2.0 * a * len[k + 1]).sqrt()));
     }
     // Backward: to rest at the goal, then the same bound in reverse.
-    if !p.free_goal_vel {
+    if !p.goal_tolerance.free_goal_vel {
         s[n - 1] = s[n - 1].min((a * len[n - 1]).sqrt());
     }
     for k in (0..n - 1).rev() {

@@ -1,7 +1,7 @@
 //! Kalman filters for one axis of an obstacle's motion: constant acceleration (state
 //! [p, v, a], the paper's model) and constant velocity ([p, v]), with the piecewise-constant
 //! white-acceleration process noise `Q = σ_a² Γ Γᵀ`, `Γ = [Δt²/2, Δt, 1]ᵀ` (CA) or
-//! `[Δt²/2, Δt]ᵀ` (CV), over a variable Δt [s].
+//! `[Δt²/2, Δt]ᵀ` (CV), over a variable Δt (s).
 //!
 //! Formulations ([`Formulation`]):
 //! - `Standard`: predict with F, update with H = [1 0 0], Joseph-form covariance (stays symmetric
@@ -56,13 +56,13 @@ pub enum Rejection {
 /// constant velocity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AxisFilter<const N: usize> {
-    /// State estimate: position [m], velocity [m/s], (acceleration [m/s²]).
+    /// State estimate: position (m), velocity (m/s), (acceleration (m/s²)).
     pub x: SVector<f64, N>,
     /// Estimate covariance.
     pub p: SMatrix<f64, N, N>,
-    /// Process noise: standard deviation of the white acceleration [m/s²].
+    /// Process noise: standard deviation of the white acceleration (m/s²).
     pub sigma_a: f64,
-    /// Measurement noise variance [m²].
+    /// Measurement noise variance (m²).
     pub r: f64,
     /// Equations used.
     pub formulation: Formulation,
@@ -75,7 +75,7 @@ pub type CaFilter = AxisFilter<3>;
 /// The constant-velocity axis filter.
 pub type CvFilter = AxisFilter<2>;
 
-/// State transition over Δt [s]: rows of the Taylor expansion.
+/// State transition over Δt (s): rows of the Taylor expansion.
 pub fn transition<const N: usize>(dt: f64) -> SMatrix<f64, N, N> {
     let mut f = SMatrix::<f64, N, N>::identity();
     for i in 0..N {
@@ -95,7 +95,7 @@ pub fn noise_gain<const N: usize>(dt: f64) -> SVector<f64, N> {
     SVector::<f64, N>::from_fn(|i, _| full[i])
 }
 
-/// Process noise Q = σ_a² Γ Γᵀ over Δt [s].
+/// Process noise Q = σ_a² Γ Γᵀ over Δt (s).
 pub fn process_noise<const N: usize>(dt: f64, sigma_a: f64) -> SMatrix<f64, N, N> {
     let g = noise_gain::<N>(dt);
     g * g.transpose() * (sigma_a * sigma_a)
@@ -119,14 +119,14 @@ impl<const N: usize> AxisFilter<N> {
         SMatrix::<f64, 1, N>::from_fn(|_, j| if j == 0 { 1.0 } else { 0.0 })
     }
 
-    /// Propagates the estimate over Δt [s] without a measurement.
+    /// Propagates the estimate over Δt (s) without a measurement.
     pub fn predict(&mut self, dt: f64) {
         let f = transition::<N>(dt);
         self.x = f * self.x;
         self.p = f * self.p * f.transpose() + process_noise::<N>(dt, self.sigma_a);
     }
 
-    /// Advances by Δt [s] and incorporates the position measurement `z` [m] taken at the new time.
+    /// Advances by Δt (s) and incorporates the position measurement `z` (m) taken at the new time.
     /// A rejected measurement leaves the filter predicted only.
     pub fn step(&mut self, dt: f64, z: f64) -> Result<(), Rejection> {
         if !z.is_finite() {
@@ -177,7 +177,7 @@ impl<const N: usize> AxisFilter<N> {
         Ok(())
     }
 
-    /// The standard measurement update with position `z` [m] at the filter's current time
+    /// The standard measurement update with position `z` (m) at the filter's current time
     /// (Joseph form); used by [`Self::step`] for the standard formulation and by the tracker.
     pub fn update(&mut self, z: f64) -> Result<(), Rejection> {
         if !z.is_finite() {
@@ -194,7 +194,7 @@ impl<const N: usize> AxisFilter<N> {
         Ok(())
     }
 
-    /// Variance of the next position measurement's innovation, H P Hᵀ + r [m²].
+    /// Variance of the next position measurement's innovation, H P Hᵀ + r (m²).
     pub fn innovation_variance(&self) -> f64 {
         self.p[(0, 0)] + self.r
     }
@@ -208,15 +208,15 @@ impl<const N: usize> AxisFilter<N> {
         }
     }
 
-    /// Position [m].
+    /// Position (m).
     pub fn position(&self) -> f64 {
         self.x[0]
     }
-    /// Velocity [m/s].
+    /// Velocity (m/s).
     pub fn velocity(&self) -> f64 {
         self.x[1]
     }
-    /// Acceleration [m/s²] (0 for the constant-velocity filter).
+    /// Acceleration (m/s²) (0 for the constant-velocity filter).
     pub fn acceleration(&self) -> f64 {
         if N > 2 {
             self.x[2]

@@ -11,9 +11,9 @@ use crate::obstacle::ObstacleMotion;
 /// The shape of a perceived obstacle.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PerceivedShape {
-    /// A convex polygon, counter-clockwise [m].
+    /// A convex polygon, counter-clockwise (m).
     Polygon(Vec<Vec2>),
-    /// A circle: centre [m] and radius [m].
+    /// A circle: centre (m) and radius (m).
     Circle(Vec2, f64),
 }
 
@@ -50,7 +50,7 @@ impl CostmapPerception {
         &self.tracker
     }
 
-    /// Processes one costmap `dt` [s] after the previous one.
+    /// Processes one costmap `dt` (s) after the previous one.
     pub fn update(&mut self, dt: f64, cm: &Costmap) -> Vec<PerceivedObstacle> {
         let clusters = extract(cm, &self.extract);
         let candidates: Vec<&Cluster> = clusters.iter().filter(|c| !c.structure).collect();

@@ -19,12 +19,12 @@ use crate::obstacle::ObstacleMotion;
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
-/// A detection: an obstacle's centroid [m] and, if known, its radius [m].
+/// A detection: an obstacle's centroid (m) and, if known, its radius (m).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Detection {
-    /// Centroid [m].
+    /// Centroid (m).
     pub position: Vec2,
-    /// Radius of the detected extent [m], 0 when unknown.
+    /// Radius of the detected extent (m), 0 when unknown.
     pub radius: f64,
 }
 
@@ -32,9 +32,9 @@ pub struct Detection {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TrackerParams {
-    /// White-acceleration standard deviation of the motion model [m/s²].
+    /// White-acceleration standard deviation of the motion model (m/s²).
     pub sigma_a: f64,
-    /// Standard deviation of a detection's position [m].
+    /// Standard deviation of a detection's position (m).
     pub measurement_std: f64,
     /// Mahalanobis gate (chi-square, 2 dof); 11.8 keeps 99.7% of true detections.
     pub gate: f64,
@@ -46,14 +46,14 @@ pub struct TrackerParams {
     pub death_misses: u32,
     /// Chi-square (2 dof) threshold on vᵀ P_v⁻¹ v for "moving"; 9.21 is 99%.
     pub moving_significance: f64,
-    /// Speed below which a track is static whatever its significance [m/s].
+    /// Speed below which a track is static whatever its significance (m/s).
     pub min_moving_speed: f64,
     /// White-acceleration standard deviation of the constant-velocity filter that decides
-    /// moving or static [m/s²]: smoother than the CA state, so a still obstacle does not flicker.
+    /// moving or static (m/s²): smoother than the CA state, so a still obstacle does not flicker.
     pub classifier_sigma_a: f64,
-    /// Standard deviation of a new track's velocity [m/s].
+    /// Standard deviation of a new track's velocity (m/s).
     pub initial_velocity_std: f64,
-    /// Standard deviation of a new track's acceleration [m/s²].
+    /// Standard deviation of a new track's acceleration (m/s²).
     pub initial_acceleration_std: f64,
 }
 
@@ -93,22 +93,22 @@ pub struct Track {
     pub misses: u32,
     /// Updates since birth.
     pub age: u32,
-    /// Last detected radius [m].
+    /// Last detected radius (m).
     pub radius: f64,
     /// Whether the velocity estimate is significant (see the module doc).
     pub moving: bool,
 }
 
 impl Track {
-    /// Position estimate [m].
+    /// Position estimate (m).
     pub fn position(&self) -> Vec2 {
         Vec2::new(self.fx.position(), self.fy.position())
     }
-    /// Velocity estimate [m/s].
+    /// Velocity estimate (m/s).
     pub fn velocity(&self) -> Vec2 {
         Vec2::new(self.fx.velocity(), self.fy.velocity())
     }
-    /// Acceleration estimate [m/s²].
+    /// Acceleration estimate (m/s²).
     pub fn acceleration(&self) -> Vec2 {
         Vec2::new(self.fx.acceleration(), self.fy.acceleration())
     }
@@ -130,7 +130,7 @@ impl Track {
             }
         }
     }
-    /// Predicted position `t` [s] from now [m].
+    /// Predicted position `t` (s) from now (m).
     pub fn position_at(&self, t: f64) -> Vec2 {
         self.motion().position_at(t)
     }

@@ -1,4 +1,4 @@
-//! Footprint clearance: the distance [m] from a footprint at a pose to an obstacle or to the map's
+//! Footprint clearance: the distance (m) from a footprint at a pose to an obstacle or to the map's
 //! walls, with its gradient over the pose (x, y, θ).
 //!
 //! Circles (point, circular, two circles) are exact for every obstacle shape. A line or polygon
@@ -25,7 +25,7 @@ fn drot(t: f64, v: Vec2) -> Vec2 {
 }
 
 impl Footprint {
-    /// The footprint's circles in the robot frame, (offset [m], radius [m]), and how many of the
+    /// The footprint's circles in the robot frame, (offset (m), radius (m)), and how many of the
     /// two slots are used (0 for outlines); no allocation, it runs per pose per obstacle.
     fn circles(&self) -> ([(Vec2, f64); 2], usize) {
         let z = (Vec2::default(), 0.0);
@@ -48,7 +48,7 @@ impl Footprint {
         }
     }
 
-    /// Distance [m] from the outline (line and polygon footprints, robot frame) to the point
+    /// Distance (m) from the outline (line and polygon footprints, robot frame) to the point
     /// `rel` in the robot frame, with its gradient over `rel`; None for circle footprints.
     fn outline_distance(&self, rel: Vec2) -> Option<(f64, Vec2)> {
         match self {
@@ -64,7 +64,7 @@ impl Footprint {
         }
     }
 
-    /// Clearance [m] of the footprint at `pose` from `shape` placed at `at`, and d/d(x, y, θ).
+    /// Clearance (m) of the footprint at `pose` from `shape` placed at `at`, and d/d(x, y, θ).
     pub fn clearance(&self, pose: Pose2, shape: &Shape, at: Vec2) -> (f64, [f64; 3]) {
         let p = pose.pos();
         if matches!(self, Self::Line { .. } | Self::Polygon { .. }) {
@@ -103,7 +103,7 @@ impl Footprint {
         best
     }
 
-    /// Clearance [m] of the footprint at `pose` from the walls of `field`, and d/d(x, y, θ).
+    /// Clearance (m) of the footprint at `pose` from the walls of `field`, and d/d(x, y, θ).
     pub fn field_clearance(&self, pose: Pose2, field: &DistanceField) -> (f64, [f64; 3]) {
         let p = pose.pos();
         let mut best = (f64::INFINITY, [0.0; 3]);
@@ -140,7 +140,7 @@ impl Footprint {
         matches!(self, Self::Point | Self::Circular { .. })
     }
 
-    /// Radius of the smallest circle about the pose that holds the footprint [m].
+    /// Radius of the smallest circle about the pose that holds the footprint (m).
     pub fn bounding_radius(&self) -> f64 {
         match self {
             Self::Point => 0.0,

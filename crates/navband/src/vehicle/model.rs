@@ -11,13 +11,13 @@ use serde::{Deserialize, Serialize};
 /// The vehicle's state.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct VehicleState {
-    /// Pose [m, rad].
+    /// Pose (m, rad).
     pub pose: Pose2,
-    /// Forward speed [m/s].
+    /// Forward speed (m/s).
     pub v: f64,
-    /// Turn rate [rad/s].
+    /// Turn rate (rad/s).
     pub omega: f64,
-    /// Steering angle (bicycle) [rad].
+    /// Steering angle (bicycle) (rad).
     pub steer: f64,
 }
 
@@ -25,19 +25,19 @@ pub struct VehicleState {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Limits {
-    /// max_vel_x [m/s].
+    /// max_vel_x (m/s).
     pub max_vel_x: f64,
-    /// max_vel_x_backwards [m/s].
+    /// max_vel_x_backwards (m/s).
     pub max_vel_x_backwards: f64,
-    /// max_vel_theta [rad/s].
+    /// max_vel_theta (rad/s).
     pub max_vel_theta: f64,
-    /// acc_lim_x [m/s²].
+    /// acc_lim_x (m/s²).
     pub acc_lim_x: f64,
-    /// acc_lim_theta [rad/s²].
+    /// acc_lim_theta (rad/s²).
     pub acc_lim_theta: f64,
-    /// Largest steering angle [rad] (bicycle).
+    /// Largest steering angle (rad) (bicycle).
     pub max_steer: f64,
-    /// Largest steering rate [rad/s] (bicycle).
+    /// Largest steering rate (rad/s) (bicycle).
     pub max_steer_rate: f64,
 }
 
@@ -68,7 +68,7 @@ fn toward(x: f64, target: f64, max_step: f64) -> f64 {
     x + (target - x).clamp(-max_step, max_step)
 }
 
-/// Advances `s` by `dt` [s] under the command (v [m/s], ω [rad/s]); for a bicycle the turn rate
+/// Advances `s` by `dt` (s) under the command (v (m/s), ω (rad/s)); for a bicycle the turn rate
 /// is realised through a rate-limited steering angle.
 pub fn step(s: &VehicleState, cmd: (f64, f64), dt: f64, kin: Kinematics, lim: &Limits) -> VehicleState {
     let v_cmd = cmd.0.clamp(-lim.max_vel_x_backwards, lim.max_vel_x);

@@ -10,7 +10,7 @@ use super::Sink;
 use crate::teb::penalty::interval;
 
 #[cfg(test)]
-/// Acceleration [m/s²] over two intervals and its partials over
+/// Acceleration (m/s²) over two intervals and its partials over
 /// (x0, y0, θ0, ΔT0, x1, y1, θ1, ΔT1, x2, y2, θ2) — the variable order of the band.
 pub fn linear(z: &[f64; 11]) -> (f64, [f64; 11]) {
     let (r1, r2) = pair_rates(z);
@@ -25,7 +25,7 @@ fn pair_rates(z: &[f64; 11]) -> (Rates, Rates) {
     (rates(&a7, z[2].cos(), z[2].sin()), rates(&b7, z[6].cos(), z[6].sin()))
 }
 
-/// [`linear`] from the two intervals' [`Rates`] and lengths ΔT0, ΔT1 [s].
+/// [`linear`] from the two intervals' [`Rates`] and lengths ΔT0, ΔT1 (s).
 #[inline]
 pub fn linear_from(r1: &Rates, r2: &Rates, dt0: f64, dt1: f64) -> (f64, [f64; 11]) {
     let (d1, d2) = (&r1.dv, &r2.dv);
@@ -46,7 +46,7 @@ pub fn linear_from(r1: &Rates, r2: &Rates, dt0: f64, dt1: f64) -> (f64, [f64; 11
 }
 
 #[cfg(test)]
-/// Angular acceleration [rad/s²] and its partials over (θ0, ΔT0, θ1, ΔT1, θ2).
+/// Angular acceleration (rad/s²) and its partials over (θ0, ΔT0, θ1, ΔT1, θ2).
 pub fn angular(z: &[f64; 5]) -> (f64, [f64; 5]) {
     let (w1, d1) = turn_rate(z[0], z[2], z[1]);
     let (w2, d2) = turn_rate(z[2], z[4], z[3]);
@@ -63,7 +63,7 @@ pub fn angular(z: &[f64; 5]) -> (f64, [f64; 5]) {
     angular_from(&r1, &r2, z[1], z[3])
 }
 
-/// [`angular`] from the two intervals' [`Rates`] and lengths ΔT0, ΔT1 [s].
+/// [`angular`] from the two intervals' [`Rates`] and lengths ΔT0, ΔT1 (s).
 #[inline]
 pub fn angular_from(r1: &Rates, r2: &Rates, dt0: f64, dt1: f64) -> (f64, [f64; 5]) {
     let (d1, d2) = (&r1.dw, &r2.dw);

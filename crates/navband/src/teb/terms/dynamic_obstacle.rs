@@ -19,7 +19,7 @@ use crate::teb::solver::BANDWIDTH;
 use crate::vehicle::Footprint;
 
 /// Adds the clearance residuals of `footprint` at pose `k` (`pose`, variables `idx` = its x, y, θ)
-/// from `obstacle` predicted at `t_k` [s]; with `with_time`, the residuals also depend on
+/// from `obstacle` predicted at `t_k` (s); with `with_time`, the residuals also depend on
 /// ΔT_0..ΔT_{k−1}.
 #[allow(clippy::too_many_arguments)]
 pub fn add(

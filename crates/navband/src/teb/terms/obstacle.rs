@@ -8,7 +8,7 @@ use crate::obstacle::Shape;
 use crate::teb::penalty::below;
 use crate::vehicle::Footprint;
 
-/// Clearance [m] of a footprint circle of `radius` at `p` from `shape` at `at`, and d/dp.
+/// Clearance (m) of a footprint circle of `radius` at `p` from `shape` at `at`, and d/dp.
 pub fn clearance(shape: &Shape, at: Vec2, p: Vec2, radius: f64) -> (f64, Vec2) {
     let (d, g) = shape.distance(at, p);
     (d - radius, g)
@@ -17,11 +17,11 @@ pub fn clearance(shape: &Shape, at: Vec2, p: Vec2, radius: f64) -> (f64, Vec2) {
 /// Clearance limits and weights of the clearance penalties.
 #[derive(Debug, Clone, Copy)]
 pub struct ClearanceSpec {
-    /// min_obstacle_dist [m].
+    /// min_obstacle_dist (m).
     pub min_dist: f64,
-    /// inflation_dist [m].
+    /// inflation_dist (m).
     pub inflation: f64,
-    /// penalty_epsilon [m].
+    /// penalty_epsilon (m).
     pub eps: f64,
     /// Weight of the minimum clearance.
     pub w_o: f64,
@@ -44,7 +44,7 @@ pub fn add(
     add_clearance(sink, c, g, idx, spec);
 }
 
-/// The two clearance residuals for a clearance `c` [m] with gradient `g` over (x, y, θ) at
+/// The two clearance residuals for a clearance `c` (m) with gradient `g` over (x, y, θ) at
 /// `idx`; shared with the wall term.
 pub fn add_clearance(sink: &mut Sink, c: f64, g: [f64; 3], idx: [usize; 3], spec: &ClearanceSpec) {
     let (r, dr) = below(c, spec.min_dist, spec.eps);

@@ -7,7 +7,7 @@ use super::Sink;
 use crate::geom::normalize_angle;
 use crate::teb::penalty::interval;
 
-/// Signed speed [m/s] of an interval and its partials over (x0, y0, θ0, x1, y1, θ1, ΔT).
+/// Signed speed (m/s) of an interval and its partials over (x0, y0, θ0, x1, y1, θ1, ΔT).
 pub fn speed(z: &[f64; 7]) -> (f64, [f64; 7]) {
     speed_sc(z, z[2].cos(), z[2].sin())
 }
@@ -28,16 +28,16 @@ pub fn speed_sc(z: &[f64; 7], c0: f64, s0: f64) -> (f64, [f64; 7]) {
     (v, [-ux, -uy, 0.0, ux, uy, 0.0, -v / dt])
 }
 
-/// An interval's speed v [m/s] over (x0, y0, θ0, x1, y1, θ1, ΔT) and turn rate ω [rad/s] over
+/// An interval's speed v (m/s) over (x0, y0, θ0, x1, y1, θ1, ΔT) and turn rate ω (rad/s) over
 /// (θ0, θ1, ΔT), with partials: computed once per evaluation and shared by the velocity and
 /// acceleration terms.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Rates {
-    /// Speed [m/s].
+    /// Speed (m/s).
     pub v: f64,
     /// ∂v over (x0, y0, θ0, x1, y1, θ1, ΔT).
     pub dv: [f64; 7],
-    /// Turn rate [rad/s].
+    /// Turn rate (rad/s).
     pub w: f64,
     /// ∂ω over (θ0, θ1, ΔT).
     pub dw: [f64; 3],
@@ -51,7 +51,7 @@ pub fn rates(z: &[f64; 7], c0: f64, s0: f64) -> Rates {
     Rates { v, dv, w, dw }
 }
 
-/// Turn rate [rad/s] of an interval and its partials over (θ0, θ1, ΔT).
+/// Turn rate (rad/s) of an interval and its partials over (θ0, θ1, ΔT).
 pub fn turn_rate(t0: f64, t1: f64, dt: f64) -> (f64, [f64; 3]) {
     let w = normalize_angle(t1 - t0) / dt;
     (w, [-1.0 / dt, 1.0 / dt, -w / dt])
