@@ -134,6 +134,8 @@ pub fn run(a: Args) -> Outcome {
         );
         println!("summary: {}", a.out.join("summary.json").display());
     }
-    let bad = metrics.iter().any(|m| m.collision || m.outcome == navband::sim::Outcome::Rejected);
+    let bad = metrics
+        .iter()
+        .any(|m| m.collision || m.outcome == navband::sim::Outcome::Rejected);
     Ok(if bad { ExitCode::from(1) } else { ExitCode::SUCCESS })
 }

@@ -5,6 +5,7 @@
 
 use crate::cli_map::write_out;
 use crate::Outcome;
+use navband::eval::filters::{self, FilterKind};
 use navband::eval::tracebacks::compare_tracebacks;
 use navband::global::{GlobalPlanner, GlobalPlannerParams, POT_HIGH};
 use navband::map::Costmap;
@@ -12,7 +13,6 @@ use navband::report::filter_plot::figure;
 use navband::report::index::{index_html, Entry};
 use navband::report::svg::comparison_svg;
 use navband::scenario::parking;
-use navband::eval::filters::{self, FilterKind};
 use navband::track::Formulation;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -128,6 +128,37 @@ pub fn run(a: Args) -> Outcome {
             .collect(),
         });
     }
+    println!();
+    println!("the navigator on real maps (../shared/data; Nav2's TurtleBot3 sandbox, homotopy TEB at 10 Hz)");
+    let mut map_entries = Vec::new();
+    for file in ["scenarios/tb3-sandbox.toml", "scenarios/tb3-sandbox-fits.toml"] {
+        let path = PathBuf::from(file);
+        if !path.exists() {
+            println!("{file}: skipped (run from the repository root)");
+            continue;
+        }
+        match navband::eval::paper::drive_on_map(&a.out, &path)? {
+            None => println!("{file}: skipped: its map is not there (../shared/data absent)"),
+            Some(m) => {
+                println!(
+                    "{:<28} {:>9} {:>10} {:>13.3}  {}",
+                    m.scenario,
+                    m.outcome,
+                    m.time_to_goal_s.map_or("-".into(), |t| format!("{t:.2}")),
+                    m.min_clearance_m,
+                    m.reason
+                );
+                map_entries.push(Entry {
+                    title: m.scenario.clone(),
+                    summary: format!("{} ({})", m.outcome, m.reason),
+                    links: ["replay.html", "run.svg", "metrics.json"]
+                        .iter()
+                        .map(|f| (f.to_string(), format!("{}/{f}", m.scenario)))
+                        .collect(),
+                });
+            }
+        }
+    }
     let rows = navband::eval::paper::write_report(&a.out.join("paper"), 200, &mut |_| {})?;
     println!();
     println!("Table 2 (homotopy planner, 200 warm cycles from the fixed start; the paper's figures in brackets)");
@@ -145,6 +176,7 @@ pub fn run(a: Args) -> Outcome {
         .collect();
     let sections = vec![
         ("Closed-loop runs".to_string(), run_entries),
+        ("The navigator on real maps (../shared/data)".to_string(), map_entries),
         (
             "Table 2 (open loop, warm-started)".to_string(),
             std::iter::once(Entry {

@@ -2,8 +2,8 @@
 //! and without it.
 
 use crate::Outcome;
-use navband::scenario::file::Scenario;
 use navband::eval::density::{density_stats, BEND_CURVATURE};
+use navband::scenario::file::Scenario;
 use navband::teb::TebPlanner;
 use serde_json::json;
 use std::path::PathBuf;

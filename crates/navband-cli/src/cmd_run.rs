@@ -33,8 +33,7 @@ pub fn run(a: Args) -> Outcome {
         sc.sim.deadline_ms = d;
     }
     let cm = sc.costmap(&a.scenario)?;
-    let log = navband::sim::run(&sc, cm.as_ref())
-        .map_err(|e| anyhow::anyhow!("{}: {e}", a.scenario.display()))?;
+    let log = navband::sim::run(&sc, cm.as_ref()).map_err(|e| anyhow::anyhow!("{}: {e}", a.scenario.display()))?;
     let out = a.out.unwrap_or_else(|| PathBuf::from("navband-out").join(&sc.name));
     navband::report::run_report::write_run(
         &out,

@@ -3,8 +3,8 @@
 use crate::cli_map::write_out;
 use crate::Outcome;
 use clap::ValueEnum;
-use navband::report::filter_plot::figure;
 use navband::eval::filters::{self, Experiment, FilterKind};
+use navband::report::filter_plot::figure;
 use navband::track::Formulation;
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -79,7 +79,15 @@ fn plan_prints_the_documented_json() {
     keys.sort_unstable();
     assert_eq!(
         keys,
-        ["expanded_cells", "goal_used", "length_m", "path", "plan_ms", "smoothness", "status"]
+        [
+            "expanded_cells",
+            "goal_used",
+            "length_m",
+            "path",
+            "plan_ms",
+            "smoothness",
+            "status"
+        ]
     );
     assert!(v["plan_ms"].as_f64().is_some_and(f64::is_finite), "{}", v["plan_ms"]);
     let xy: Vec<(f64, f64)> = path

@@ -44,6 +44,9 @@ fn main() {
     println!("command now: v = {v:.3} m/s, omega = {omega:.3} rad/s");
     for [t, x, y, th] in plan.trajectory().into_iter().step_by(8) {
         let p = obstacles[0].at(t);
-        println!("  t {t:5.2} s  robot ({x:5.2}, {y:5.2}, {th:5.2})  person ({:5.2}, {:5.2})", p.x, p.y);
+        println!(
+            "  t {t:5.2} s  robot ({x:5.2}, {y:5.2}, {th:5.2})  person ({:5.2}, {:5.2})",
+            p.x, p.y
+        );
     }
 }

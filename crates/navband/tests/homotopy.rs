@@ -71,10 +71,7 @@ fn the_selected_band_holds_every_limit_and_the_predicted_clearance() {
         // Candidates are pairwise in distinct classes.
         for (i, a) in sigs.iter().enumerate() {
             for b in &sigs[i + 1..] {
-                assert!(
-                    !a.same_class(b),
-                    "{name}: two candidates in one class"
-                );
+                assert!(!a.same_class(b), "{name}: two candidates in one class");
             }
         }
         // The selected one is the cheapest (hysteresis 1.0, initial preference in the cost).

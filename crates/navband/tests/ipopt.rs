@@ -34,7 +34,11 @@ fn compare(name: &str) -> Option<(f64, Option<f64>, f64)> {
     };
     let loose = common::run_reference(&py, "teb_ipopt.py", &input(2.0));
     let loose = (loose["status"] == "ok").then(|| loose["duration_s"].as_f64().unwrap());
-    let banded = common::run_reference(&py, "teb_ipopt.py", &input(lim.trajectory.dt_ref + lim.trajectory.dt_hysteresis));
+    let banded = common::run_reference(
+        &py,
+        "teb_ipopt.py",
+        &input(lim.trajectory.dt_ref + lim.trajectory.dt_hysteresis),
+    );
     assert_eq!(banded["status"], "ok", "IPOPT did not solve {name}");
     let mut plan = planner.plan(&req);
     for _ in 0..9 {

@@ -86,7 +86,9 @@ fn a_goal_inside_a_wall_is_refused_by_name() {
     .unwrap();
     // A lethal cell of the parking lot.
     let info = cm.info;
-    let k = (0..info.width * info.height).find(|&k| cm.cost[k] == 254).expect("a wall");
+    let k = (0..info.width * info.height)
+        .find(|&k| cm.cost[k] == 254)
+        .expect("a wall");
     let (x, y) = info.coords(k);
     let wall = info.cell_center(x, y);
     match nav.set_goal(Pose2::new(wall.x, wall.y, 0.0)) {
@@ -113,7 +115,9 @@ fn sandbox(name: &str) -> Option<(Scenario, Option<Costmap>)> {
 
 #[test]
 fn the_turtlebot_sandbox_with_default_clearance_stops_with_no_progress_and_the_passage() {
-    let Some((sc, cm)) = sandbox("tb3-sandbox.toml") else { return };
+    let Some((sc, cm)) = sandbox("tb3-sandbox.toml") else {
+        return;
+    };
     let log = run(&sc, cm.as_ref()).unwrap();
     let m = &log.metrics;
     eprintln!("tb3-sandbox: {} ({})", m.outcome, m.reason);
@@ -135,12 +139,19 @@ fn the_turtlebot_sandbox_with_default_clearance_stops_with_no_progress_and_the_p
     assert!(at[0].abs() < 2.0 && at[1].abs() < 2.0, "inside the pillar grid: {at:?}");
     // The stop is at rest and the log ends there.
     let last = log.steps.last().unwrap();
-    assert!(last.state.v.abs() < 1e-6 && last.t <= 15.5, "{:?} at {}", last.state, last.t);
+    assert!(
+        last.state.v.abs() < 1e-6 && last.t <= 15.5,
+        "{:?} at {}",
+        last.state,
+        last.t
+    );
 }
 
 #[test]
 fn the_turtlebot_sandbox_with_a_clearance_that_fits_reaches_the_goal() {
-    let Some((sc, cm)) = sandbox("tb3-sandbox-fits.toml") else { return };
+    let Some((sc, cm)) = sandbox("tb3-sandbox-fits.toml") else {
+        return;
+    };
     let log = run(&sc, cm.as_ref()).unwrap();
     let m = &log.metrics;
     eprintln!(
@@ -148,6 +159,10 @@ fn the_turtlebot_sandbox_with_a_clearance_that_fits_reaches_the_goal() {
         m.outcome, m.reason, m.min_clearance_m, m.path_length_m
     );
     assert_eq!(m.outcome, Outcome::Reached, "{}", m.reason);
-    assert!(m.min_clearance_m >= 0.99 * sc.planner.obstacles.min_obstacle_dist, "{}", m.min_clearance_m);
+    assert!(
+        m.min_clearance_m >= 0.99 * sc.planner.obstacles.min_obstacle_dist,
+        "{}",
+        m.min_clearance_m
+    );
     assert!(m.limit_violation <= 0.01, "{}", m.limit_violation);
 }

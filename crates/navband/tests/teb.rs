@@ -47,7 +47,10 @@ fn limits_and_clearance_hold_on_every_scenario() {
             let v = a.pos().dist(c.pos()) / b.dts[k];
             let w = navband::geom::normalize_angle(c.theta - a.theta).abs() / b.dts[k];
             assert!(v <= lim.robot.max_vel_x * 1.01, "{name}: speed {v} at interval {k}");
-            assert!(w <= lim.robot.max_vel_theta * 1.01, "{name}: turn rate {w} at interval {k}");
+            assert!(
+                w <= lim.robot.max_vel_theta * 1.01,
+                "{name}: turn rate {w} at interval {k}"
+            );
             let dt = if k == 0 {
                 b.dts[0]
             } else {

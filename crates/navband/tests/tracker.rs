@@ -5,8 +5,8 @@
 use navband::geom::Vec2;
 use navband::map::{Costmap, GridInfo};
 use navband::obstacle::extract::ExtractParams;
-use navband::track::perception::{CostmapPerception, PerceivedShape};
 use navband::sim::sensor::{CentroidSensor, CostmapSensor};
+use navband::track::perception::{CostmapPerception, PerceivedShape};
 use navband::track::{Assignment, Detection, Tracker, TrackerParams};
 
 /// Identity errors of a run.

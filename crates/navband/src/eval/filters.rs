@@ -123,14 +123,8 @@ impl Experiment {
 /// main job runs from any folder): `kf-vertical`, `kf-horizontal`, `kf-accelerating`.
 pub fn builtin() -> Vec<Experiment> {
     [
-        (
-            "kf-vertical.toml",
-            include_str!("../../scenarios/kf-vertical.toml"),
-        ),
-        (
-            "kf-horizontal.toml",
-            include_str!("../../scenarios/kf-horizontal.toml"),
-        ),
+        ("kf-vertical.toml", include_str!("../../scenarios/kf-vertical.toml")),
+        ("kf-horizontal.toml", include_str!("../../scenarios/kf-horizontal.toml")),
         (
             "kf-accelerating.toml",
             include_str!("../../scenarios/kf-accelerating.toml"),

@@ -5,20 +5,17 @@
 
 use crate::fsio::{create_dir, write_file, WriteError};
 use crate::homotopy::HomotopyPlanner;
-use crate::stats::percentile;
-use crate::teb::{run_cycles, LocalPlan};
 use crate::report::band_svg::band_svg;
 use crate::report::xyt_svg::xyt_svg;
 use crate::scenario::file::Scenario;
+use crate::stats::percentile;
+use crate::teb::{run_cycles, LocalPlan};
 use serde::Serialize;
 use std::path::Path;
 
 /// The built-in scenario files: (file name, text).
 pub const SCENARIOS: [(&str, &str); 5] = [
-    (
-        "paper-static.toml",
-        include_str!("../../scenarios/paper-static.toml"),
-    ),
+    ("paper-static.toml", include_str!("../../scenarios/paper-static.toml")),
     (
         "paper-constant-velocity.toml",
         include_str!("../../scenarios/paper-constant-velocity.toml"),
@@ -77,7 +74,7 @@ pub enum EvalError {
     #[error("{file}: {source}")]
     Sim {
         /// The scenario.
-        file: &'static str,
+        file: String,
         /// Why.
         source: crate::sim::SimError,
     },
@@ -162,7 +159,13 @@ pub fn write_report(dir: &Path, cycles: usize, progress: &mut dyn FnMut(&str)) -
         };
         write(
             format!("{}-fig5.svg", sc.name),
-            band_svg(&sc.name, best, &alts, &obstacles, sc.planner.obstacles.min_obstacle_dist),
+            band_svg(
+                &sc.name,
+                best,
+                &alts,
+                &obstacles,
+                sc.planner.obstacles.min_obstacle_dist,
+            ),
         )?;
         write(
             format!("{}-xyt.svg", sc.name),
@@ -188,7 +191,10 @@ pub fn closed_loop(dir: &Path, progress: &mut dyn FnMut(&str)) -> Result<Vec<cra
     for (file, text) in SCENARIOS {
         let sc = Scenario::parse(Path::new(file), text)?;
         progress(&sc.name);
-        let log = crate::sim::run(&sc, None).map_err(|source| EvalError::Sim { file, source })?;
+        let log = crate::sim::run(&sc, None).map_err(|source| EvalError::Sim {
+            file: file.to_string(),
+            source,
+        })?;
         crate::report::run_report::write_run(
             &dir.join(&sc.name),
             &log,
@@ -199,4 +205,28 @@ pub fn closed_loop(dir: &Path, progress: &mut dyn FnMut(&str)) -> Result<Vec<cra
         out.push(log.metrics);
     }
     Ok(out)
+}
+
+/// Drives the scenario file at `path` closed-loop on its map, writing the run's files into
+/// `dir/NAME/`; None (skipped) when its map file is absent (the shared data is not there).
+pub fn drive_on_map(dir: &Path, path: &Path) -> Result<Option<crate::sim::Metrics>, EvalError> {
+    let sc = Scenario::load(path)?;
+    if let Some(m) = &sc.map {
+        if !path.parent().unwrap_or(Path::new(".")).join(m).exists() {
+            return Ok(None);
+        }
+    }
+    let cm = sc.costmap(path)?;
+    let log = crate::sim::run(&sc, cm.as_ref()).map_err(|source| EvalError::Sim {
+        file: path.display().to_string(),
+        source,
+    })?;
+    crate::report::run_report::write_run(
+        &dir.join(&sc.name),
+        &log,
+        cm.as_ref(),
+        sc.vehicle.footprint.bounding_radius(),
+        sc.planner.obstacles.min_obstacle_dist,
+    )?;
+    Ok(Some(log.metrics))
 }

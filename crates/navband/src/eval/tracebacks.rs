@@ -1,9 +1,9 @@
 //! The paper's Fig. 1 comparison: the gradient path and the grid path over the same potential,
 //! with length and smoothness figures for each.
 
+use crate::geom::Pose2;
 use crate::global::path::{smoothness, Smoothness};
 use crate::global::{GlobalPlan, GlobalPlanner, PlanError, Traceback};
-use crate::geom::Pose2;
 use crate::map::Costmap;
 
 /// Both tracebacks of one query and their figures.

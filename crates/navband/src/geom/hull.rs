@@ -13,7 +13,11 @@ fn cross(o: Vec2, a: Vec2, b: Vec2) -> f64 {
 /// without collinear points and without repeating the first; fewer than three distinct points
 /// are returned as they are (sorted, deduplicated).
 pub fn convex_hull(points: &[Vec2]) -> Vec<Vec2> {
-    let mut p: Vec<Vec2> = points.iter().copied().filter(|q| q.x.is_finite() && q.y.is_finite()).collect();
+    let mut p: Vec<Vec2> = points
+        .iter()
+        .copied()
+        .filter(|q| q.x.is_finite() && q.y.is_finite())
+        .collect();
     p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     p.dedup();
     if p.len() < 3 {
@@ -59,10 +63,17 @@ mod tests {
         let h = convex_hull(&pts);
         assert_eq!(
             h,
-            vec![Vec2::new(0.0, 0.0), Vec2::new(2.0, 0.0), Vec2::new(2.0, 2.0), Vec2::new(0.0, 2.0)]
+            vec![
+                Vec2::new(0.0, 0.0),
+                Vec2::new(2.0, 0.0),
+                Vec2::new(2.0, 2.0),
+                Vec2::new(0.0, 2.0)
+            ]
         );
         // Counter-clockwise: positive area.
-        let area: f64 = (0..h.len()).map(|i| cross(Vec2::default(), h[i], h[(i + 1) % h.len()])).sum();
+        let area: f64 = (0..h.len())
+            .map(|i| cross(Vec2::default(), h[i], h[(i + 1) % h.len()]))
+            .sum();
         assert!((area / 2.0 - 4.0).abs() < 1e-12);
         assert_eq!(convex_hull(&[Vec2::new(1.0, 1.0)]).len(), 1);
         let line = convex_hull(&[Vec2::new(0.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(2.0, 2.0)]);

@@ -7,8 +7,8 @@
 use super::signature::Signature;
 use crate::geom::Vec2;
 use crate::map::DistanceField;
-use crate::obstacle::Shape;
 use crate::obstacle::PredictedObstacle;
+use crate::obstacle::Shape;
 use crate::teb::TebParams;
 use rand::{Rng, SeedableRng};
 
@@ -91,7 +91,8 @@ pub fn explore(e: &Exploration, p: &TebParams, known: &[Signature], want: usize)
     };
     let clear_at = |q: Vec2| {
         met.iter().all(|o| o.shape.distance(o.position, q).0 >= clear)
-            && e.field.is_none_or(|f| f.query(q).0 - e.radius >= p.obstacles.min_obstacle_dist)
+            && e.field
+                .is_none_or(|f| f.query(q).0 - e.radius >= p.obstacles.min_obstacle_dist)
     };
     let mut nodes = vec![e.start];
     for o in &met {
@@ -124,7 +125,9 @@ pub fn explore(e: &Exploration, p: &TebParams, known: &[Signature], want: usize)
             .all(|o| segment_distance(&o.shape, o.position, a, b) >= 0.9 * clear)
             && e.field.is_none_or(|f| {
                 let m = ((a.dist(b) / 0.05).ceil() as usize).max(1);
-                (0..=m).all(|i| f.query(a + (b - a) * (i as f64 / m as f64)).0 - e.radius >= 0.9 * p.obstacles.min_obstacle_dist)
+                (0..=m).all(|i| {
+                    f.query(a + (b - a) * (i as f64 / m as f64)).0 - e.radius >= 0.9 * p.obstacles.min_obstacle_dist
+                })
             })
     };
     // Two passes: the keypoints alone first (a small graph enumerated whole: the classes of

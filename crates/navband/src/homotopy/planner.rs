@@ -7,7 +7,9 @@
 use super::explore::{explore, Exploration};
 use super::signature::Signature;
 use crate::geom::{Pose2, Vec2};
-use crate::teb::{Budget, Candidate, LocalPlan, LocalPlanner, Plan, Request, Status, TebParamError, TebParams, TebPlanner};
+use crate::teb::{
+    Budget, Candidate, LocalPlan, LocalPlanner, Plan, Request, Status, TebParamError, TebParams, TebPlanner,
+};
 use rayon::prelude::*;
 
 /// One candidate band and its last plan.

@@ -95,7 +95,11 @@ impl std::fmt::Display for StopReason {
             Self::NoGoal => write!(f, "no goal set"),
             Self::NoFeasibleBand { infeasibility } => write!(f, "no feasible band: {}", why(infeasibility)),
             Self::NoProgress { at, for_s, reason } => {
-                write!(f, "no progress for {for_s:.1} s at ({:.2}, {:.2}): {reason}", at[0], at[1])
+                write!(
+                    f,
+                    "no progress for {for_s:.1} s at ({:.2}, {:.2}): {reason}",
+                    at[0], at[1]
+                )
             }
             Self::NoGlobalPath => write!(f, "no global path to the goal on the map"),
             Self::Cancelled => write!(f, "the goal was cancelled"),

@@ -348,7 +348,12 @@ impl Navigator {
     ) -> Command {
         let follow = |k: usize, mode: Mode| {
             let (v, omega, steering) = out.candidates[k].plan.command(self.kinematics);
-            Command { v, omega, steering, mode }
+            Command {
+                v,
+                omega,
+                steering,
+                mode,
+            }
         };
         match choice {
             Choice::Follow { k, feasible } => {
@@ -460,8 +465,14 @@ impl Navigator {
         let line = [here, goal.pos()];
         let rest = self.route.rest(here);
         let path = rest.as_deref().unwrap_or(&line);
-        narrow_passage(path, self.field(), obstacles, needed, self.params.no_progress_lookahead_m)
-            .or(infeasibility.map(Blockage::Infeasible))
-            .unwrap_or(Blockage::Unknown)
+        narrow_passage(
+            path,
+            self.field(),
+            obstacles,
+            needed,
+            self.params.no_progress_lookahead_m,
+        )
+        .or(infeasibility.map(Blockage::Infeasible))
+        .unwrap_or(Blockage::Unknown)
     }
 }

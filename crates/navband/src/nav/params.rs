@@ -70,17 +70,41 @@ impl NavParams {
             ("global_rate", self.global_rate, self.global_rate >= 0.0),
             ("deadline_ms", self.deadline_ms, self.deadline_ms > 0.0),
             ("blocked_after_s", self.blocked_after_s, self.blocked_after_s >= 0.0),
-            ("oscillation_window_s", self.oscillation_window_s, self.oscillation_window_s > 0.0),
-            ("oscillation_distance_m", self.oscillation_distance_m, self.oscillation_distance_m >= 0.0),
-            ("no_progress_window_s", self.no_progress_window_s, self.no_progress_window_s >= 0.0),
-            ("no_progress_distance_m", self.no_progress_distance_m, self.no_progress_distance_m >= 0.0),
-            ("no_progress_angle_rad", self.no_progress_angle_rad, self.no_progress_angle_rad >= 0.0),
+            (
+                "oscillation_window_s",
+                self.oscillation_window_s,
+                self.oscillation_window_s > 0.0,
+            ),
+            (
+                "oscillation_distance_m",
+                self.oscillation_distance_m,
+                self.oscillation_distance_m >= 0.0,
+            ),
+            (
+                "no_progress_window_s",
+                self.no_progress_window_s,
+                self.no_progress_window_s >= 0.0,
+            ),
+            (
+                "no_progress_distance_m",
+                self.no_progress_distance_m,
+                self.no_progress_distance_m >= 0.0,
+            ),
+            (
+                "no_progress_angle_rad",
+                self.no_progress_angle_rad,
+                self.no_progress_angle_rad >= 0.0,
+            ),
             (
                 "no_progress_dynamic_range_m",
                 self.no_progress_dynamic_range_m,
                 self.no_progress_dynamic_range_m >= 0.0,
             ),
-            ("no_progress_lookahead_m", self.no_progress_lookahead_m, self.no_progress_lookahead_m >= 0.0),
+            (
+                "no_progress_lookahead_m",
+                self.no_progress_lookahead_m,
+                self.no_progress_lookahead_m >= 0.0,
+            ),
         ];
         for (name, v, ok) in checks {
             if !(ok && v.is_finite()) {

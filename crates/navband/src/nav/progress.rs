@@ -99,7 +99,9 @@ mod tests {
     fn the_oscillation_recovery_fires_after_its_window_without_progress() {
         let p = NavParams::default();
         let mut pr = Progress::default();
-        let fired: Vec<usize> = (0..250).filter(|&k| pr.oscillating(&p, 0.1 * k as f64, 5.0, false)).collect();
+        let fired: Vec<usize> = (0..250)
+            .filter(|&k| pr.oscillating(&p, 0.1 * k as f64, 5.0, false))
+            .collect();
         assert_eq!(fired, vec![100, 201], "every 10 s of no progress");
         let mut pr = Progress::default();
         assert!((0..250).all(|k| !pr.oscillating(&p, 0.1 * k as f64, 20.0 - 0.05 * k as f64, false)));

@@ -54,7 +54,11 @@ impl Situation<'_> {
     /// Predicted clearance of a band's first feasibility_check_no_poses poses (m), and the time
     /// they span (s).
     fn head_clearance(&self, pl: &Plan) -> (f64, f64) {
-        let k = self.params.trajectory.feasibility_check_no_poses.clamp(1, pl.band.dts.len());
+        let k = self
+            .params
+            .trajectory
+            .feasibility_check_no_poses
+            .clamp(1, pl.band.dts.len());
         let head = Band {
             poses: pl.band.poses[..=k].to_vec(),
             dts: pl.band.dts[..k].to_vec(),
@@ -111,7 +115,15 @@ pub(crate) fn choose(out: &LocalPlan, s: &Situation) -> Choice {
         .max_by(|a, b| a.1.total_cmp(&b.1));
     let threat = stay < needed;
     let escape = threat.then(|| {
-        escape_command(&s.state, horizon, s.kinematics, s.limits, s.obstacles, s.field, s.footprint)
+        escape_command(
+            &s.state,
+            horizon,
+            s.kinematics,
+            s.limits,
+            s.obstacles,
+            s.field,
+            s.footprint,
+        )
     });
     let c_band = evade.map_or(f64::NEG_INFINITY, |e| e.1);
     match (evade, escape) {

@@ -54,4 +54,3 @@ impl PredictedObstacle {
         self.motion.as_ref().map_or(Vec2::default(), |m| m.velocity_at(t))
     }
 }
-

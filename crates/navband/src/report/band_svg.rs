@@ -10,7 +10,13 @@ use svg::node::element::{Circle, Line, Polygon};
 use svg::Document;
 
 /// An SVG of `band` (arrows), the `alternatives` (lines) and `obstacles` titled `title`.
-pub fn band_svg(title: &str, band: &Band, alternatives: &[&Band], obstacles: &[PredictedObstacle], safety: f64) -> String {
+pub fn band_svg(
+    title: &str,
+    band: &Band,
+    alternatives: &[&Band],
+    obstacles: &[PredictedObstacle],
+    safety: f64,
+) -> String {
     let horizon = band.duration();
     let predicted: Vec<Vec<crate::geom::Vec2>> = obstacles
         .iter()

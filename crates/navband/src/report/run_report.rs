@@ -11,7 +11,13 @@ use std::path::Path;
 
 /// Writes the files of `log` into `dir` (created); `radius` is the footprint's bounding radius
 /// and `safety` min_obstacle_dist (m).
-pub fn write_run(dir: &Path, log: &RunLog, costmap: Option<&Costmap>, radius: f64, safety: f64) -> Result<(), WriteError> {
+pub fn write_run(
+    dir: &Path,
+    log: &RunLog,
+    costmap: Option<&Costmap>,
+    radius: f64,
+    safety: f64,
+) -> Result<(), WriteError> {
     create_dir(dir)?;
     let walls = costmap.map(wall_rects).unwrap_or_default();
     let n = log.cycles.len();

@@ -7,8 +7,8 @@ use super::timeseries::{grid_svg, Series, TimePanel};
 use crate::geom::{Pose2, Vec2};
 use crate::map::Costmap;
 use crate::obstacle::ObstacleMotion;
-use crate::sim::RunLog;
 use crate::obstacle::PredictedObstacle;
+use crate::sim::RunLog;
 use crate::teb::Band;
 use svg::node::element::{Circle, Line, Rectangle};
 

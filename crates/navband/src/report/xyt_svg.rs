@@ -6,8 +6,8 @@
 use super::svg::{bounds, polyline, text, white_document};
 use crate::obstacle::PredictedObstacle;
 use crate::teb::Band;
-use svg::Document;
 use svg::node::element::Line;
+use svg::Document;
 
 type P3 = [f64; 3];
 /// A view: its name, its projection to the page plane, and its axis labels.
@@ -135,25 +135,25 @@ fn axes(
     (tx, ty): (&dyn Fn(f64) -> f64, &dyn Fn(f64) -> f64),
     ts: f64,
 ) -> Document {
-        doc = doc.add(text(ox + pw * 0.5, oy + ph - 8.0, 11.0, xl));
-        doc = doc.add(text(ox + 4.0, oy + ph * 0.5, 11.0, yl));
-        // Axes.
-        for (a, b, c, d) in [(x0, y0, x1, y0), (x0, y0, x0, y1)] {
-            doc = doc.add(
-                Line::new()
-                    .set("x1", tx(a))
-                    .set("y1", ty(b))
-                    .set("x2", tx(c))
-                    .set("y2", ty(d))
-                    .set("stroke", "#999"),
-            );
-        }
-        // The axis ends in their units (time axes drawn at `ts` m per second).
-        let unit = |v: f64, is_t: bool| if is_t { v / ts } else { v };
-        let y_is_t = yl.starts_with('t');
-        doc = doc.add(text(tx(x0), oy + ph - 18.0, 10.0, &format!("{:.1}", x0)));
-        doc = doc.add(text(tx(x1) - 24.0, oy + ph - 18.0, 10.0, &format!("{:.1}", x1)));
-        doc = doc.add(text(ox + 4.0, ty(y0), 10.0, &format!("{:.1}", unit(y0, y_is_t))));
-        doc = doc.add(text(ox + 4.0, ty(y1) + 10.0, 10.0, &format!("{:.1}", unit(y1, y_is_t))));
+    doc = doc.add(text(ox + pw * 0.5, oy + ph - 8.0, 11.0, xl));
+    doc = doc.add(text(ox + 4.0, oy + ph * 0.5, 11.0, yl));
+    // Axes.
+    for (a, b, c, d) in [(x0, y0, x1, y0), (x0, y0, x0, y1)] {
+        doc = doc.add(
+            Line::new()
+                .set("x1", tx(a))
+                .set("y1", ty(b))
+                .set("x2", tx(c))
+                .set("y2", ty(d))
+                .set("stroke", "#999"),
+        );
+    }
+    // The axis ends in their units (time axes drawn at `ts` m per second).
+    let unit = |v: f64, is_t: bool| if is_t { v / ts } else { v };
+    let y_is_t = yl.starts_with('t');
+    doc = doc.add(text(tx(x0), oy + ph - 18.0, 10.0, &format!("{:.1}", x0)));
+    doc = doc.add(text(tx(x1) - 24.0, oy + ph - 18.0, 10.0, &format!("{:.1}", x1)));
+    doc = doc.add(text(ox + 4.0, ty(y0), 10.0, &format!("{:.1}", unit(y0, y_is_t))));
+    doc = doc.add(text(ox + 4.0, ty(y1) + 10.0, 10.0, &format!("{:.1}", unit(y1, y_is_t))));
     doc
 }

@@ -3,8 +3,8 @@
 
 use crate::fsio::{parse_toml, read_text, FileError};
 use crate::geom::{Pose2, Vec2};
-use crate::obstacle::{ObstacleMotion, Shape};
 use crate::obstacle::PredictedObstacle;
+use crate::obstacle::{ObstacleMotion, Shape};
 use crate::teb::TebParams;
 use crate::vehicle::{Footprint, Kinematics};
 use serde::{Deserialize, Serialize};
@@ -448,8 +448,20 @@ impl VehicleSpec {
             }
         }
         if let Some(l) = &self.plant_limits {
-            let v = [l.max_vel_x, l.max_vel_x_backwards, l.max_vel_theta, l.acc_lim_x, l.acc_lim_theta, l.max_steer, l.max_steer_rate];
-            if !v.iter().all(|x| x.is_finite() && *x >= 0.0) || l.max_vel_x <= 0.0 || l.acc_lim_x <= 0.0 || l.acc_lim_theta <= 0.0 {
+            let v = [
+                l.max_vel_x,
+                l.max_vel_x_backwards,
+                l.max_vel_theta,
+                l.acc_lim_x,
+                l.acc_lim_theta,
+                l.max_steer,
+                l.max_steer_rate,
+            ];
+            if !v.iter().all(|x| x.is_finite() && *x >= 0.0)
+                || l.max_vel_x <= 0.0
+                || l.acc_lim_x <= 0.0
+                || l.acc_lim_theta <= 0.0
+            {
                 return Err(bad(
                     "vehicle.plant_limits",
                     "finite limits >= 0, with max_vel_x, acc_lim_x and acc_lim_theta > 0",

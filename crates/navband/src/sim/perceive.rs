@@ -7,11 +7,11 @@ use super::world::TrueObstacle;
 use crate::geom::Vec2;
 use crate::map::{Costmap, GridInfo};
 use crate::obstacle::extract::ExtractParams;
+use crate::obstacle::PredictedObstacle;
 use crate::obstacle::{ObstacleMotion, Shape};
 use crate::scenario::file::{PerceptionKind, SimSpec};
-use crate::obstacle::PredictedObstacle;
-use crate::track::perception::{CostmapPerception, PerceivedShape};
 use crate::sim::sensor::{CentroidSensor, CostmapSensor};
+use crate::track::perception::{CostmapPerception, PerceivedShape};
 use crate::track::{Tracker, TrackerParams};
 
 /// Cell side of the perception costmap (m).

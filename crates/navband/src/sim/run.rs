@@ -184,7 +184,13 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
     let goal = sc.goal_pose();
     let start = sc.start_pose();
     let mut plant = Plant::new(sc, costmap)?;
-    let mut nav = Navigator::new(p.clone(), nav_params(sc), kin, sc.vehicle.footprint.clone(), costmap.cloned())?;
+    let mut nav = Navigator::new(
+        p.clone(),
+        nav_params(sc),
+        kin,
+        sc.vehicle.footprint.clone(),
+        costmap.cloned(),
+    )?;
     nav.set_goal(goal)?;
     nav.plan_route(start, 0.0)?;
     let mut perception = Perceiver::new(sim, &[start.pos(), goal.pos()], &plant.truth);
@@ -242,7 +248,11 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
 fn finish(sc: &Scenario, plant: &mut Plant, end: End, mode: Mode, mut stats: NavStats, ms: &[f64]) -> Metrics {
     let (outcome, reason, stop) = match end {
         End::Reached(t) => (Outcome::Reached, format!("goal reached at {t:.2} s"), None),
-        End::Collision(t, c) => (Outcome::Collision, format!("collision at {t:.2} s (clearance {c:.3} m)"), None),
+        End::Collision(t, c) => (
+            Outcome::Collision,
+            format!("collision at {t:.2} s (clearance {c:.3} m)"),
+            None,
+        ),
         End::Stop(why) => {
             if !matches!(mode, Mode::SafeStop(_) | Mode::Escape) {
                 stats.safe_stops += 1;
@@ -252,7 +262,11 @@ fn finish(sc: &Scenario, plant: &mut Plant, end: End, mode: Mode, mut stats: Nav
                 RunStop::TimeLimit { .. } => StopReason::Cancelled,
             });
             match plant.stop(resting) {
-                Some(t) => (Outcome::Collision, format!("collision while stopping at {t:.2} s"), Some(why)),
+                Some(t) => (
+                    Outcome::Collision,
+                    format!("collision while stopping at {t:.2} s"),
+                    Some(why),
+                ),
                 None => (Outcome::SafeStop, why.to_string(), Some(why)),
             }
         }

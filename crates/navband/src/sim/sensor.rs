@@ -2,9 +2,9 @@
 //! centroids with dropouts (and optional clutter), the other rasterises the obstacles into a
 //! costmap with missed and spurious cells.
 
-use crate::track::Detection;
 use crate::geom::Vec2;
 use crate::map::{cost, Costmap};
+use crate::track::Detection;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};

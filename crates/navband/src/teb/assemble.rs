@@ -3,8 +3,8 @@
 //! matrix JᵀJ — what the optimiser's Levenberg-Marquardt iterations solve with.
 
 use super::band::Band;
-use super::problem::Context;
 use super::params::TebParams;
+use super::problem::Context;
 use super::solver::BandMatrix;
 use super::terms::{self, pdt, px, Sink};
 
@@ -130,7 +130,15 @@ impl Scratch {
 
 /// The variables of interval k: x_k y_k θ_k x_k+1 y_k+1 θ_k+1 ΔT_k.
 fn interval_vars(k: usize) -> [usize; 7] {
-    [px(k), px(k) + 1, px(k) + 2, px(k + 1), px(k + 1) + 1, px(k + 1) + 2, pdt(k)]
+    [
+        px(k),
+        px(k) + 1,
+        px(k) + 2,
+        px(k + 1),
+        px(k + 1) + 1,
+        px(k + 1) + 2,
+        pdt(k),
+    ]
 }
 
 /// Velocity, kinematics, time and acceleration terms of every interval.
@@ -169,7 +177,13 @@ fn motion_pass(sink: &mut Sink, band: &Band, ctx: &Context, weights: &[f64], spe
         if k + 2 < n {
             let b0 = px(k);
             let i11: [usize; 11] = std::array::from_fn(|i| b0 + i);
-            add_rates(sink, (r, &rates[k + 1]), (dt, band.dts[k + 1]), i11, &specs.acceleration);
+            add_rates(
+                sink,
+                (r, &rates[k + 1]),
+                (dt, band.dts[k + 1]),
+                i11,
+                &specs.acceleration,
+            );
         }
     }
 }
@@ -179,7 +193,8 @@ fn motion_pass(sink: &mut Sink, band: &Band, ctx: &Context, weights: &[f64], spe
 fn clearance_pass(sink: &mut Sink, band: &Band, ctx: &Context, specs: &Specs, frozen_t: Option<&[f64]>) {
     let p = ctx.params;
     let n = band.len();
-    let reach = p.obstacles.obstacle_association_cutoff_factor * p.obstacles.min_obstacle_dist + ctx.footprint.bounding_radius();
+    let reach = p.obstacles.obstacle_association_cutoff_factor * p.obstacles.min_obstacle_dist
+        + ctx.footprint.bounding_radius();
     let predict = p.obstacles.include_dynamic_obstacles;
     let mut t_k = 0.0;
     for k in 1..n - 1 {
@@ -230,8 +245,8 @@ mod tests {
     use super::*;
     use crate::geom::Pose2;
     use crate::geom::Vec2;
-    use crate::obstacle::{ObstacleMotion, Shape};
     use crate::obstacle::PredictedObstacle;
+    use crate::obstacle::{ObstacleMotion, Shape};
     use rand::{Rng, SeedableRng};
 
     #[allow(clippy::needless_range_loop)]

@@ -57,7 +57,11 @@ pub fn sample(
     for k in 0..b.dts.len() {
         let (a, c) = (b.poses[k], b.poses[k + 1]);
         let dth = normalize_angle(c.theta - a.theta);
-        let turn = if footprint.is_round() { 0.0 } else { dth.abs() / TURN_STEP_RAD };
+        let turn = if footprint.is_round() {
+            0.0
+        } else {
+            dth.abs() / TURN_STEP_RAD
+        };
         let len = a.pos().dist(c.pos());
         let m = match sampling {
             Sampling::Path { step_m } => (len / step_m).max(turn),

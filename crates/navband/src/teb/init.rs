@@ -4,9 +4,9 @@
 //! paper's static scenario). Each blocking obstacle gets a waypoint beside it, on the side the
 //! line already passes, until the polyline is clear.
 
-use crate::obstacle::PredictedObstacle;
 use super::terms::obstacle::clearance;
 use crate::geom::Vec2;
+use crate::obstacle::PredictedObstacle;
 
 /// The largest shortfall of the polyline's clearance, sampled every 5 cm, below each obstacle's
 /// `clears` (m), with the obstacle and segment.

@@ -118,11 +118,12 @@ pub fn figures(
     // One pass over time gives both clearances; frozen moving obstacles need their own.
     let c = sample(b, obstacles, field, footprint, Sampling::Time { dt_s: 0.05 });
     let min_predicted_clearance_m = c.all;
-    let min_clearance_m = if obstacles.iter().any(PredictedObstacle::is_dynamic) && !p.obstacles.include_dynamic_obstacles {
-        sample(b, obstacles, field, footprint, Sampling::Path { step_m: 0.05 }).fixed
-    } else {
-        c.fixed
-    };
+    let min_clearance_m =
+        if obstacles.iter().any(PredictedObstacle::is_dynamic) && !p.obstacles.include_dynamic_obstacles {
+            sample(b, obstacles, field, footprint, Sampling::Path { step_m: 0.05 }).fixed
+        } else {
+            c.fixed
+        };
     Figures {
         max_speed_mps: lim.max_speed,
         max_abs_omega: lim.max_w,
@@ -133,4 +134,3 @@ pub fn figures(
         min_predicted_clearance_m,
     }
 }
-

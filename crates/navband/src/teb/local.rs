@@ -70,7 +70,11 @@ impl LocalPlan {
     /// The candidates other than the selected one.
     pub fn alternatives(&self) -> impl Iterator<Item = &Candidate> {
         let s = self.selected;
-        self.candidates.iter().enumerate().filter(move |(k, _)| *k != s).map(|(_, c)| c)
+        self.candidates
+            .iter()
+            .enumerate()
+            .filter(move |(k, _)| *k != s)
+            .map(|(_, c)| c)
     }
 }
 
@@ -90,7 +94,12 @@ pub(crate) const INFEASIBLE_COST: f64 = 1e6;
 impl LocalPlanner for TebPlanner {
     fn plan_cycle(&mut self, req: &Request, _now_s: f64) -> LocalPlan {
         let plan = self.plan(req);
-        let cost = plan.band.duration() + if plan.status.infeasibility().is_some() { INFEASIBLE_COST } else { 0.0 };
+        let cost = plan.band.duration()
+            + if plan.status.infeasibility().is_some() {
+                INFEASIBLE_COST
+            } else {
+                0.0
+            };
         LocalPlan {
             selected: 0,
             candidates: vec![Candidate {

@@ -24,10 +24,10 @@ pub use band::Band;
 pub use limits::Figures;
 pub use optimizer::OptStats;
 
+pub(crate) use local::INFEASIBLE_COST;
+pub use local::{run_cycles, Budget, Candidate, LocalPlan, LocalPlanner, TimedCycles};
 pub use params::{
     GoalToleranceParams, HomotopyParams, NavbandParams, ObstacleParams, OptimParams, RecoveryParams, RobotParams,
     TebParamError, TebParams, TrajectoryParams,
 };
-pub(crate) use local::INFEASIBLE_COST;
-pub use local::{run_cycles, Budget, Candidate, LocalPlan, LocalPlanner, TimedCycles};
 pub use planner::{Infeasibility, Plan, Request, Status, TebPlanner};

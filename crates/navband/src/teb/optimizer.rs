@@ -3,10 +3,10 @@
 //! [`Workspace`] and are reused across calls.
 
 use super::assemble::{evaluate, Scratch, Stage};
-pub use super::problem::Context;
 use super::band::Band;
+pub use super::problem::Context;
+use super::problem::{fixed_variables, retract};
 use super::solver::BandMatrix;
-use super::terms::{pdt, px};
 use crate::geom::normalize_angle;
 use crate::obstacle::PredictedObstacle;
 
@@ -65,8 +65,30 @@ fn turning_excess(band: &Band, r_min: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Bounds of the damping carried from one cycle to the next.
 const LAMBDA_LO: f64 = 1e-5;
+/// Upper bound of the carried damping.
 const LAMBDA_HI: f64 = 1.0;
+/// Damping of a cold band's first step.
+const LAMBDA_COLD: f64 = 1e-4;
+/// Smallest damping after accepted steps.
+const LAMBDA_MIN: f64 = 1e-9;
+/// Damping factor after an accepted step.
+const LAMBDA_ACCEPTED: f64 = 0.3;
+/// Damping factor after a rejected step.
+const LAMBDA_REJECTED: f64 = 5.0;
+/// Damping factor after a failed factorisation.
+const LAMBDA_SINGULAR: f64 = 10.0;
+/// Damped solves tried per inner iteration before it gives up.
+const MAX_TRIES: usize = 12;
+/// Relative decrease of Σr² below which an inner loop has converged.
+const CONVERGED_RELATIVE: f64 = 1e-4;
+/// Turning-radius excess (relative) that raises its weight: half the status tolerance.
+const TURN_EXCESS: f64 = 0.005;
+/// Growth of the turning-radius weight per outer iteration, and its cap.
+const TURN_WEIGHT_GROWTH: f64 = 10.0;
+/// Cap of the turning-radius weight.
+const TURN_WEIGHT_MAX: f64 = 1e6;
 
 /// Runs teb's outer loop on `band` in place.
 pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats {
@@ -78,7 +100,7 @@ pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats 
     let mut converged = false;
     // Every outer iteration starts from the damping the previous cycle's first one ended with
     // (light damping for a cold band): a warm band then needs few rejected steps.
-    let lambda_start = if ws.lambda0 > 0.0 { ws.lambda0 } else { 1e-4 };
+    let lambda_start = if ws.lambda0 > 0.0 { ws.lambda0 } else { LAMBDA_COLD };
     for outer in 0..ctx.budget.outer {
         let resized = p.trajectory.teb_autosize
             && band.resize(
@@ -105,8 +127,8 @@ pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats 
         // The turning radius is a length residual that teb's weight (1) barely feels; like an
         // augmented-Lagrangian update, its weight grows tenfold after each outer iteration that
         // ends with the radius violated by more than 0.5% (half the tolerance of the status).
-        if ctx.r_min > 0.0 && turning_excess(band, ctx.r_min) > 0.005 {
-            stage.w_turn = (stage.w_turn * 10.0).min(1e6);
+        if ctx.r_min > 0.0 && turning_excess(band, ctx.r_min) > TURN_EXCESS {
+            stage.w_turn = (stage.w_turn * TURN_WEIGHT_GROWTH).min(TURN_WEIGHT_MAX);
             converged = false;
         }
     }
@@ -128,8 +150,9 @@ fn inner_loop(
     let p = ctx.params;
     let n = band.len();
     ws.weights.clear();
-    ws.weights
-        .extend((0..n - 1).map(|k| band.density_weight(k, p.navband.trajectory_density, p.navband.trajectory_density_gain)));
+    ws.weights.extend(
+        (0..n - 1).map(|k| band.density_weight(k, p.navband.trajectory_density, p.navband.trajectory_density_gain)),
+    );
     let dim = 4 * n - 1;
     // teb's behaviour: the pose times of the moving-obstacle terms are fixed for this stage.
     let frozen = !p.navband.dynamic_obstacle_time_derivative && ctx.obstacles.iter().any(PredictedObstacle::is_dynamic);
@@ -160,7 +183,7 @@ fn inner_loop(
             Some((&mut ws.h, &mut ws.g)),
         );
         stats.cost = cost;
-        for fixed in [0, 1, 2, px(n - 1), px(n - 1) + 1, px(n - 1) + 2] {
+        for fixed in fixed_variables(n) {
             ws.h.fix(fixed);
             ws.g[fixed] = 0.0;
         }
@@ -168,12 +191,12 @@ fn inner_loop(
         ws.diag.extend((0..dim).map(|i| ws.h.get(i, i)));
         let mut improved = false;
         let mut converged = false;
-        for _try in 0..12 {
+        for _try in 0..MAX_TRIES {
             ws.h.damp(&ws.diag, *lambda);
             ws.hf.copy_from(&ws.h);
             stats.solves += 1;
             if !ws.hf.cholesky() {
-                *lambda *= 10.0;
+                *lambda *= LAMBDA_SINGULAR;
                 continue;
             }
             ws.delta.clear();
@@ -182,32 +205,23 @@ fn inner_loop(
             // The step's first-order decrease of Σr² is −2 gᵀδ; once even that is below the
             // convergence threshold, more damping cannot find a worthwhile step.
             let first_order = -2.0 * ws.g.iter().zip(&ws.delta).map(|(g, d)| g * d).sum::<f64>();
-            if first_order <= 1e-4 * cost.max(1e-12) {
+            if first_order <= CONVERGED_RELATIVE * cost.max(1e-12) {
                 converged = true;
                 break;
             }
-            ws.trial.clone_from(band);
-            for k in 0..n {
-                let q = &mut ws.trial.poses[k];
-                q.x += ws.delta[px(k)];
-                q.y += ws.delta[px(k) + 1];
-                q.theta = normalize_angle(q.theta + ws.delta[px(k) + 2]);
-                if k + 1 < n {
-                    ws.trial.dts[k] = (ws.trial.dts[k] + ws.delta[pdt(k)]).max(1e-3);
-                }
-            }
+            retract(band, &ws.delta, &mut ws.trial);
             let ft = frozen.then_some(&ws.frozen_t[..]);
             let c = evaluate(&ws.trial, ctx, &ws.weights, stage, ft, &mut ws.scratch, None);
             if c < cost {
                 std::mem::swap(band, &mut ws.trial);
                 stats.cost = c;
                 stats.accepted += 1;
-                *lambda = (*lambda * 0.3).max(1e-9);
+                *lambda = (*lambda * LAMBDA_ACCEPTED).max(LAMBDA_MIN);
                 improved = true;
-                converged = cost - c <= 1e-4 * cost.max(1e-12);
+                converged = cost - c <= CONVERGED_RELATIVE * cost.max(1e-12);
                 break;
             }
-            *lambda *= 5.0;
+            *lambda *= LAMBDA_REJECTED;
         }
         if !improved || converged {
             return true;

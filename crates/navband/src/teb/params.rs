@@ -339,8 +339,6 @@ impl Default for NavbandParams {
     }
 }
 
-
-
 /// A parameter problem, naming the parameter.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TebParamError {
@@ -423,8 +421,14 @@ impl TebParams {
         }
         for (name, v) in [
             ("selection_cost_hysteresis", self.homotopy.selection_cost_hysteresis),
-            ("selection_prefer_initial_plan", self.homotopy.selection_prefer_initial_plan),
-            ("roadmap_graph_area_length_scale", self.homotopy.roadmap_graph_area_length_scale),
+            (
+                "selection_prefer_initial_plan",
+                self.homotopy.selection_prefer_initial_plan,
+            ),
+            (
+                "roadmap_graph_area_length_scale",
+                self.homotopy.roadmap_graph_area_length_scale,
+            ),
             (
                 "max_ratio_detours_duration_best_duration",
                 self.homotopy.max_ratio_detours_duration_best_duration,

@@ -3,14 +3,14 @@
 
 use super::band::Band;
 use super::clearance::{dense_clearance_with, dense_predicted_clearance};
-use super::limits::{figures, Figures};
-use super::retime::{stretch, time_scale};
 use super::init::{detour, encounters, push_out};
+use super::limits::{figures, Figures};
 use super::local::Budget;
 use super::optimizer::{optimize, Context, OptStats, Workspace};
-use crate::obstacle::PredictedObstacle;
 use super::params::TebParams;
+use super::retime::{stretch, time_scale};
 use crate::geom::{Pose2, Vec2};
+use crate::obstacle::PredictedObstacle;
 use crate::vehicle::{Footprint, Kinematics};
 
 /// A planning request: build it with [`Request::new`] and the `with_` methods.
@@ -280,8 +280,11 @@ impl TebPlanner {
         let path: Vec<Vec2> = match req.initial_path {
             Some(path) if path.len() >= 2 => path.to_vec(),
             _ => {
-                let moving_clear =
-                    1.2 * (p.obstacles.dynamic_obstacle_inflation_dist.max(p.obstacles.min_obstacle_dist) + p.optim.penalty_epsilon);
+                let moving_clear = 1.2
+                    * (p.obstacles
+                        .dynamic_obstacle_inflation_dist
+                        .max(p.obstacles.min_obstacle_dist)
+                        + p.optim.penalty_epsilon);
                 let clears: Vec<f64> = req
                     .obstacles
                     .iter()
@@ -295,7 +298,14 @@ impl TebPlanner {
                 detour(req.start.pos(), req.goal.pos(), &at, radius, &clears)
             }
         };
-        let mut b = Band::through(&path, req.start, req.goal, step, p.trajectory.dt_ref, p.trajectory.min_samples);
+        let mut b = Band::through(
+            &path,
+            req.start,
+            req.goal,
+            step,
+            p.trajectory.dt_ref,
+            p.trajectory.min_samples,
+        );
         if let Some(f) = req.field {
             push_out(&mut b, f, radius, clear);
         }

@@ -1,8 +1,13 @@
 //! What the band's optimisation minimises besides the band itself: the parameters, obstacles,
 //! footprint, start velocity, walls and via-points of one planning request (the problem, kept
-//! apart from the solver that minimises it and the assembly that evaluates it).
+//! apart from the solver that minimises it and the assembly that evaluates it), and the seam
+//! that makes a generic Levenberg-Marquardt loop a TEB: which variables are fixed (the start and
+//! goal poses) and how a step is applied to a band (angles wrapped, intervals kept above a floor).
 
+use super::band::Band;
 use super::params::TebParams;
+use super::terms::{pdt, px};
+use crate::geom::normalize_angle;
 use crate::geom::Vec2;
 use crate::obstacle::PredictedObstacle;
 
@@ -29,3 +34,26 @@ pub struct Context<'a> {
     pub budget: super::local::Budget,
 }
 
+/// Shortest interval a step may leave (s).
+const DT_FLOOR_S: f64 = 1e-3;
+
+/// The variables an optimisation of an `n`-pose band keeps fixed: the start and goal poses.
+pub(crate) fn fixed_variables(n: usize) -> [usize; 6] {
+    [0, 1, 2, px(n - 1), px(n - 1) + 1, px(n - 1) + 2]
+}
+
+/// `band` moved by the step `delta` into `out`: poses shifted with their angles wrapped to
+/// (−π, π], intervals kept at least DT_FLOOR_S.
+pub(crate) fn retract(band: &Band, delta: &[f64], out: &mut Band) {
+    out.clone_from(band);
+    let n = band.len();
+    for k in 0..n {
+        let q = &mut out.poses[k];
+        q.x += delta[px(k)];
+        q.y += delta[px(k) + 1];
+        q.theta = normalize_angle(q.theta + delta[px(k) + 2]);
+        if k + 1 < n {
+            out.dts[k] = (out.dts[k] + delta[pdt(k)]).max(DT_FLOOR_S);
+        }
+    }
+}

@@ -31,7 +31,11 @@ pub fn stretch(b: &mut Band, p: &TebParams, v0: (f64, f64), rounds: usize) -> f6
     for _r in 0..rounds {
         let mut changed = false;
         for (k, &(len, dth)) in geo.iter().enumerate() {
-            let vmax = if len < 0.0 { p.robot.max_vel_x_backwards } else { p.robot.max_vel_x };
+            let vmax = if len < 0.0 {
+                p.robot.max_vel_x_backwards
+            } else {
+                p.robot.max_vel_x
+            };
             let need = (len.abs() / (tight * vmax)).max(dth.abs() / (tight * p.robot.max_vel_theta));
             if b.dts[k] < need {
                 b.dts[k] = need;
@@ -109,4 +113,3 @@ pub fn retime(b: &mut Band, p: &TebParams, v0: (f64, f64), tight: f64) {
         b.dts[k] = len[k] / s[k];
     }
 }
-

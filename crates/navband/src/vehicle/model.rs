@@ -4,8 +4,8 @@
 //! whatever is commanded, the vehicle never exceeds them. The simulator's plant steps it with the
 //! plant's limits; the navigator rolls escape commands out through it with the planner's.
 
-use crate::geom::{normalize_angle, Pose2};
 use super::Kinematics;
+use crate::geom::{normalize_angle, Pose2};
 use serde::{Deserialize, Serialize};
 
 /// The vehicle's state.
@@ -44,7 +44,13 @@ pub struct Limits {
 impl Limits {
     /// The limits with the steering angle of `kin`: atan(wheelbase / min_turning_radius) for a
     /// car-like vehicle (steering rate 1 rad/s), π/2 for differential drive.
-    pub fn new(max_vel_x: f64, max_vel_x_backwards: f64, max_vel_theta: f64, acc_lim: (f64, f64), kin: Kinematics) -> Self {
+    pub fn new(
+        max_vel_x: f64,
+        max_vel_x_backwards: f64,
+        max_vel_theta: f64,
+        acc_lim: (f64, f64),
+        kin: Kinematics,
+    ) -> Self {
         let max_steer = match kin {
             Kinematics::CarLike {
                 min_turning_radius,

@@ -110,8 +110,20 @@ pub struct Boundary {
 /// Adds the interior acceleration residuals (variables at `idx`, the 11 of [`linear`]) from the
 /// two intervals' precomputed [`Rates`] and lengths ΔT0, ΔT1 (s).
 #[inline]
-pub fn add_rates(sink: &mut Sink, (r1, r2): (&Rates, &Rates), (dt0, dt1): (f64, f64), idx: [usize; 11], spec: &AccelerationSpec) {
-    let AccelerationSpec { acc, acc_th, eps, w_a, w_th } = *spec;
+pub fn add_rates(
+    sink: &mut Sink,
+    (r1, r2): (&Rates, &Rates),
+    (dt0, dt1): (f64, f64),
+    idx: [usize; 11],
+    spec: &AccelerationSpec,
+) {
+    let AccelerationSpec {
+        acc,
+        acc_th,
+        eps,
+        w_a,
+        w_th,
+    } = *spec;
     // The accelerations are cheap; their Jacobians are built only for an active penalty.
     let sum = dt0 + dt1;
     let (p, dp) = interval(2.0 * (r2.v - r1.v) / sum, -acc, acc, eps);
@@ -130,8 +142,21 @@ pub fn add_rates(sink: &mut Sink, (r1, r2): (&Rates, &Rates), (dt0, dt1): (f64, 
 
 /// Adds a boundary acceleration residual of an interval (variables at `idx`: x0 y0 θ0 x1 y1 θ1 ΔT)
 /// from its precomputed [`Rates`] and length ΔT (s), against the fixed velocity of `end`.
-pub fn add_boundary_rates(sink: &mut Sink, r: &Rates, dt: f64, idx: [usize; 7], end: Boundary, spec: &AccelerationSpec) {
-    let AccelerationSpec { acc, acc_th, eps, w_a, w_th } = *spec;
+pub fn add_boundary_rates(
+    sink: &mut Sink,
+    r: &Rates,
+    dt: f64,
+    idx: [usize; 7],
+    end: Boundary,
+    spec: &AccelerationSpec,
+) {
+    let AccelerationSpec {
+        acc,
+        acc_th,
+        eps,
+        w_a,
+        w_th,
+    } = *spec;
     let Boundary {
         v: v_fixed,
         w: w_fixed,
