@@ -91,7 +91,7 @@ pub fn run(a: Args) -> Outcome {
 
     println!();
     println!("the paper's motion-planning scenarios, closed loop (homotopy TEB at 10 Hz, ground-truth perception)");
-    let runs = navband::eval::paper::closed_loop(&a.out, &mut |name| eprintln!("navband: driving {name}"))?;
+    let runs = navband::report::paper_report::closed_loop(&a.out, &mut |name| eprintln!("navband: driving {name}"))?;
     println!(
         "{:<28} {:>9} {:>10} {:>13} {:>10} {:>12} {:>10}",
         "scenario", "outcome", "time_s", "clearance_m", "path_m", "cycle_med_ms", "safe_stops"
@@ -137,7 +137,7 @@ pub fn run(a: Args) -> Outcome {
             println!("{file}: skipped (run from the repository root)");
             continue;
         }
-        match navband::eval::paper::drive_on_map(&a.out, &path)? {
+        match navband::report::paper_report::drive_on_map(&a.out, &path)? {
             None => println!("{file}: skipped: its map is not there (../shared/data absent)"),
             Some(m) => {
                 println!(
@@ -159,7 +159,7 @@ pub fn run(a: Args) -> Outcome {
             }
         }
     }
-    let rows = navband::eval::paper::write_report(&a.out.join("paper"), 200, &mut |_| {})?;
+    let rows = navband::report::paper_report::write_report(&a.out.join("paper"), 200, &mut |_| {})?;
     println!();
     println!("Table 2 (homotopy planner, 200 warm cycles from the fixed start; the paper's figures in brackets)");
     print!("{}", navband::eval::paper::markdown(&rows));

@@ -21,7 +21,8 @@ pub struct Args {
 /// Runs the subcommand; exit code 1 when a selected band is not feasible.
 pub fn run(a: Args) -> Outcome {
     anyhow::ensure!(a.cycles >= 1, "--cycles: expected at least 1");
-    let rows = navband::eval::paper::write_report(&a.out, a.cycles, &mut |name| eprintln!("navband: paper: {name}"))?;
+    let rows =
+        navband::report::paper_report::write_report(&a.out, a.cycles, &mut |name| eprintln!("navband: paper: {name}"))?;
     if a.json {
         println!("{}", serde_json::to_string(&rows)?);
     } else {

@@ -12,7 +12,7 @@ use std::time::Instant;
 
 fn pct(v: &mut [f64], p: f64) -> f64 {
     v.sort_by(f64::total_cmp);
-    v[((v.len() - 1) as f64 * p).round() as usize]
+    navband::stats::percentile(v, p)
 }
 
 fn main() {

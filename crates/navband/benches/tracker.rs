@@ -36,7 +36,7 @@ fn main() {
         }
     }
     times.sort_by(f64::total_cmp);
-    let q = |p: f64| times[((times.len() - 1) as f64 * p) as usize];
+    let q = |p: f64| navband::stats::percentile(&times, p);
     let confirmed = tracker.confirmed().count();
     println!(
         "tracker, {n} obstacles at 10 Hz, {} timed updates, {confirmed} confirmed tracks at the end",

@@ -277,12 +277,26 @@ pub fn run(e: &Experiment, filter: FilterKind) -> RunReport {
             estimate: est,
         });
     }
-    let skip = ((1.0 / e.dt).ceil() as usize).min(e.steps - 1);
+    let rmse = rmse_of(&series, ((1.0 / e.dt).ceil() as usize).min(e.steps - 1));
+    RunReport {
+        steps: e.steps,
+        dt: e.dt,
+        sigma_a,
+        r,
+        rmse,
+        rejected,
+        diverged_at_s,
+        series,
+    }
+}
+
+/// RMSE of the measurement and of the estimates over `series` after its first `skip` samples.
+fn rmse_of(series: &[Sample], skip: usize) -> Rmse {
     let rms = |f: &dyn Fn(&Sample) -> f64| -> f64 {
         let v: Vec<f64> = series[skip..].iter().map(f).collect();
         (v.iter().map(|d| d * d).sum::<f64>() / v.len() as f64).sqrt()
     };
-    let rmse = Rmse {
+    Rmse {
         measured_pos: [
             rms(&|s| s.measured[0] - s.truth[0]),
             rms(&|s| s.measured[1] - s.truth[1]),
@@ -299,16 +313,6 @@ pub fn run(e: &Experiment, filter: FilterKind) -> RunReport {
             rms(&|s| s.estimate[4] - s.truth[4]),
             rms(&|s| s.estimate[5] - s.truth[5]),
         ],
-    };
-    RunReport {
-        steps: e.steps,
-        dt: e.dt,
-        sigma_a,
-        r,
-        rmse,
-        rejected,
-        diverged_at_s,
-        series,
     }
 }
 

@@ -3,15 +3,11 @@
 //! teb's test_optim set-up) planned with the homotopy-class planner, warm-started over a number
 //! of cycles from the fixed start; a table beside the paper's figures and Fig. 5-style figures.
 
-use crate::fsio::{create_dir, write_file, WriteError};
 use crate::homotopy::HomotopyPlanner;
-use crate::report::band_svg::band_svg;
-use crate::report::xyt_svg::xyt_svg;
 use crate::scenario::file::Scenario;
 use crate::stats::percentile;
 use crate::teb::{run_cycles, LocalPlan};
 use serde::Serialize;
-use std::path::Path;
 
 /// The built-in scenario files: (file name, text).
 pub const SCENARIOS: [(&str, &str); 5] = [
@@ -59,28 +55,6 @@ pub struct Row {
     pub limit_violation: f64,
     /// The paper's states, duration (s) and cycle time (ms), where it gives them.
     pub paper: Option<(usize, f64, f64)>,
-}
-
-/// Why an experiment could not be run or written.
-#[derive(Debug, thiserror::Error)]
-pub enum EvalError {
-    /// A built-in scenario did not parse.
-    #[error(transparent)]
-    Scenario(#[from] crate::scenario::file::ScenarioError),
-    /// Its planner parameters were refused.
-    #[error(transparent)]
-    Params(#[from] crate::teb::TebParamError),
-    /// The simulator refused it.
-    #[error("{file}: {source}")]
-    Sim {
-        /// The scenario.
-        file: String,
-        /// Why.
-        source: crate::sim::SimError,
-    },
-    /// An output could not be written.
-    #[error(transparent)]
-    Write(#[from] WriteError),
 }
 
 /// Runs one scenario for `cycles` warm-started cycles; the row and the last cycle's plan.
@@ -133,100 +107,4 @@ pub fn markdown(rows: &[Row]) -> String {
         );
     }
     s
-}
-
-/// Runs every built-in scenario for `cycles` cycles, writes `dir/table.md`, `dir/table.json`,
-/// and per scenario `dir/NAME-fig5.svg` and `dir/NAME-xyt.svg`; `progress` hears each name.
-pub fn write_report(dir: &Path, cycles: usize, progress: &mut dyn FnMut(&str)) -> Result<Vec<Row>, EvalError> {
-    create_dir(dir)?;
-    let mut rows = Vec::new();
-    for (file, text) in SCENARIOS {
-        let sc = Scenario::parse(Path::new(file), text)?;
-        progress(&sc.name);
-        let (row, out) = run_one(&sc, cycles)?;
-        let obstacles = sc.predicted_obstacles();
-        let alts: Vec<&crate::teb::Band> = out
-            .candidates
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| *i != out.selected)
-            .map(|(_, c)| &c.plan.band)
-            .collect();
-        let best = &out.best().band;
-        let write = |name: String, body: String| {
-            let path = dir.join(name);
-            write_file(&path, body.as_bytes())
-        };
-        write(
-            format!("{}-fig5.svg", sc.name),
-            band_svg(
-                &sc.name,
-                best,
-                &alts,
-                &obstacles,
-                sc.planner.obstacles.min_obstacle_dist,
-            ),
-        )?;
-        write(
-            format!("{}-xyt.svg", sc.name),
-            xyt_svg(&sc.name, best, &alts, &obstacles),
-        )?;
-        rows.push(row);
-    }
-    let md = format!(
-        "# navband: the paper's motion-planning experiments\n\n{} warm-started cycles per scenario, homotopy-class planner (5 classes), teb's default limits.\n\n{}",
-        cycles,
-        markdown(&rows)
-    );
-    write_file(&dir.join("table.md"), md.as_bytes())?;
-    crate::fsio::write_json(&dir.join("table.json"), &rows)?;
-    Ok(rows)
-}
-
-/// The paper's motion-planning scenarios driven closed-loop (static, constant velocity,
-/// constant acceleration, then all three and test_optim): each run's files into `dir/NAME/`
-/// (see [`crate::report::run_report::write_run`]); the metrics in order.
-pub fn closed_loop(dir: &Path, progress: &mut dyn FnMut(&str)) -> Result<Vec<crate::sim::Metrics>, EvalError> {
-    let mut out = Vec::new();
-    for (file, text) in SCENARIOS {
-        let sc = Scenario::parse(Path::new(file), text)?;
-        progress(&sc.name);
-        let log = crate::sim::run(&sc, None).map_err(|source| EvalError::Sim {
-            file: file.to_string(),
-            source,
-        })?;
-        crate::report::run_report::write_run(
-            &dir.join(&sc.name),
-            &log,
-            None,
-            sc.vehicle.footprint.bounding_radius(),
-            sc.planner.obstacles.min_obstacle_dist,
-        )?;
-        out.push(log.metrics);
-    }
-    Ok(out)
-}
-
-/// Drives the scenario file at `path` closed-loop on its map, writing the run's files into
-/// `dir/NAME/`; None (skipped) when its map file is absent (the shared data is not there).
-pub fn drive_on_map(dir: &Path, path: &Path) -> Result<Option<crate::sim::Metrics>, EvalError> {
-    let sc = Scenario::load(path)?;
-    if let Some(m) = &sc.map {
-        if !path.parent().unwrap_or(Path::new(".")).join(m).exists() {
-            return Ok(None);
-        }
-    }
-    let cm = sc.costmap(path)?;
-    let log = crate::sim::run(&sc, cm.as_ref()).map_err(|source| EvalError::Sim {
-        file: path.display().to_string(),
-        source,
-    })?;
-    crate::report::run_report::write_run(
-        &dir.join(&sc.name),
-        &log,
-        cm.as_ref(),
-        sc.vehicle.footprint.bounding_radius(),
-        sc.planner.obstacles.min_obstacle_dist,
-    )?;
-    Ok(Some(log.metrics))
 }

@@ -17,7 +17,7 @@ pub use distance::DistanceField;
 pub use edt::squared_edt;
 pub use error::MapError;
 pub use grid::{GridInfo, OccupancyGrid};
-pub use pgm::{parse_pgm, GrayImage};
+pub use pgm::{parse_pgm, GrayImage, PgmError};
 pub use ros::{load_ros_map, MapMode, RosMapMeta};
 
 use std::path::Path;

@@ -177,7 +177,7 @@ fn read_image(path: &Path) -> Result<GrayImage, MapError> {
         msg,
     };
     if bytes.starts_with(b"P2") || bytes.starts_with(b"P5") {
-        return parse_pgm(&bytes).map_err(img_err);
+        return parse_pgm(&bytes).map_err(|e| img_err(e.to_string()));
     }
     let img = image::load_from_memory(&bytes).map_err(|e| img_err(e.to_string()))?;
     let has_alpha = img.color().has_alpha();

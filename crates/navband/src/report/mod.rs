@@ -1,8 +1,10 @@
-//! Figures: SVG drawings of maps, potentials and paths, and time series of filter experiments.
+//! Figures and reports: SVG drawings of maps, potentials, bands and runs, time series of the
+//! filter experiments, the HTML index and replay, and the files of runs and of the paper's table.
 
 pub mod band_svg;
 pub mod filter_plot;
 pub mod index;
+pub mod paper_report;
 pub mod replay;
 pub mod run_report;
 pub mod run_svg;

@@ -5,26 +5,8 @@
 
 use super::params::TebParams;
 use super::planner::{Plan, Request, TebPlanner};
+pub use super::problem::Budget;
 use std::time::Instant;
-
-/// Iterations of one optimisation: teb's no_outer_iterations × no_inner_iterations.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Budget {
-    /// Outer iterations (resize, re-linearise, adapt weights).
-    pub outer: usize,
-    /// Levenberg-Marquardt iterations per outer iteration.
-    pub inner: usize,
-}
-
-impl Budget {
-    /// The whole budget of `p`.
-    pub fn of(p: &TebParams) -> Self {
-        Self {
-            outer: p.optim.no_outer_iterations,
-            inner: p.optim.no_inner_iterations,
-        }
-    }
-}
 
 /// One candidate band of a cycle.
 #[derive(Debug, Clone)]

@@ -31,7 +31,26 @@ pub struct Context<'a> {
     /// Stop with the best band so far once this instant has passed.
     pub deadline: Option<std::time::Instant>,
     /// Iterations of this optimisation.
-    pub budget: super::local::Budget,
+    pub budget: Budget,
+}
+
+/// Iterations of one optimisation: teb's no_outer_iterations × no_inner_iterations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Budget {
+    /// Outer iterations (resize, re-linearise, adapt weights).
+    pub outer: usize,
+    /// Levenberg-Marquardt iterations per outer iteration.
+    pub inner: usize,
+}
+
+impl Budget {
+    /// The whole budget of `p`.
+    pub fn of(p: &TebParams) -> Self {
+        Self {
+            outer: p.optim.no_outer_iterations,
+            inner: p.optim.no_inner_iterations,
+        }
+    }
 }
 
 /// Shortest interval a step may leave (s).
