@@ -13,9 +13,11 @@ mod escape;
 mod navigator;
 mod params;
 mod progress;
+mod report;
 mod route;
 mod select;
 
 pub use command::{Blockage, Command, Mode, Odometry, StopReason};
-pub use navigator::{Cycle, NavError, NavStats, Navigator};
+pub use navigator::Navigator;
 pub use params::{LocalPlannerKind, NavParams};
+pub use report::{Cycle, NavError, NavStats};

@@ -5,6 +5,7 @@
 use super::command::{xy, Blockage, Command, Mode, Odometry, StopReason};
 use super::params::{LocalPlannerKind, NavParams};
 use super::progress::Progress;
+use super::report::{Cycle, NavError, NavStats};
 use super::route::{narrow_passage, Route};
 use super::select::{choose, Choice, Situation};
 use crate::geom::{normalize_angle, Pose2, Vec2};
@@ -12,7 +13,7 @@ use crate::global::GlobalPlanner;
 use crate::homotopy::HomotopyPlanner;
 use crate::map::{Costmap, DistanceField};
 use crate::obstacle::PredictedObstacle;
-use crate::teb::{run_cycles, LocalPlan, LocalPlanner, Request, TebParamError, TebParams, TebPlanner};
+use crate::teb::{run_cycles, LocalPlan, LocalPlanner, Request, TebParams, TebPlanner};
 use crate::vehicle::{Footprint, Kinematics, Limits, VehicleState};
 use std::time::{Duration, Instant};
 
@@ -20,64 +21,6 @@ use std::time::{Duration, Instant};
 const OPTIMISATION_SHARE: f64 = 0.8;
 /// The robot counts as at rest below this speed (m/s).
 const AT_REST_MPS: f64 = 1e-3;
-
-/// Why a navigator cannot be built or a goal cannot be taken, naming the field.
-#[derive(Debug, thiserror::Error)]
-pub enum NavError {
-    /// Bad planner parameters.
-    #[error("planner: {0}")]
-    Planner(#[from] TebParamError),
-    /// Bad navigator or global planner parameters.
-    #[error("navigator: {0}")]
-    Params(String),
-    /// The goal lies inside a wall of the map.
-    #[error("goal: the goal ({x:.2}, {y:.2}) is inside a wall of the map")]
-    GoalInWall {
-        /// Goal x (m).
-        x: f64,
-        /// Goal y (m).
-        y: f64,
-    },
-    /// No global path from the robot to the goal on the map.
-    #[error("goal: no global path from ({x:.2}, {y:.2}) to the goal on the map")]
-    NoGlobalPath {
-        /// Start x (m).
-        x: f64,
-        /// Start y (m).
-        y: f64,
-    },
-    /// A route was asked for before a goal was set.
-    #[error("goal: no goal set")]
-    NoGoal,
-}
-
-/// Counters over the navigator's life.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct NavStats {
-    /// Planning cycles.
-    pub cycles: usize,
-    /// Cycles whose planning ran past deadline_ms.
-    pub deadline_misses: usize,
-    /// Cycles in which the deadline cut an optimisation short.
-    pub deadline_stops: usize,
-    /// Times the robot entered a safe stop (or an escape).
-    pub safe_stops: usize,
-    /// Times the oscillation recovery reset the candidates.
-    pub oscillation_recoveries: usize,
-    /// Times the shrink-horizon backup set a nearer goal.
-    pub shrink_horizon_backups: usize,
-}
-
-/// What the last cycle planned and chose.
-#[derive(Debug, Clone)]
-pub struct Cycle {
-    /// The local planner's candidates.
-    pub plan: LocalPlan,
-    /// Index of the followed candidate in `plan.candidates`, when a band is followed.
-    pub followed: Option<usize>,
-    /// Wall time of the cycle's planning (ms).
-    pub compute_ms: f64,
-}
 
 /// The navigation controller (module docs: [`crate::nav`]).
 pub struct Navigator {

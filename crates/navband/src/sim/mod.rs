@@ -6,6 +6,7 @@ pub mod batch;
 mod log;
 mod outcome;
 pub mod perceive;
+mod plant;
 pub mod random;
 mod run;
 pub mod sensor;

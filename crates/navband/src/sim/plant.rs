@@ -1,0 +1,130 @@
+//! The simulated plant: the vehicle under the motion model with the plant's limits, the true
+//! obstacles moving by their own motion, and what is measured of them every step (ground-truth
+//! clearance of the footprint from obstacles and walls, path length, limit excess, the log rows).
+
+use super::log::StepRow;
+use super::outcome::SimError;
+use super::world::{self, TrueObstacle};
+use crate::map::{Costmap, DistanceField};
+use crate::nav::{Mode, Odometry};
+use crate::scenario::file::Scenario;
+use crate::teb::TebParams;
+use crate::vehicle::model::{self as vehicle, Limits, VehicleState};
+use crate::vehicle::{Footprint, Kinematics};
+
+/// Ground-truth clearance of the footprint at `pose` from the obstacles and walls (m).
+fn clearance(fp: &Footprint, pose: crate::geom::Pose2, obs: &[TrueObstacle], field: Option<&DistanceField>) -> f64 {
+    let mut c = f64::INFINITY;
+    for o in obs {
+        c = c.min(fp.clearance(pose, &o.shape, o.position).0);
+    }
+    if let Some(f) = field {
+        c = c.min(fp.field_clearance(pose, f).0);
+    }
+    c
+}
+
+/// The simulated world: the vehicle, the true obstacles, and what the run measures of them.
+pub(crate) struct Plant<'a> {
+    pub(crate) kinematics: Kinematics,
+    pub(crate) footprint: &'a Footprint,
+    /// The limits the vehicle model enforces (the plant's, which may differ from the planner's).
+    pub(crate) limits: Limits,
+    /// The planner's limits, against which the driven motion is measured.
+    pub(crate) promised: &'a TebParams,
+    pub(crate) field: Option<DistanceField>,
+    pub(crate) state: VehicleState,
+    pub(crate) truth: Vec<TrueObstacle>,
+    pub(crate) dt: f64,
+    pub(crate) i: usize,
+    pub(crate) steps: Vec<StepRow>,
+    pub(crate) min_clear: f64,
+    pub(crate) path_len: f64,
+    pub(crate) violation: f64,
+}
+
+impl<'a> Plant<'a> {
+    /// The world of `sc` at its start, with the walls of `costmap`; refused when the footprint
+    /// starts in contact.
+    pub(crate) fn new(sc: &'a Scenario, costmap: Option<&Costmap>) -> Result<Self, SimError> {
+        let kin = sc.vehicle.kinematics;
+        let start = sc.start_pose();
+        let mut plant = Plant {
+            kinematics: kin,
+            footprint: &sc.vehicle.footprint,
+            limits: sc.vehicle.plant_limits.unwrap_or_else(|| sc.planner.limits(kin)),
+            promised: &sc.planner,
+            field: costmap.map(|cm| DistanceField::from_costmap(cm, true)),
+            state: VehicleState {
+                pose: start,
+                v: sc.start_velocity[0],
+                omega: sc.start_velocity[1],
+                steer: 0.0,
+            },
+            truth: world::obstacles(sc),
+            dt: sc.sim.step_s,
+            i: 0,
+            steps: Vec::new(),
+            min_clear: f64::INFINITY,
+            path_len: 0.0,
+            violation: 0.0,
+        };
+        plant.min_clear = clearance(plant.footprint, start, &plant.truth, plant.field.as_ref());
+        if plant.min_clear <= 0.0 {
+            return Err(SimError::StartBlocked);
+        }
+        Ok(plant)
+    }
+
+    /// Steps the vehicle under `cmd` and the obstacles by dt; the clearance after the step (m).
+    pub(crate) fn step(&mut self, cmd: (f64, f64), mode: Mode) -> f64 {
+        let t = self.i as f64 * self.dt;
+        let next = vehicle::step(&self.state, cmd, self.dt, self.kinematics, &self.limits);
+        let p = self.promised;
+        let acc = ((next.v - self.state.v) / self.dt).abs();
+        let alpha = ((next.omega - self.state.omega) / self.dt).abs();
+        let ex = |v: f64, l: f64| if l > 0.0 { (v / l - 1.0).max(0.0) } else { 0.0 };
+        self.violation = self
+            .violation
+            .max(ex(next.v, p.robot.max_vel_x))
+            .max(ex(-next.v, p.robot.max_vel_x_backwards))
+            .max(ex(next.omega.abs(), p.robot.max_vel_theta))
+            .max(ex(acc, p.robot.acc_lim_x))
+            .max(ex(alpha, p.robot.acc_lim_theta));
+        self.path_len += next.pose.pos().dist(self.state.pose.pos());
+        self.state = next;
+        world::step(&mut self.truth, t, self.dt);
+        self.i += 1;
+        let c = clearance(self.footprint, self.state.pose, &self.truth, self.field.as_ref());
+        self.steps.push(StepRow {
+            t: self.i as f64 * self.dt,
+            state: self.state,
+            cmd,
+            obstacles: self.truth.iter().map(|o| o.position).collect(),
+            mode,
+            clearance: c,
+        });
+        self.min_clear = self.min_clear.min(c);
+        c
+    }
+
+    pub(crate) fn odometry(&self) -> Odometry {
+        Odometry {
+            pose: self.state.pose,
+            v: self.state.v,
+            omega: self.state.omega,
+        }
+    }
+
+    /// Brings the vehicle to rest within its limits; the time of a collision meanwhile (s).
+    pub(crate) fn stop(&mut self, mode: Mode) -> Option<f64> {
+        let mut n = 0;
+        while (self.state.v.abs() > 1e-6 || self.state.omega.abs() > 1e-6) && n < 10_000 {
+            n += 1;
+            if self.step((0.0, 0.0), mode) <= 0.0 {
+                return Some(self.i as f64 * self.dt);
+            }
+        }
+        None
+    }
+}
