@@ -117,25 +117,18 @@ pub fn add_rates(
     idx: [usize; 11],
     spec: &AccelerationSpec,
 ) {
-    let AccelerationSpec {
-        acc,
-        acc_th,
-        eps,
-        w_a,
-        w_th,
-    } = *spec;
     // The accelerations are cheap; their Jacobians are built only for an active penalty.
     let sum = dt0 + dt1;
-    let (p, dp) = interval(2.0 * (r2.v - r1.v) / sum, -acc, acc, eps);
+    let (p, dp) = interval(2.0 * (r2.v - r1.v) / sum, -spec.acc, spec.acc, spec.eps);
     if p != 0.0 {
         let (_, j) = linear_from(r1, r2, dt0, dt1);
-        let s = w_a.sqrt();
+        let s = spec.w_a.sqrt();
         sink.add(s * p, idx, j.map(|d| s * dp * d));
     }
-    let (p, dp) = interval(2.0 * (r2.w - r1.w) / sum, -acc_th, acc_th, eps);
+    let (p, dp) = interval(2.0 * (r2.w - r1.w) / sum, -spec.acc_th, spec.acc_th, spec.eps);
     if p != 0.0 {
         let (_, ja) = angular_from(r1, r2, dt0, dt1);
-        let s = w_th.sqrt();
+        let s = spec.w_th.sqrt();
         sink.add(s * p, [idx[2], idx[3], idx[6], idx[7], idx[10]], ja.map(|d| s * dp * d));
     }
 }
