@@ -110,7 +110,7 @@ impl GlobalPlanner {
         &self.params
     }
 
-    /// The potential field of the last plan, [`POT_HIGH`] where not reached.
+    /// The potential field of the last plan, [`super::POT_HIGH`] where not reached.
     pub fn potential(&self) -> &[f32] {
         &self.ws.potential
     }
