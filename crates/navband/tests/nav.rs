@@ -166,3 +166,38 @@ fn the_turtlebot_sandbox_with_a_clearance_that_fits_reaches_the_goal() {
     );
     assert!(m.limit_violation <= 0.01, "{}", m.limit_violation);
 }
+
+#[test]
+fn a_plant_that_cannot_follow_its_feasible_band_is_stopped_for_no_progress() {
+    // A plant/model mismatch: the planner believes in 0.4 m/s, the plant's motors give 5 mm/s
+    // (and barely turn). Every band is feasible, yet the robot goes nowhere: after the
+    // no-progress window the navigator gives up instead of commanding for the whole minute.
+    let text = "name = \"stalled\"\nstart = [0.0, 0.0, 0.0]\ngoal = [6.0, 0.0, 0.0]\n\
+                [vehicle]\nfootprint = { type = \"circular\", radius = 0.2 }\n\
+                plant_limits = { max_vel_x = 0.005, max_vel_x_backwards = 0.005, max_vel_theta = 0.01, \
+                acc_lim_x = 0.5, acc_lim_theta = 0.5, max_steer = 1.57, max_steer_rate = 1.0 }\n";
+    let sc = Scenario::parse(Path::new("stalled.toml"), text).unwrap();
+    let m = run(&sc, None).unwrap().metrics;
+    eprintln!("stalled: {} ({})", m.outcome, m.reason);
+    assert_eq!(m.outcome, Outcome::SafeStop, "{}", m.reason);
+    let Some(RunStop::Navigator { at_s, reason }) = m.stop else {
+        panic!("expected the navigator to stop: {:?}", m.stop)
+    };
+    let window = NavParams::default().no_progress_window_s;
+    assert!(at_s >= window && at_s <= window + 1.0, "stopped at {at_s} s");
+    match reason {
+        StopReason::NoProgress {
+            reason: Blockage::Unknown,
+            for_s,
+            ..
+        } => assert_eq!(for_s, window),
+        r => panic!("expected no progress with nothing in the way: {r:?}"),
+    }
+    assert!(m.path_length_m < 0.1, "{}", m.path_length_m);
+    // The driven motion is measured against the planner's limits, which the plant never reaches.
+    assert_eq!(m.limit_violation, 0.0);
+    // A plant_limits table with a bad value is refused by name.
+    let bad = text.replace("max_vel_x = 0.005", "max_vel_x = -1.0");
+    let e = Scenario::parse(Path::new("stalled.toml"), &bad).unwrap_err().to_string();
+    assert!(e.contains("vehicle.plant_limits"), "{e}");
+}
