@@ -198,6 +198,8 @@ fn a_plant_that_cannot_follow_its_feasible_band_is_stopped_for_no_progress() {
     assert_eq!(m.limit_violation, 0.0);
     // A plant_limits table with a bad value is refused by name.
     let bad = text.replace("max_vel_x = 0.005", "max_vel_x = -1.0");
-    let e = Scenario::parse(Path::new("stalled.toml"), &bad).unwrap_err().to_string();
+    let e = Scenario::parse(Path::new("stalled.toml"), &bad)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("vehicle.plant_limits"), "{e}");
 }
