@@ -251,7 +251,7 @@ impl Navigator {
         let rest = if self.local_goal.is_some() {
             None
         } else {
-            self.route.rest(odom.pose.pos())
+            self.route.ahead(odom.pose.pos())
         };
         let t0 = Instant::now();
         let budget = Duration::from_secs_f64(OPTIMISATION_SHARE * self.params.deadline_ms * 1e-3);
@@ -260,7 +260,7 @@ impl Navigator {
             .with_start_vel(odom.v, odom.omega)
             .with_obstacles(obstacles)
             .with_vehicle(self.kinematics, self.footprint.clone())
-            .with_initial_path(rest.as_deref())
+            .with_initial_path(rest)
             .with_field(field)
             .with_deadline(Some(t0 + budget));
         let timed = run_cycles(self.local.as_mut(), &req, now_s, 1);

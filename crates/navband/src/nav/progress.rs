@@ -10,8 +10,9 @@ use std::collections::VecDeque;
 /// Samples of the recent past, one per cycle.
 #[derive(Debug, Default)]
 pub(crate) struct Progress {
-    /// (time (s), distance to the goal (m)) since the last recovery.
-    toward_goal: Vec<(f64, f64)>,
+    /// (time (s), distance to the goal (m)) since the last recovery, over the oscillation
+    /// window and the newest sample before it.
+    toward_goal: VecDeque<(f64, f64)>,
     /// (time (s), pose) over the no-progress window.
     motion: VecDeque<(f64, Pose2)>,
 }
@@ -27,7 +28,11 @@ impl Progress {
     /// distance fell by less than oscillation_distance_m over the last oscillation_window_s
     /// while driving (`in_stop` false). The window then starts anew.
     pub(crate) fn oscillating(&mut self, p: &NavParams, t: f64, to_goal: f64, in_stop: bool) -> bool {
-        self.toward_goal.push((t, to_goal));
+        self.toward_goal.push_back((t, to_goal));
+        // Only the newest sample at least a window old is ever compared: drop the older ones.
+        while self.toward_goal.len() > 2 && t - self.toward_goal[1].0 >= p.oscillation_window_s {
+            self.toward_goal.pop_front();
+        }
         let old = self
             .toward_goal
             .iter()

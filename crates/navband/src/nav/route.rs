@@ -14,6 +14,8 @@ pub(crate) struct Route {
     pub(crate) path: Option<Vec<Vec2>>,
     /// When it was last planned (s).
     pub(crate) planned_s: f64,
+    /// The rest of the path ahead, refilled every cycle (kept to reuse its buffer).
+    ahead: Vec<Vec2>,
 }
 
 impl Route {
@@ -32,13 +34,30 @@ impl Route {
 
     /// The rest of the path from the point nearest to `at`, starting at `at` (m).
     pub(crate) fn rest(&self, at: Vec2) -> Option<Vec<Vec2>> {
-        let pp = self.path.as_ref()?;
+        let mut v = Vec::new();
+        self.rest_into(at, &mut v).then_some(v)
+    }
+
+    /// [`Self::rest`] into the route's own buffer, reused from cycle to cycle.
+    pub(crate) fn ahead(&mut self, at: Vec2) -> Option<&[Vec2]> {
+        let mut v = std::mem::take(&mut self.ahead);
+        let some = self.rest_into(at, &mut v);
+        self.ahead = v;
+        some.then_some(&self.ahead[..])
+    }
+
+    /// Fills `v` with the rest of the path; false without a path.
+    fn rest_into(&self, at: Vec2, v: &mut Vec<Vec2>) -> bool {
+        let Some(pp) = self.path.as_ref() else {
+            return false;
+        };
         let k = (0..pp.len())
             .min_by(|&a, &b| pp[a].dist(at).total_cmp(&pp[b].dist(at)))
             .unwrap_or(0);
-        let mut v = vec![at];
+        v.clear();
+        v.push(at);
         v.extend_from_slice(&pp[(k + 1).min(pp.len() - 1)..]);
-        Some(v)
+        true
     }
 }
 

@@ -92,26 +92,26 @@ pub(crate) fn choose(out: &LocalPlan, s: &Situation) -> Choice {
     let needed = 0.99 * s.params.obstacles.min_obstacle_dist;
     let mut order: Vec<usize> = (0..out.candidates.len()).collect();
     order.sort_by(|&a, &b| out.candidates[a].cost.total_cmp(&out.candidates[b].cost));
-    if let Some(k) = order.iter().copied().find(|&k| {
-        let pl = &out.candidates[k].plan;
-        limits_ok(pl) && s.head_clearance(pl).0 >= needed
-    }) {
+    // Each candidate's head clearance, computed once when first asked for.
+    let mut heads: Vec<Option<(f64, f64)>> = vec![None; out.candidates.len()];
+    let mut head = |k: usize| *heads[k].get_or_insert_with(|| s.head_clearance(&out.candidates[k].plan));
+    if let Some(k) = order
+        .iter()
+        .copied()
+        .find(|&k| limits_ok(&out.candidates[k].plan) && head(k).0 >= needed)
+    {
         return Choice::Follow { k, feasible: false };
     }
     // Nothing keeps the clearance even at its start. Standing still is the safe stop unless an
     // obstacle is coming at the robot: then the candidate that stays farthest from everything
     // over the same horizon, or an escape command when no band gets away.
-    let horizon = out
-        .candidates
-        .iter()
-        .map(|c| s.head_clearance(&c.plan).1)
-        .fold(0.5, f64::max);
+    let horizon = (0..out.candidates.len()).map(|k| head(k).1).fold(0.5, f64::max);
     let stay = s.standing_clearance(horizon);
     let evade = order
         .iter()
         .copied()
         .filter(|&k| limits_ok(&out.candidates[k].plan))
-        .map(|k| (k, s.head_clearance(&out.candidates[k].plan).0))
+        .map(|k| (k, head(k).0))
         .max_by(|a, b| a.1.total_cmp(&b.1));
     let threat = stay < needed;
     let escape = threat.then(|| {

@@ -9,6 +9,7 @@ pub(crate) mod init;
 mod limits;
 mod local;
 mod optimizer;
+mod param_file;
 mod params;
 mod penalty;
 mod planner;
@@ -26,8 +27,9 @@ pub use optimizer::OptStats;
 
 pub(crate) use local::INFEASIBLE_COST;
 pub use local::{run_cycles, Budget, Candidate, LocalPlan, LocalPlanner, TimedCycles};
+pub use param_file::TebParamError;
 pub use params::{
     GoalToleranceParams, HomotopyParams, NavbandParams, ObstacleParams, OptimParams, RecoveryParams, RobotParams,
-    TebParamError, TebParams, TrajectoryParams,
+    TebParams, TrajectoryParams,
 };
 pub use planner::{Infeasibility, Plan, Request, Status, TebPlanner};

@@ -246,7 +246,7 @@ pub struct TebPlanner {
 
 impl TebPlanner {
     /// A planner with validated parameters.
-    pub fn new(params: TebParams) -> Result<Self, super::params::TebParamError> {
+    pub fn new(params: TebParams) -> Result<Self, super::param_file::TebParamError> {
         params.validate("parameters")?;
         Ok(Self {
             params,

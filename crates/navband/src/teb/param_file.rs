@@ -1,0 +1,195 @@
+//! Checking and reading TEB parameters: every value against its domain (the error names the
+//! parameter and where it came from), and a teb ROS parameter YAML (`TebLocalPlannerROS:`
+//! namespace or top level) loaded as is — keys navband does not use are reported, not dropped.
+
+use super::params::TebParams;
+
+/// A parameter problem, naming the parameter.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TebParamError {
+    /// A value outside its domain.
+    #[error("{source_name}: parameter `{name}`: expected {expected}, found {found}")]
+    Invalid {
+        /// Where the parameters came from.
+        source_name: String,
+        /// The parameter.
+        name: &'static str,
+        /// Its domain.
+        expected: &'static str,
+        /// The value.
+        found: String,
+    },
+    /// The YAML could not be read.
+    #[error("{source_name}: {msg}")]
+    Yaml {
+        /// Where the parameters came from.
+        source_name: String,
+        /// The parser's message.
+        msg: String,
+    },
+}
+
+impl TebParams {
+    /// The vehicle limits these parameters promise, for the motion model of `kin` (m/s, rad/s,
+    /// m/s², rad/s²).
+    pub fn limits(&self, kin: crate::vehicle::Kinematics) -> crate::vehicle::Limits {
+        crate::vehicle::Limits::new(
+            self.robot.max_vel_x,
+            self.robot.max_vel_x_backwards,
+            self.robot.max_vel_theta,
+            (self.robot.acc_lim_x, self.robot.acc_lim_theta),
+            kin,
+        )
+    }
+
+    /// Checks every value; `source_name` names the origin in errors.
+    pub fn validate(&self, source_name: &str) -> Result<(), TebParamError> {
+        let bad = |name, expected, found: f64| {
+            Err(TebParamError::Invalid {
+                source_name: source_name.into(),
+                name,
+                expected,
+                found: found.to_string(),
+            })
+        };
+        let pos = |v: f64| v.is_finite() && v > 0.0;
+        let nonneg = |v: f64| v.is_finite() && v >= 0.0;
+        for (name, v) in [
+            ("dt_ref", self.trajectory.dt_ref),
+            ("max_vel_x", self.robot.max_vel_x),
+            ("max_vel_theta", self.robot.max_vel_theta),
+            ("acc_lim_x", self.robot.acc_lim_x),
+            ("acc_lim_theta", self.robot.acc_lim_theta),
+        ] {
+            if !pos(v) {
+                return bad(name, "a positive number", v);
+            }
+        }
+        for (name, v) in [
+            ("dt_hysteresis", self.trajectory.dt_hysteresis),
+            ("max_vel_x_backwards", self.robot.max_vel_x_backwards),
+            ("min_turning_radius", self.robot.min_turning_radius),
+            ("min_obstacle_dist", self.obstacles.min_obstacle_dist),
+            ("inflation_dist", self.obstacles.inflation_dist),
+            ("penalty_epsilon", self.optim.penalty_epsilon),
+            ("trajectory_density_gain", self.navband.trajectory_density_gain),
+            ("weight_optimaltime", self.optim.weight_optimaltime),
+            ("weight_obstacle", self.optim.weight_obstacle),
+            ("selection_obst_cost_scale", self.homotopy.selection_obst_cost_scale),
+            ("switching_blocking_period", self.homotopy.switching_blocking_period),
+            ("roadmap_graph_area_width", self.homotopy.roadmap_graph_area_width),
+            ("obstacle_keypoint_offset", self.homotopy.obstacle_keypoint_offset),
+        ] {
+            if !nonneg(v) {
+                return bad(name, "a finite number >= 0", v);
+            }
+        }
+        for (name, v) in [
+            ("selection_cost_hysteresis", self.homotopy.selection_cost_hysteresis),
+            (
+                "selection_prefer_initial_plan",
+                self.homotopy.selection_prefer_initial_plan,
+            ),
+            (
+                "roadmap_graph_area_length_scale",
+                self.homotopy.roadmap_graph_area_length_scale,
+            ),
+            (
+                "max_ratio_detours_duration_best_duration",
+                self.homotopy.max_ratio_detours_duration_best_duration,
+            ),
+        ] {
+            if !pos(v) {
+                return bad(name, "a positive number", v);
+            }
+        }
+        if self.homotopy.max_number_classes == 0 {
+            return bad("max_number_classes", "at least 1", 0.0);
+        }
+        if self.navband.parked_replan_period == 0 {
+            return bad("parked_replan_period", "at least 1", 0.0);
+        }
+        if self.trajectory.dt_hysteresis >= self.trajectory.dt_ref {
+            return bad("dt_hysteresis", "less than dt_ref", self.trajectory.dt_hysteresis);
+        }
+        if self.trajectory.min_samples < 2 || self.trajectory.max_samples < self.trajectory.min_samples {
+            return bad(
+                "min_samples",
+                "at least 2 and at most max_samples",
+                self.trajectory.min_samples as f64,
+            );
+        }
+        if self.optim.no_inner_iterations == 0 || self.optim.no_outer_iterations == 0 {
+            return bad("no_inner_iterations", "at least 1 (and no_outer_iterations too)", 0.0);
+        }
+        if self.optim.penalty_epsilon * 2.0 >= self.robot.max_vel_x.min(self.robot.max_vel_theta) {
+            return bad(
+                "penalty_epsilon",
+                "below half of max_vel_x and max_vel_theta",
+                self.optim.penalty_epsilon,
+            );
+        }
+        Ok(())
+    }
+
+    /// Reads teb parameters from a ROS parameter YAML (under `TebLocalPlannerROS:` or at the top
+    /// level) over `self`; returns the keys that navband does not use.
+    pub fn merge_yaml(&mut self, source_name: &str, text: &str) -> Result<Vec<String>, TebParamError> {
+        let yaml_err = |msg: String| TebParamError::Yaml {
+            source_name: source_name.into(),
+            msg,
+        };
+        let doc: serde_json::Value = serde_saphyr::from_str(text).map_err(|e| yaml_err(e.to_string()))?;
+        let map = match doc.get("TebLocalPlannerROS") {
+            Some(inner) => inner.clone(),
+            None => doc,
+        };
+        let serde_json::Value::Object(map) = map else {
+            return Err(yaml_err("expected a mapping of parameter names to values".into()));
+        };
+        let mut current = serde_json::to_value(&*self).map_err(|e| yaml_err(e.to_string()))?;
+        let known = current
+            .as_object()
+            .map(|o| o.keys().cloned().collect::<Vec<_>>())
+            .unwrap_or_default();
+        let mut unknown = Vec::new();
+        for (k, v) in map {
+            if known.contains(&k) {
+                current[&k] = v;
+            } else {
+                unknown.push(k);
+            }
+        }
+        *self = serde_json::from_value(current).map_err(|e| yaml_err(format!("bad parameter value: {e}")))?;
+        self.validate(source_name)?;
+        unknown.sort();
+        Ok(unknown)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ros_yaml_loads_and_reports_unknown_keys() {
+        let mut p = TebParams::default();
+        let unknown = p
+            .merge_yaml(
+                "teb.yaml",
+                "TebLocalPlannerROS:\n  max_vel_x: 0.6\n  odom_topic: odom\n  dt_ref: 0.25\n  enable_homotopy_class_planning: true\n",
+            )
+            .unwrap();
+        assert_eq!(p.robot.max_vel_x, 0.6);
+        assert_eq!(p.trajectory.dt_ref, 0.25);
+        assert_eq!(unknown, vec!["enable_homotopy_class_planning", "odom_topic"]);
+        let e = TebParams::default()
+            .merge_yaml("teb.yaml", "max_vel_x: -1\n")
+            .unwrap_err();
+        assert!(e.to_string().contains("max_vel_x"), "{e}");
+        let e = TebParams::default()
+            .merge_yaml("teb.yaml", "max_vel_x: fast\n")
+            .unwrap_err();
+        assert!(e.to_string().contains("teb.yaml"), "{e}");
+    }
+}
