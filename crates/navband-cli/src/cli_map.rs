@@ -2,7 +2,7 @@
 
 use anyhow::{bail, Context};
 use navband::geom::Pose2;
-use navband::map::{self, movingai, Costmap, CostmapParams};
+use navband::map::{Costmap, MapFile};
 use std::path::Path;
 
 /// Costmap options (costmap_2d names).
@@ -23,40 +23,25 @@ pub struct CostmapArgs {
 pub struct LoadedMap {
     /// The costmap the planner runs on.
     pub costmap: Costmap,
-    /// For a MovingAI map, its height: coordinates are benchmark cells (y down).
-    pub movingai_height: Option<usize>,
+    /// The file's grid and its user coordinates.
+    pub file: MapFile,
 }
 
 impl LoadedMap {
     /// Converts a user coordinate (metres, or benchmark cells for MovingAI) to a world pose.
     pub fn to_world(&self, p: Pose2) -> Pose2 {
-        match self.movingai_height {
-            Some(h) => Pose2::new(p.x + 0.5, h as f64 - p.y - 0.5, -p.theta),
-            None => p,
-        }
+        self.file.to_world(p)
     }
     /// Converts a world pose back to user coordinates.
     pub fn to_user(&self, p: Pose2) -> Pose2 {
-        match self.movingai_height {
-            Some(h) => Pose2::new(p.x - 0.5, h as f64 - p.y - 0.5, -p.theta),
-            None => p,
-        }
+        self.file.to_user(p)
     }
 }
 
 /// Loads `path` and builds its costmap.
 pub fn load(path: &Path, c: &CostmapArgs) -> anyhow::Result<LoadedMap> {
-    let is_movingai = path.extension().is_some_and(|e| e == "map");
-    let grid = map::load_map(path)?;
-    let mut p = if is_movingai {
-        CostmapParams {
-            robot_radius: 0.0,
-            inflation_radius: 0.0,
-            ..CostmapParams::default()
-        }
-    } else {
-        CostmapParams::default()
-    };
+    let file = MapFile::load(path)?;
+    let mut p = file.default_costmap_params();
     if let Some(v) = c.robot_radius {
         p.robot_radius = v;
     }
@@ -67,14 +52,9 @@ pub fn load(path: &Path, c: &CostmapArgs) -> anyhow::Result<LoadedMap> {
         p.cost_scaling_factor = v;
     }
     p.validate(Path::new("command line"))?;
-    let movingai_height = if is_movingai {
-        Some(movingai::load_map(path)?.height)
-    } else {
-        None
-    };
     Ok(LoadedMap {
-        costmap: Costmap::from_occupancy(&grid, &p),
-        movingai_height,
+        costmap: Costmap::from_occupancy(&file.grid, &p),
+        file,
     })
 }
 

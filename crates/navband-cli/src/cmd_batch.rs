@@ -3,8 +3,7 @@
 
 use crate::Outcome;
 use anyhow::Context;
-use navband::scenario::file::Scenario;
-use navband::sim::batch::{run_all, summarize, Job};
+use navband::sim::batch::{self, Job};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -40,44 +39,13 @@ pub struct Args {
 
 /// Runs the subcommand; exit code 1 when a run collided or a scenario was rejected.
 pub fn run(a: Args) -> Outcome {
-    let jobs: Vec<Job> = match (&a.dir, a.random) {
-        (Some(dir), None) => {
-            let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-                .with_context(|| format!("{}: cannot read the folder", dir.display()))?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-                .collect();
-            files.sort();
-            let mut out = Vec::new();
-            for f in files {
-                let text = std::fs::read_to_string(&f).with_context(|| format!("cannot read {}", f.display()))?;
-                // Filter-experiment files (kf-*.toml) have another schema; skip them.
-                if text
-                    .lines()
-                    .any(|l| l.trim_start().starts_with("[filter]") || l.trim_start().starts_with("[truth]"))
-                {
-                    continue;
-                }
-                let sc = Scenario::parse(&f, &text)?;
-                let cm = sc.costmap(&f)?;
-                out.push((sc, cm));
-            }
-            out
-        }
-        (None, Some(n)) => (0..n)
-            .map(|i| (navband::sim::random::scenario(a.seed, i), None))
-            .collect(),
+    let mut jobs: Vec<Job> = match (&a.dir, a.random) {
+        (Some(dir), None) => batch::load_dir(dir)?,
+        (None, Some(n)) => batch::random_jobs(a.seed, n),
         _ => anyhow::bail!("give either a folder of scenarios or --random N"),
     };
-    let mut jobs = jobs;
     if let Some(d) = a.deadline_ms {
-        anyhow::ensure!(
-            d.is_finite() && d > 0.0,
-            "--deadline-ms: expected a positive number of milliseconds"
-        );
-        for (sc, _) in &mut jobs {
-            sc.sim.deadline_ms = d;
-        }
+        batch::set_deadline(&mut jobs, d).context("--deadline-ms")?;
     }
     let bar = if std::io::stderr().is_terminal() {
         let b = indicatif::ProgressBar::new(jobs.len() as u64);
@@ -89,33 +57,10 @@ pub fn run(a: Args) -> Outcome {
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let metrics = run_all(&jobs, a.jobs, &|| bar.inc(1));
+    let metrics = batch::run_all(&jobs, a.jobs, &|| bar.inc(1));
     bar.finish_and_clear();
-    let summary = summarize(&metrics);
-    std::fs::create_dir_all(a.out.join("failed")).with_context(|| format!("{}: cannot create", a.out.display()))?;
-    navband::fsio::write_atomic(
-        &a.out.join("summary.json"),
-        serde_json::to_string_pretty(&summary)?.as_bytes(),
-    )?;
-    navband::fsio::write_atomic(
-        &a.out.join("runs.json"),
-        serde_json::to_string_pretty(&metrics)?.as_bytes(),
-    )?;
-    if a.keep_all {
-        std::fs::create_dir_all(a.out.join("scenarios"))?;
-    }
-    for ((sc, _), m) in jobs.iter().zip(&metrics) {
-        let failed = !m.reached_goal || m.collision;
-        for (keep, sub) in [(failed, "failed"), (a.keep_all, "scenarios")] {
-            if !keep {
-                continue;
-            }
-            let f = a.out.join(sub).join(format!("{}.toml", sc.name));
-            let mut text = format!("# {}: {} — {}\n", sc.name, m.outcome, m.reason);
-            text += &toml::to_string(sc).context("cannot write the scenario as TOML")?;
-            navband::fsio::write_atomic(&f, text.as_bytes())?;
-        }
-    }
+    let summary = batch::summarize(&metrics);
+    batch::write_outputs(&a.out, &jobs, &metrics, a.keep_all)?;
     if a.json {
         println!("{}", serde_json::to_string(&summary)?);
     } else {

@@ -1,7 +1,7 @@
 //! Order statistics of measured samples (cycle times, errors): the one percentile rule every
 //! report and benchmark uses.
 
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize};
 
 /// The `p`-quantile (0 ≤ p ≤ 1) of ascending `sorted` samples: the sample at the nearest rank
 /// round((n − 1) · p); 0 for no samples.
@@ -13,16 +13,25 @@ pub fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[k]
 }
 
+/// Reads a number written by serde_json, where NaN becomes `null`, back as NaN.
+pub fn nan_from_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
 /// Median, 90th and 99th percentile and largest of a set of times (ms).
-#[derive(Debug, Clone, Copy, Serialize, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Default)]
 pub struct Summary {
     /// Median.
+    #[serde(deserialize_with = "nan_from_null")]
     pub median: f64,
     /// 90th percentile.
+    #[serde(deserialize_with = "nan_from_null")]
     pub p90: f64,
     /// 99th percentile.
+    #[serde(deserialize_with = "nan_from_null")]
     pub p99: f64,
     /// Largest.
+    #[serde(deserialize_with = "nan_from_null")]
     pub max: f64,
 }
 

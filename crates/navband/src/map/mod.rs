@@ -11,6 +11,7 @@ mod grid;
 pub mod movingai;
 mod pgm;
 mod ros;
+mod user;
 
 pub use costmap::{cost, Costmap, CostmapParams};
 pub use distance::DistanceField;
@@ -19,6 +20,7 @@ pub use error::MapError;
 pub use grid::{GridInfo, OccupancyGrid};
 pub use pgm::{parse_pgm, GrayImage, PgmError};
 pub use ros::{load_ros_map, MapMode, RosMapMeta};
+pub use user::MapFile;
 
 use std::path::Path;
 

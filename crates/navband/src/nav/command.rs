@@ -3,7 +3,7 @@
 
 use crate::geom::{Pose2, Vec2};
 use crate::teb::Infeasibility;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The robot's measured state: pose (m, rad), forward speed v (m/s) and turn rate ω (rad/s).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -17,7 +17,7 @@ pub struct Odometry {
 }
 
 /// What blocks a robot that makes no progress, when it can be known.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Blockage {
     /// The passage ahead on the path is narrower than the band needs: 2 × (min_obstacle_dist +
@@ -52,7 +52,7 @@ impl std::fmt::Display for Blockage {
 }
 
 /// Why the navigator commands a stop.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum StopReason {
     /// No goal has been set.

@@ -14,8 +14,10 @@ pub enum LocalPlannerKind {
     Homotopy,
 }
 
-/// Navigator settings. Units: s, m, rad, Hz, ms.
-#[derive(Debug, Clone, PartialEq)]
+/// Navigator settings. Units: s, m, rad, Hz, ms. Read by name (`deadline_ms`, `global_rate`, ...;
+/// the global planner's under `global`), unknown names refused.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct NavParams {
     /// The local planner.
     pub local_planner: LocalPlannerKind,

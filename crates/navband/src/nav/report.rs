@@ -34,7 +34,7 @@ pub enum NavError {
 }
 
 /// Counters over the navigator's life.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 pub struct NavStats {
     /// Planning cycles.
     pub cycles: usize,

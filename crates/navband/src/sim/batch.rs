@@ -4,10 +4,13 @@
 use super::log::Metrics;
 use super::outcome::Outcome;
 use super::run::run;
+use crate::fsio::{self, WriteError};
 use crate::map::Costmap;
 use crate::scenario::file::Scenario;
+use crate::scenario::file::ScenarioError;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::path::{Path, PathBuf};
 
 /// The summary of a batch. Every field but `cycle_ms_p99` is reproducible: the same scenarios
 /// give the same values whatever `jobs` is.
@@ -29,6 +32,121 @@ pub struct Summary {
 
 /// A scenario and its map, ready to run.
 pub type Job = (Scenario, Option<Costmap>);
+
+/// Why a batch could not be set up or its results not written.
+#[derive(Debug, thiserror::Error)]
+pub enum BatchError {
+    /// The folder of scenarios could not be listed.
+    #[error("{}: cannot read the folder: {source}", path.display())]
+    Folder {
+        /// The folder.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A scenario file is unusable.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// An output file could not be written.
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    /// A compute deadline override outside its domain.
+    #[error("deadline_ms: expected a positive number of milliseconds, found {0}")]
+    Deadline(f64),
+    /// A scenario could not be written back as TOML.
+    #[error("{name}: cannot write the scenario as TOML: {msg}")]
+    Toml {
+        /// The scenario.
+        name: String,
+        /// The serialiser's message.
+        msg: String,
+    },
+}
+
+/// The scenario files of `dir` that a batch runs: every `*.toml`, sorted by name, except the
+/// filter-experiment files (kf-*.toml: no `goal`, a `[motion]` table). A file that is not valid
+/// TOML is kept, so that loading it reports the error.
+pub fn scenario_files(dir: &Path) -> Result<Vec<PathBuf>, BatchError> {
+    let entries = std::fs::read_dir(dir).map_err(|source| BatchError::Folder {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    let mut out = Vec::new();
+    for f in files {
+        let text = fsio::read_text(&f).map_err(ScenarioError::from)?;
+        let experiment = text
+            .parse::<toml::Table>()
+            .is_ok_and(|t| !t.contains_key("goal") && t.contains_key("motion"));
+        if !experiment {
+            out.push(f);
+        }
+    }
+    Ok(out)
+}
+
+/// Every scenario of [`scenario_files`] with its map.
+pub fn load_dir(dir: &Path) -> Result<Vec<Job>, BatchError> {
+    let mut jobs = Vec::new();
+    for f in scenario_files(dir)? {
+        let sc = Scenario::load(&f)?;
+        let cm = sc.costmap(&f)?;
+        jobs.push((sc, cm));
+    }
+    Ok(jobs)
+}
+
+/// `n` seeded random scenarios (`sim::random::scenario(seed, i)`, i = 0 .. n), without maps.
+pub fn random_jobs(seed: u64, n: u64) -> Vec<Job> {
+    (0..n).map(|i| (super::random::scenario(seed, i), None)).collect()
+}
+
+/// Sets every job's compute deadline per cycle (ms); a long one makes runs reproducible on a
+/// loaded machine.
+pub fn set_deadline(jobs: &mut [Job], ms: f64) -> Result<(), BatchError> {
+    if !(ms.is_finite() && ms > 0.0) {
+        return Err(BatchError::Deadline(ms));
+    }
+    for (sc, _) in jobs {
+        sc.sim.deadline_ms = ms;
+    }
+    Ok(())
+}
+
+/// Whether a run counts as failed: the goal not reached, or a collision.
+pub fn is_failure(m: &Metrics) -> bool {
+    !m.reached_goal || m.collision
+}
+
+/// Writes a batch's files into `out`: `summary.json`, `runs.json`, each failing scenario as
+/// `failed/NAME.toml` (replayable with `navband run`, its outcome in the first line) and, with
+/// `keep_all`, every scenario as `scenarios/NAME.toml`. Each file is written whole or not at all.
+pub fn write_outputs(out: &Path, jobs: &[Job], metrics: &[Metrics], keep_all: bool) -> Result<(), BatchError> {
+    fsio::create_dir(&out.join("failed"))?;
+    fsio::write_json(&out.join("summary.json"), &summarize(metrics))?;
+    fsio::write_json(&out.join("runs.json"), &metrics)?;
+    if keep_all {
+        fsio::create_dir(&out.join("scenarios"))?;
+    }
+    for ((sc, _), m) in jobs.iter().zip(metrics) {
+        for (keep, sub) in [(is_failure(m), "failed"), (keep_all, "scenarios")] {
+            if !keep {
+                continue;
+            }
+            let body = toml::to_string(sc).map_err(|e| BatchError::Toml {
+                name: sc.name.clone(),
+                msg: e.to_string(),
+            })?;
+            let text = format!("# {}: {} — {}\n{body}", sc.name, m.outcome, m.reason);
+            fsio::write_file(&out.join(sub).join(format!("{}.toml", sc.name)), text.as_bytes())?;
+        }
+    }
+    Ok(())
+}
 
 /// Runs every job on a pool of `jobs` threads (0: rayon's default); `tick` is called after
 /// each run. A scenario the simulator rejects counts as failed with its error as the reason.
@@ -88,8 +206,40 @@ pub fn summarize(metrics: &[Metrics]) -> Summary {
         cycle_ms_p99: metrics.iter().map(|m| m.cycle_ms.p99).fold(0.0, f64::max),
         failed_seeds: metrics
             .iter()
-            .filter(|m| !m.reached_goal || m.collision)
+            .filter(|m| is_failure(m))
             .map(|m| m.scenario.clone())
             .collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_folder_runs_its_scenarios_not_the_filter_experiments() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+        let files = scenario_files(&dir).unwrap();
+        let names: Vec<String> = files
+            .iter()
+            .filter_map(|f| f.file_stem().map(|s| s.to_string_lossy().into_owned()))
+            .collect();
+        assert!(names.contains(&"paper-all".to_string()), "{names:?}");
+        assert!(names.iter().all(|n| !n.starts_with("kf-")), "{names:?}");
+        let mut sorted = names.clone();
+        sorted.sort();
+        assert_eq!(names, sorted);
+    }
+
+    #[test]
+    fn metrics_read_back_from_their_json_with_nan_as_null() {
+        let sc = super::super::random::scenario(1, 0);
+        let m = failed(&sc, "rejected for the test");
+        let text = serde_json::to_string(&vec![m.clone()]).unwrap();
+        assert!(text.contains("\"min_clearance_m\":null"), "{text}");
+        let back: Vec<Metrics> = serde_json::from_str(&text).unwrap();
+        assert!(back[0].min_clearance_m.is_nan());
+        assert_eq!(summarize(&back), summarize(&[m]));
+        assert!(set_deadline(&mut [], f64::INFINITY).is_err());
     }
 }

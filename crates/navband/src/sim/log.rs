@@ -7,13 +7,13 @@ use crate::nav::Mode;
 use crate::obstacle::Shape;
 use crate::stats::Summary;
 use crate::vehicle::VehicleState;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt::Write;
 
 /// The figures of a run (`metrics.json`). Every field but `cycle_ms` is a function of the
 /// scenario alone — the same scenario gives the same values — as long as `deadline_stops` is 0
 /// (cycle_ms is measured wall time; a deadline cuts work at a wall-clock instant).
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Metrics {
     /// Scenario name.
     pub scenario: String,
@@ -28,6 +28,7 @@ pub struct Metrics {
     /// Whether the footprint touched an obstacle or a wall.
     pub collision: bool,
     /// Smallest ground-truth clearance over the run (m).
+    #[serde(deserialize_with = "crate::stats::nan_from_null")]
     pub min_clearance_m: f64,
     /// Time to the goal (s), when reached.
     pub time_to_goal_s: Option<f64>,

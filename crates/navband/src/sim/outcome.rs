@@ -1,10 +1,10 @@
 //! How a run ends and why a scenario cannot run: typed, serialised to stable snake_case names.
 
 use crate::nav::{NavError, StopReason};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// How a run ended (`metrics.json` field `outcome`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
     /// Within xy_goal_tolerance and yaw_goal_tolerance of the goal.
@@ -36,7 +36,7 @@ impl std::fmt::Display for Outcome {
 }
 
 /// Why a run that did not reach the goal stopped (`metrics.json` field `stop`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum RunStop {
     /// sim.max_time_s passed.

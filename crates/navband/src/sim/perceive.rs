@@ -77,17 +77,7 @@ impl Perceiver {
                 let circles: Vec<(Vec2, f64)> = truth.iter().map(|o| (o.position, o.radius())).collect();
                 let scan = sensor.scan(&circles);
                 tracker.update(dt, &scan);
-                tracker
-                    .confirmed()
-                    .map(|tr| {
-                        let shape = Shape::Circle { radius: tr.radius };
-                        if tr.moving {
-                            PredictedObstacle::moving(shape, cv(tr.position(), tr.velocity()))
-                        } else {
-                            PredictedObstacle::fixed(shape, tr.position())
-                        }
-                    })
-                    .collect()
+                tracker.confirmed().map(|tr| tr.predicted_obstacle()).collect()
             }
             Self::Costmap(base, sensor, perception) => {
                 // A point obstacle still covers a few cells of the scan.

@@ -135,6 +135,16 @@ impl TebParams {
     /// Reads teb parameters from a ROS parameter YAML (under `TebLocalPlannerROS:` or at the top
     /// level) over `self`; returns the keys that navband does not use.
     pub fn merge_yaml(&mut self, source_name: &str, text: &str) -> Result<Vec<String>, TebParamError> {
+        let map = Self::yaml_entries(source_name, text)?;
+        self.merge_map(source_name, map)
+    }
+
+    /// The entries of a teb ROS parameter YAML (under `TebLocalPlannerROS:` or at the top level),
+    /// unchecked: every key the file sets, with its value.
+    pub fn yaml_entries(
+        source_name: &str,
+        text: &str,
+    ) -> Result<serde_json::Map<String, serde_json::Value>, TebParamError> {
         let yaml_err = |msg: String| TebParamError::Yaml {
             source_name: source_name.into(),
             msg,
@@ -144,10 +154,24 @@ impl TebParams {
             Some(inner) => inner.clone(),
             None => doc,
         };
-        let serde_json::Value::Object(map) = map else {
-            return Err(yaml_err("expected a mapping of parameter names to values".into()));
+        match map {
+            serde_json::Value::Object(map) => Ok(map),
+            _ => Err(yaml_err("expected a mapping of parameter names to values".into())),
+        }
+    }
+
+    /// Sets the parameters named in `map` (teb's flat names) over `self` and checks the result;
+    /// returns the names that navband does not use, sorted. `self` is unchanged on error.
+    pub fn merge_map(
+        &mut self,
+        source_name: &str,
+        map: serde_json::Map<String, serde_json::Value>,
+    ) -> Result<Vec<String>, TebParamError> {
+        let err = |msg: String| TebParamError::Yaml {
+            source_name: source_name.into(),
+            msg,
         };
-        let mut current = serde_json::to_value(&*self).map_err(|e| yaml_err(e.to_string()))?;
+        let mut current = serde_json::to_value(&*self).map_err(|e| err(e.to_string()))?;
         let known = current
             .as_object()
             .map(|o| o.keys().cloned().collect::<Vec<_>>())
@@ -160,8 +184,10 @@ impl TebParams {
                 unknown.push(k);
             }
         }
-        *self = serde_json::from_value(current).map_err(|e| yaml_err(format!("bad parameter value: {e}")))?;
-        self.validate(source_name)?;
+        let merged: TebParams =
+            serde_json::from_value(current).map_err(|e| err(format!("bad parameter value: {e}")))?;
+        merged.validate(source_name)?;
+        *self = merged;
         unknown.sort();
         Ok(unknown)
     }

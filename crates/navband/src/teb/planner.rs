@@ -101,7 +101,7 @@ impl<'a> Request<'a> {
 }
 
 /// Why a band is not feasible, with the figures.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Infeasibility {
     /// A velocity or acceleration limit is exceeded by more than 1%.

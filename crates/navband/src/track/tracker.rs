@@ -15,7 +15,7 @@
 use super::assign::Assignment;
 use super::kalman::{CaFilter, CvFilter, Formulation};
 use crate::geom::Vec2;
-use crate::obstacle::ObstacleMotion;
+use crate::obstacle::{ObstacleMotion, PredictedObstacle, Shape};
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -128,6 +128,23 @@ impl Track {
             ObstacleMotion::Static {
                 position: self.position(),
             }
+        }
+    }
+    /// The track as the planners are given it: a circle of its radius, predicted at constant
+    /// velocity when moving (its noisy acceleration, extrapolated over a 20 s band, would move it
+    /// metres off), fixed otherwise.
+    pub fn predicted_obstacle(&self) -> PredictedObstacle {
+        let shape = Shape::Circle { radius: self.radius };
+        if self.moving {
+            PredictedObstacle::moving(
+                shape,
+                ObstacleMotion::ConstantVelocity {
+                    position: self.position(),
+                    velocity: self.velocity(),
+                },
+            )
+        } else {
+            PredictedObstacle::fixed(shape, self.position())
         }
     }
     /// Predicted position `t` (s) from now (m).

@@ -1,0 +1,46 @@
+//! navband for Python: the library's types behind a numpy-first API. Conversions only — every
+//! behaviour (planning, tracking, the navigator, the simulator) is the Rust library's. Every
+//! planning call releases the GIL.
+
+mod conv;
+mod err;
+mod global;
+mod local;
+mod map;
+mod nav;
+mod sim;
+mod track;
+
+use pyo3::prelude::*;
+
+/// The native module `navband._navband`; `navband/__init__.py` re-exports it.
+#[pymodule]
+fn _navband(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("NavbandError", py.get_type::<err::NavbandError>())?;
+    m.add("PlanningError", py.get_type::<err::PlanningError>())?;
+    m.add_class::<map::Map>()?;
+    m.add_class::<map::Costmap>()?;
+    m.add_class::<map::DistanceField>()?;
+    m.add_class::<global::GlobalPlanner>()?;
+    m.add_class::<global::GlobalPlan>()?;
+    m.add_class::<local::Obstacle>()?;
+    m.add_class::<local::TebPlanner>()?;
+    m.add_class::<local::HomotopyPlanner>()?;
+    m.add_class::<local::Band>()?;
+    m.add_class::<track::Tracker>()?;
+    m.add_class::<track::Track>()?;
+    m.add_class::<nav::Navigator>()?;
+    m.add_class::<nav::Command>()?;
+    m.add_function(wrap_pyfunction!(local::load_teb_yaml, m)?)?;
+    m.add_function(wrap_pyfunction!(local::teb_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::run, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::batch, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::summarize, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::random_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::scenario_files, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::scenario_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::bench_teb_cycles, m)?)?;
+    Ok(())
+}

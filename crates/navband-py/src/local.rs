@@ -1,0 +1,622 @@
+//! Obstacles, the Timed Elastic Band and the homotopy-class planner: teb_local_planner's
+//! parameter names as keyword arguments, bands out as numpy arrays.
+
+use crate::conv;
+use crate::err::bad_input;
+use crate::map::{Costmap, DistanceField};
+use navband::geom::Vec2;
+use navband::homotopy;
+use navband::obstacle::{ObstacleMotion, PredictedObstacle, Shape};
+use navband::teb::{self, LocalPlan, LocalPlanner, Request, TebParams};
+use navband::vehicle::{Footprint, Kinematics};
+use numpy::ndarray::Array1;
+use numpy::{IntoPyArray, PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+/// An obstacle as the planners see it: a shape (a point, a circle of `radius` (m), a polygon of
+/// (N, 2) vertices or a segment (a, b), relative to `position`) at `position` (m), static or
+/// moving at `velocity` (m/s) with `acceleration` (m/s²) from the planning epoch t = 0.
+#[pyclass(module = "navband", frozen)]
+#[derive(Clone)]
+pub struct Obstacle {
+    pub(crate) inner: PredictedObstacle,
+}
+
+fn shape_of(
+    radius: Option<f64>,
+    polygon: Option<&Bound<'_, PyAny>>,
+    segment: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Shape> {
+    match (radius, polygon, segment) {
+        (None, None, None) => Ok(Shape::Point),
+        (Some(r), None, None) => {
+            if r.is_finite() && r >= 0.0 {
+                Ok(Shape::Circle { radius: r })
+            } else {
+                Err(bad_input(format!(
+                    "radius: expected a finite number >= 0 (m), found {r}"
+                )))
+            }
+        }
+        (None, Some(p), None) => {
+            let vertices = conv::points(p, "polygon")?;
+            if vertices.is_empty() {
+                return Err(bad_input("polygon: expected at least one vertex"));
+            }
+            Ok(Shape::Polygon { vertices })
+        }
+        (None, None, Some(s)) => {
+            let ends = conv::points(s, "segment")?;
+            if ends.len() != 2 {
+                return Err(bad_input("segment: expected two points ((ax, ay), (bx, by))"));
+            }
+            Ok(Shape::Segment { a: ends[0], b: ends[1] })
+        }
+        _ => Err(bad_input("give at most one of radius, polygon and segment")),
+    }
+}
+
+#[pymethods]
+impl Obstacle {
+    #[new]
+    #[pyo3(signature = (position, *, radius = None, polygon = None, segment = None, velocity = None, acceleration = None))]
+    fn new(
+        position: &Bound<'_, PyAny>,
+        radius: Option<f64>,
+        polygon: Option<&Bound<'_, PyAny>>,
+        segment: Option<&Bound<'_, PyAny>>,
+        velocity: Option<&Bound<'_, PyAny>>,
+        acceleration: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let shape = shape_of(radius, polygon, segment)?;
+        let position = conv::point(position, "position")?;
+        let v = velocity.map(|v| conv::point(v, "velocity")).transpose()?;
+        let a = acceleration.map(|a| conv::point(a, "acceleration")).transpose()?;
+        let motion = match (v, a) {
+            (None, None) => ObstacleMotion::Static { position },
+            (v, Some(acceleration)) => ObstacleMotion::ConstantAcceleration {
+                position,
+                velocity: v.unwrap_or_default(),
+                acceleration,
+            },
+            (Some(velocity), None) => ObstacleMotion::ConstantVelocity { position, velocity },
+        };
+        Ok(Self {
+            inner: PredictedObstacle::moving(shape, motion),
+        })
+    }
+
+    /// An obstacle moving through timed samples: `times` (N,) increasing (s from the planning
+    /// epoch), `positions` (N, 2) (m), linearly interpolated and held at the ends.
+    #[staticmethod]
+    #[pyo3(signature = (times, positions, *, radius = None, polygon = None))]
+    fn from_samples(
+        times: &Bound<'_, PyAny>,
+        positions: &Bound<'_, PyAny>,
+        radius: Option<f64>,
+        polygon: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let shape = shape_of(radius, polygon, None)?;
+        let ts: Vec<f64> = times
+            .extract()
+            .map_err(|_| bad_input("times: expected a sequence of numbers (s)"))?;
+        let ps = conv::points(positions, "positions")?;
+        if ts.is_empty() || ts.len() != ps.len() {
+            return Err(bad_input(format!(
+                "times and positions: expected the same non-zero length, found {} and {}",
+                ts.len(),
+                ps.len()
+            )));
+        }
+        if ts.iter().any(|t| !t.is_finite()) || ts.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(bad_input("times: expected finite, strictly increasing values (s)"));
+        }
+        let samples = ts.into_iter().zip(ps).collect();
+        Ok(Self {
+            inner: PredictedObstacle::moving(shape, ObstacleMotion::Samples { samples }),
+        })
+    }
+
+    /// Position at the planning epoch (m).
+    #[getter]
+    fn position(&self) -> (f64, f64) {
+        (self.inner.position.x, self.inner.position.y)
+    }
+    /// Whether it moves.
+    #[getter]
+    fn is_dynamic(&self) -> bool {
+        self.inner.is_dynamic()
+    }
+    /// The shape as a dict (`{"type": "circle", "radius": ...}`).
+    #[getter]
+    fn shape<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        conv::to_py(py, &self.inner.shape)
+    }
+    /// The motion model as a dict (`{"kind": "constant_velocity", ...}`), None when static.
+    #[getter]
+    fn motion<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        conv::to_py(py, &self.inner.motion)
+    }
+    /// Predicted positions at `times` (s from the epoch): (N, 2).
+    fn at<'py>(&self, py: Python<'py>, times: Vec<f64>) -> Bound<'py, PyArray2<f64>> {
+        let rows: Vec<[f64; 2]> = times
+            .iter()
+            .map(|&t| {
+                let p = self.inner.at(t);
+                [p.x, p.y]
+            })
+            .collect();
+        conv::array2(py, &rows)
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Obstacle(position=({}, {}), shape={:?}, moving={})",
+            self.inner.position.x,
+            self.inner.position.y,
+            self.inner.shape,
+            self.inner.is_dynamic()
+        )
+    }
+}
+
+/// Obstacles from a list of `Obstacle`s, or an (N, 3 | 5 | 7) array of x, y, radius[, vx, vy[, ax, ay]].
+pub fn obstacles(v: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<PredictedObstacle>> {
+    let Some(v) = v else { return Ok(Vec::new()) };
+    if v.is_none() {
+        return Ok(Vec::new());
+    }
+    if let Ok(list) = v.cast::<PyList>() {
+        if list.iter().all(|o| o.is_instance_of::<Obstacle>()) {
+            return list
+                .iter()
+                .map(|o| Ok(o.extract::<PyRef<'_, Obstacle>>()?.inner.clone()))
+                .collect();
+        }
+    }
+    let (_, c, d) = conv::matrix(v, "obstacles", &[3, 5, 7])?;
+    d.chunks(c)
+        .enumerate()
+        .map(|(i, r)| {
+            if r[2] < 0.0 {
+                return Err(bad_input(format!("obstacles: row {i}: radius must be >= 0 (m)")));
+            }
+            let shape = Shape::Circle { radius: r[2] };
+            let position = Vec2::new(r[0], r[1]);
+            Ok(match c {
+                3 => PredictedObstacle::fixed(shape, position),
+                5 => PredictedObstacle::moving(
+                    shape,
+                    ObstacleMotion::ConstantVelocity {
+                        position,
+                        velocity: Vec2::new(r[3], r[4]),
+                    },
+                ),
+                _ => PredictedObstacle::moving(
+                    shape,
+                    ObstacleMotion::ConstantAcceleration {
+                        position,
+                        velocity: Vec2::new(r[3], r[4]),
+                        acceleration: Vec2::new(r[5], r[6]),
+                    },
+                ),
+            })
+        })
+        .collect()
+}
+
+/// teb parameters: defaults, then `params_file` (a teb ROS YAML; keys navband does not use are
+/// warned about), then the keyword arguments (an unknown name is an error).
+pub fn teb_params(
+    py: Python<'_>,
+    params_file: Option<&PathBuf>,
+    params: Option<&Bound<'_, PyDict>>,
+) -> PyResult<TebParams> {
+    let mut p = TebParams::default();
+    if let Some(f) = params_file {
+        let text = std::fs::read_to_string(f).map_err(|e| bad_input(format!("{}: {e}", f.display())))?;
+        let unknown = p.merge_yaml(&f.display().to_string(), &text).map_err(bad_input)?;
+        warn_unknown(py, &f.display().to_string(), &unknown)?;
+    }
+    let unknown = p
+        .merge_map("keyword arguments", conv::kwargs_json(params)?)
+        .map_err(bad_input)?;
+    if !unknown.is_empty() {
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "unknown teb parameter(s): {} (navband's names are teb_local_planner's: see navband.teb_defaults())",
+            unknown.join(", ")
+        )));
+    }
+    Ok(p)
+}
+
+fn warn_unknown(py: Python<'_>, source: &str, unknown: &[String]) -> PyResult<()> {
+    if unknown.is_empty() {
+        return Ok(());
+    }
+    let msg = format!("{source}: parameters not used by navband: {}", unknown.join(", "));
+    py.import("warnings")?.call_method1("warn", (msg,))?;
+    Ok(())
+}
+
+/// Kinematics from None (differential drive), "diff_drive", "car_like" (with the parameters'
+/// min_turning_radius and wheelbase) or a dict `{"type": "car_like", "min_turning_radius": ..., "wheelbase": ...}`.
+pub fn kinematics(v: Option<&Bound<'_, PyAny>>, p: &TebParams) -> PyResult<Kinematics> {
+    let Some(v) = v else { return Ok(Kinematics::DiffDrive) };
+    if let Ok(s) = v.extract::<String>() {
+        return match s.as_str() {
+            "diff_drive" => Ok(Kinematics::DiffDrive),
+            "car_like" => Ok(Kinematics::CarLike {
+                min_turning_radius: p.robot.min_turning_radius,
+                wheelbase: p.robot.wheelbase,
+            }),
+            _ => Err(bad_input(format!(
+                "kinematics: expected \"diff_drive\", \"car_like\" or a dict, found {s:?}"
+            ))),
+        };
+    }
+    serde_json::from_value(conv::to_json(v)?).map_err(|e| bad_input(format!("kinematics: {e}")))
+}
+
+/// A footprint from None (a point), a radius (m) or a dict in teb's footprint models
+/// (`{"type": "circular", "radius": 0.2}`, two_circles, line, polygon).
+pub fn footprint(v: Option<&Bound<'_, PyAny>>) -> PyResult<Footprint> {
+    let Some(v) = v else { return Ok(Footprint::Point) };
+    if let Ok(r) = v.extract::<f64>() {
+        if !(r.is_finite() && r >= 0.0) {
+            return Err(bad_input(format!("footprint: expected a radius >= 0 (m), found {r}")));
+        }
+        return Ok(Footprint::Circular { radius: r });
+    }
+    serde_json::from_value(conv::to_json(v)?).map_err(|e| bad_input(format!("footprint: {e}")))
+}
+
+/// What a plan call carries across the GIL release.
+struct Inputs {
+    start: navband::geom::Pose2,
+    goal: navband::geom::Pose2,
+    start_vel: (f64, f64),
+    obstacles: Vec<PredictedObstacle>,
+    via: Vec<Vec2>,
+    initial: Option<Vec<Vec2>>,
+}
+
+#[allow(clippy::too_many_arguments)]
+fn inputs(
+    start: &Bound<'_, PyAny>,
+    goal: &Bound<'_, PyAny>,
+    obstacles_arg: Option<&Bound<'_, PyAny>>,
+    via: Option<&Bound<'_, PyAny>>,
+    start_vel: (f64, f64),
+    initial_path: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Inputs> {
+    if !(start_vel.0.is_finite() && start_vel.1.is_finite()) {
+        return Err(bad_input("start_vel: expected finite (v m/s, omega rad/s)"));
+    }
+    Ok(Inputs {
+        start: conv::pose(start, "start")?,
+        goal: conv::pose(goal, "goal")?,
+        start_vel,
+        obstacles: obstacles(obstacles_arg)?,
+        via: via.map(|v| conv::points(v, "via")).transpose()?.unwrap_or_default(),
+        initial: initial_path.map(|v| conv::points(v, "initial_path")).transpose()?,
+    })
+}
+
+/// The walls for a plan: a DistanceField, or a Costmap (turned into one on every call).
+enum Walls<'a> {
+    None,
+    Field(&'a navband::map::DistanceField),
+    Owned(navband::map::DistanceField),
+}
+
+fn walls<'a>(v: &'a Option<Bound<'_, PyAny>>) -> PyResult<Walls<'a>> {
+    let Some(v) = v else { return Ok(Walls::None) };
+    if v.is_none() {
+        return Ok(Walls::None);
+    }
+    if let Ok(f) = v.cast::<DistanceField>() {
+        // Frozen classes hand out shared references that live as long as the object.
+        let f: &'a DistanceField = f.get();
+        return Ok(Walls::Field(&f.field));
+    }
+    if let Ok(c) = v.cast::<Costmap>() {
+        return Ok(Walls::Owned(navband::map::DistanceField::from_costmap(
+            &c.get().cm,
+            true,
+        )));
+    }
+    Err(bad_input(
+        "distance_field: expected a navband.DistanceField or a navband.Costmap",
+    ))
+}
+
+/// A local planner of either kind behind one lock, with the vehicle it plans for.
+pub struct Local<P> {
+    planner: Mutex<P>,
+    kin: Kinematics,
+    footprint: Footprint,
+}
+
+impl<P: LocalPlanner> Local<P> {
+    #[allow(clippy::too_many_arguments)]
+    fn plan(
+        &self,
+        py: Python<'_>,
+        start: &Bound<'_, PyAny>,
+        goal: &Bound<'_, PyAny>,
+        obstacles: Option<&Bound<'_, PyAny>>,
+        via: Option<&Bound<'_, PyAny>>,
+        distance_field: Option<Bound<'_, PyAny>>,
+        start_vel: (f64, f64),
+        initial_path: Option<&Bound<'_, PyAny>>,
+        now: f64,
+        cycles: usize,
+    ) -> PyResult<Band> {
+        if cycles == 0 {
+            return Err(bad_input("cycles: expected at least 1"));
+        }
+        if !now.is_finite() {
+            return Err(bad_input("now: expected a finite time (s)"));
+        }
+        let inp = inputs(start, goal, obstacles, via, start_vel, initial_path)?;
+        let w = walls(&distance_field)?;
+        let field = match &w {
+            Walls::None => None,
+            Walls::Field(f) => Some(*f),
+            Walls::Owned(f) => Some(f),
+        };
+        let kin = self.kin;
+        let fp = self.footprint.clone();
+        let plan = py.detach(|| {
+            let req = Request::new(inp.start, inp.goal)
+                .with_start_vel(inp.start_vel.0, inp.start_vel.1)
+                .with_obstacles(&inp.obstacles)
+                .with_vehicle(kin, fp)
+                .with_field(field)
+                .with_via_points(&inp.via)
+                .with_initial_path(inp.initial.as_deref());
+            let mut p = self.planner.lock().unwrap_or_else(|e| e.into_inner());
+            teb::run_cycles(&mut *p, &req, now, cycles).last
+        });
+        Ok(Band { plan, kin })
+    }
+
+    fn reset(&self) {
+        self.planner.lock().unwrap_or_else(|e| e.into_inner()).reset();
+    }
+
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let p = self.planner.lock().unwrap_or_else(|e| e.into_inner());
+        conv::to_py(py, p.params())
+    }
+}
+
+/// One Timed Elastic Band, warm-started from call to call (teb_local_planner without homotopy
+/// classes). Keyword arguments are teb's parameter names (max_vel_x (m/s), acc_lim_x (m/s²),
+/// dt_ref (s), min_obstacle_dist (m), weight_optimaltime, ...); `params_file` reads a teb ROS
+/// YAML first; `kinematics` and `footprint` describe the vehicle. One planner per thread.
+#[pyclass(module = "navband", frozen)]
+pub struct TebPlanner {
+    local: Local<teb::TebPlanner>,
+}
+
+/// Bands in several homotopy classes optimised in parallel, the cheapest selected with teb's
+/// hysteresis (teb_local_planner with enable_homotopy_class_planning); the same arguments as
+/// TebPlanner, plus the homotopy parameters (max_number_classes, selection_cost_hysteresis, ...).
+#[pyclass(module = "navband", frozen)]
+pub struct HomotopyPlanner {
+    local: Local<homotopy::HomotopyPlanner>,
+}
+
+macro_rules! local_planner_methods {
+    ($ty:ident, $lib:ty) => {
+        #[pymethods]
+        impl $ty {
+            #[new]
+            #[pyo3(signature = (*, kinematics = None, footprint = None, params_file = None, **params))]
+            fn new(
+                py: Python<'_>,
+                kinematics: Option<&Bound<'_, PyAny>>,
+                footprint: Option<&Bound<'_, PyAny>>,
+                params_file: Option<PathBuf>,
+                params: Option<&Bound<'_, PyDict>>,
+            ) -> PyResult<Self> {
+                let p = teb_params(py, params_file.as_ref(), params)?;
+                let kin = self::kinematics(kinematics, &p)?;
+                let footprint = self::footprint(footprint)?;
+                let planner = <$lib>::new(p).map_err(bad_input)?;
+                Ok(Self {
+                    local: Local {
+                        planner: Mutex::new(planner),
+                        kin,
+                        footprint,
+                    },
+                })
+            }
+
+            /// Plans a band from `start` (x, y, yaw) to `goal` (x, y, yaw) (m, rad) among
+            /// `obstacles` (a list of Obstacle, or an (N, 3 | 5 | 7) array x, y, radius[, vx, vy[,
+            /// ax, ay]]), through `via` points ((N, 2), m), away from the walls of
+            /// `distance_field` (a DistanceField, or a Costmap converted on every call), from
+            /// `start_vel` (v m/s, omega rad/s), seeded along `initial_path` ((N, 2), m), at time
+            /// `now` (s). `cycles` warm-started cycles are run on the same request (as
+            /// `navband optimize --cycles`); the band of the last is returned. The GIL is
+            /// released while planning.
+            #[pyo3(signature = (start, goal, *, obstacles = None, via = None, distance_field = None, start_vel = (0.0, 0.0), initial_path = None, now = 0.0, cycles = 1))]
+            #[allow(clippy::too_many_arguments)]
+            fn plan(
+                &self,
+                py: Python<'_>,
+                start: &Bound<'_, PyAny>,
+                goal: &Bound<'_, PyAny>,
+                obstacles: Option<&Bound<'_, PyAny>>,
+                via: Option<&Bound<'_, PyAny>>,
+                distance_field: Option<Bound<'_, PyAny>>,
+                start_vel: (f64, f64),
+                initial_path: Option<&Bound<'_, PyAny>>,
+                now: f64,
+                cycles: usize,
+            ) -> PyResult<Band> {
+                self.local.plan(
+                    py,
+                    start,
+                    goal,
+                    obstacles,
+                    via,
+                    distance_field,
+                    start_vel,
+                    initial_path,
+                    now,
+                    cycles,
+                )
+            }
+
+            /// Forgets every warm-start band.
+            fn reset(&self) {
+                self.local.reset()
+            }
+
+            /// The parameters in force (teb's flat names).
+            #[getter]
+            fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+                self.local.params(py)
+            }
+        }
+    };
+}
+
+local_planner_methods!(TebPlanner, teb::TebPlanner);
+local_planner_methods!(HomotopyPlanner, homotopy::HomotopyPlanner);
+
+/// A local plan: the selected band (`poses` (N, 3), `dt` (N-1,), `times` (N,)), its `status`
+/// ("ok" or "infeasible") and `reason`, `figures`, and every candidate (`candidates`, `classes`).
+#[pyclass(module = "navband", frozen)]
+pub struct Band {
+    pub(crate) plan: LocalPlan,
+    pub(crate) kin: Kinematics,
+}
+
+#[pymethods]
+impl Band {
+    /// Poses x, y, yaw (m, rad): (N, 3) float64.
+    #[getter]
+    fn poses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        conv::poses_array(py, &self.plan.best().band.poses)
+    }
+    /// Time intervals between consecutive poses (s): (N-1,) float64.
+    #[getter]
+    fn dt<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        Array1::from(self.plan.best().band.dts.clone()).into_pyarray(py)
+    }
+    /// Time of each pose from the start (s): (N,) float64.
+    #[getter]
+    fn times<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let mut t = 0.0;
+        let mut ts = vec![0.0];
+        for dt in &self.plan.best().band.dts {
+            t += dt;
+            ts.push(t);
+        }
+        Array1::from(ts).into_pyarray(py)
+    }
+    /// The trajectory as `navband optimize --json` prints it: (N, 4) rows.
+    #[getter]
+    fn trajectory<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        conv::array2(py, &self.plan.best().trajectory())
+    }
+    /// "ok", or "infeasible" (a limit or the clearance does not hold; see `reason`).
+    #[getter]
+    fn status(&self) -> &'static str {
+        self.plan.best().status.as_str()
+    }
+    /// Why the band is infeasible, in words; None when it is feasible.
+    #[getter]
+    fn reason(&self) -> Option<String> {
+        self.plan.best().status.infeasibility().map(|r| r.to_string())
+    }
+    /// The infeasibility with its figures as a dict; None when feasible.
+    #[getter]
+    fn infeasibility<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        conv::to_py(py, &self.plan.best().status.infeasibility())
+    }
+    /// Duration of the band (s).
+    #[getter]
+    fn duration_s(&self) -> f64 {
+        self.plan.best().band.duration()
+    }
+    /// Figures of the band: min_clearance_m, min_predicted_clearance_m, max_speed_mps, ... (dict).
+    #[getter]
+    fn figures<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        conv::to_py(py, &self.plan.best().figures)
+    }
+    /// Homotopy classes among the candidates.
+    #[getter]
+    fn classes(&self) -> usize {
+        self.plan.classes()
+    }
+    /// Index of the selected candidate in `candidates`.
+    #[getter]
+    fn selected(&self) -> usize {
+        self.plan.selected
+    }
+    /// Every candidate: dicts with id, cost, initial_plan_class, status, duration_s, poses (N, 3).
+    #[getter]
+    fn candidates<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.plan
+            .candidates
+            .iter()
+            .map(|c| {
+                let d = PyDict::new(py);
+                d.set_item("id", c.id)?;
+                d.set_item("cost", c.cost)?;
+                d.set_item("initial_plan_class", c.initial)?;
+                d.set_item("status", c.plan.status.as_str())?;
+                d.set_item("duration_s", c.plan.band.duration())?;
+                d.set_item("poses", conv::poses_array(py, &c.plan.band.poses))?;
+                Ok(d)
+            })
+            .collect()
+    }
+    /// The command to send now: (v m/s, omega rad/s, steering rad or None).
+    fn command(&self) -> (f64, f64, Option<f64>) {
+        self.plan.best().command(self.kin)
+    }
+    fn __len__(&self) -> usize {
+        self.plan.best().band.len()
+    }
+    fn __repr__(&self) -> String {
+        let b = self.plan.best();
+        format!(
+            "Band(status={:?}, {} poses, duration_s={:.3}, classes={})",
+            b.status.as_str(),
+            b.band.len(),
+            b.band.duration(),
+            self.plan.classes()
+        )
+    }
+}
+
+/// Reads a teb_local_planner ROS parameter YAML (under `TebLocalPlannerROS:` or at the top level)
+/// into a dict of the parameters navband uses (pass it as `TebPlanner(**d)`); the keys it does
+/// not use are warned about.
+#[pyfunction]
+pub fn load_teb_yaml<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyAny>> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(&path).map_err(|e| bad_input(format!("{name}: {e}")))?;
+    let entries = TebParams::yaml_entries(&name, &text).map_err(bad_input)?;
+    let unknown = TebParams::default()
+        .merge_map(&name, entries.clone())
+        .map_err(bad_input)?;
+    warn_unknown(py, &name, &unknown)?;
+    let known: serde_json::Map<_, _> = entries.into_iter().filter(|(k, _)| !unknown.contains(k)).collect();
+    conv::to_py(py, &known)
+}
+
+/// Every teb parameter navband uses with its default (teb_local_planner's `.cfg` defaults).
+#[pyfunction]
+pub fn teb_defaults<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    conv::to_py(py, &TebParams::default())
+}
