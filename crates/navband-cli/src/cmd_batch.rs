@@ -39,9 +39,10 @@ pub struct Args {
 
 /// Runs the subcommand; exit code 1 when a run collided or a scenario was rejected.
 pub fn run(a: Args) -> Outcome {
+    batch::check_threads(a.jobs).context("--jobs")?;
     let mut jobs: Vec<Job> = match (&a.dir, a.random) {
         (Some(dir), None) => batch::load_dir(dir)?,
-        (None, Some(n)) => batch::random_jobs(a.seed, n),
+        (None, Some(n)) => batch::random_jobs(a.seed, n).context("--random")?,
         _ => anyhow::bail!("give either a folder of scenarios or --random N"),
     };
     if let Some(d) = a.deadline_ms {
@@ -62,9 +63,9 @@ pub fn run(a: Args) -> Outcome {
     let summary = batch::summarize(&metrics);
     batch::write_outputs(&a.out, &jobs, &metrics, a.keep_all)?;
     if a.json {
-        println!("{}", serde_json::to_string(&summary)?);
+        outln!("{}", serde_json::to_string(&summary)?);
     } else {
-        println!(
+        outln!(
             "{} runs: {} reached the goal, {} collisions, {} safe stops; cycle p99 {:.2} ms; failed: {}",
             summary.runs,
             summary.reached_goal,
@@ -77,7 +78,7 @@ pub fn run(a: Args) -> Outcome {
                 summary.failed_seeds.join(", ")
             }
         );
-        println!("summary: {}", a.out.join("summary.json").display());
+        outln!("summary: {}", a.out.join("summary.json").display());
     }
     let bad = metrics
         .iter()

@@ -29,6 +29,6 @@ pub fn run(a: Args) -> Outcome {
         _ => bail!("--out {}: expected a file ending in .png or .pgm", a.out.display()),
     };
     cli_map::write_out(&a.out, &bytes)?;
-    println!("wrote {}", a.out.display());
+    outln!("wrote {}", a.out.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -44,24 +44,36 @@ pub fn run(a: Args) -> Outcome {
     std::fs::create_dir_all(&a.out)?;
     let file = a.out.join("fig1-parking.svg");
     write_out(&file, svg.as_bytes())?;
-    println!("navband main job: the paper's Fig. 1 on the built-in parking lot (40 m x 30 m, 0.1 m cells)");
-    println!(
+    outln!("navband main job: the paper's Fig. 1 on the built-in parking lot (40 m x 30 m, 0.1 m cells)");
+    outln!(
         "{:<10} {:>9} {:>15} {:>18} {:>6}",
-        "path", "length_m", "total_turn_rad", "max_curvature_1pm", "kinks"
+        "path",
+        "length_m",
+        "total_turn_rad",
+        "max_curvature_1pm",
+        "kinks"
     );
     for (name, s) in [("gradient", &c.gradient_smoothness), ("grid", &c.grid_smoothness)] {
-        println!(
+        outln!(
             "{:<10} {:>9.2} {:>15.2} {:>18.2} {:>6}",
-            name, s.length_m, s.total_turn_rad, s.max_curvature, s.kinks
+            name,
+            s.length_m,
+            s.total_turn_rad,
+            s.max_curvature,
+            s.kinks
         );
     }
-    println!("expanded cells: {}", c.gradient.expanded_cells);
-    println!("figure: {}", file.display());
-    println!();
-    println!("the paper's Kalman filter experiments (constant-acceleration filter, standard equations)");
-    println!(
+    outln!("expanded cells: {}", c.gradient.expanded_cells);
+    outln!("figure: {}", file.display());
+    outln!();
+    outln!("the paper's Kalman filter experiments (constant-acceleration filter, standard equations)");
+    outln!(
         "{:<18} {:>16} {:>14} {:>16} {:>18}",
-        "experiment", "measured_pos_m", "pos_m", "vel_mps", "acc_mps2"
+        "experiment",
+        "measured_pos_m",
+        "pos_m",
+        "vel_mps",
+        "acc_mps2"
     );
     for e in filters::builtin() {
         let name = &e.name;
@@ -70,7 +82,7 @@ pub fn run(a: Args) -> Outcome {
         write_out(&fig, figure(&e.name, "constant-acceleration (standard)", &r).as_bytes())?;
         let m = &r.rmse;
         let pair = |v: [f64; 2]| format!("{:.3}/{:.3}", v[0], v[1]);
-        println!(
+        outln!(
             "{:<18} {:>16} {:>14} {:>16} {:>18}",
             name,
             pair(m.measured_pos),
@@ -79,7 +91,7 @@ pub fn run(a: Args) -> Outcome {
             pair(m.acc)
         );
     }
-    println!("(x/y per column; figures: {}/kf-*.svg)", a.out.display());
+    outln!("(x/y per column; figures: {}/kf-*.svg)", a.out.display());
     let mut kf_entries = Vec::new();
     for e in filters::builtin() {
         kf_entries.push(Entry {
@@ -89,16 +101,22 @@ pub fn run(a: Args) -> Outcome {
         });
     }
 
-    println!();
-    println!("the paper's motion-planning scenarios, closed loop (homotopy TEB at 10 Hz, ground-truth perception)");
+    outln!();
+    outln!("the paper's motion-planning scenarios, closed loop (homotopy TEB at 10 Hz, ground-truth perception)");
     let runs = navband::report::paper_report::closed_loop(&a.out, &mut |name| eprintln!("navband: driving {name}"))?;
-    println!(
+    outln!(
         "{:<28} {:>9} {:>10} {:>13} {:>10} {:>12} {:>10}",
-        "scenario", "outcome", "time_s", "clearance_m", "path_m", "cycle_med_ms", "safe_stops"
+        "scenario",
+        "outcome",
+        "time_s",
+        "clearance_m",
+        "path_m",
+        "cycle_med_ms",
+        "safe_stops"
     );
     let mut run_entries = Vec::new();
     for m in &runs {
-        println!(
+        outln!(
             "{:<28} {:>9} {:>10} {:>13.3} {:>10.2} {:>12.2} {:>10}",
             m.scenario,
             m.outcome,
@@ -128,19 +146,19 @@ pub fn run(a: Args) -> Outcome {
             .collect(),
         });
     }
-    println!();
-    println!("the navigator on real maps (../shared/data; Nav2's TurtleBot3 sandbox, homotopy TEB at 10 Hz)");
+    outln!();
+    outln!("the navigator on real maps (../shared/data; Nav2's TurtleBot3 sandbox, homotopy TEB at 10 Hz)");
     let mut map_entries = Vec::new();
     for file in ["scenarios/tb3-sandbox.toml", "scenarios/tb3-sandbox-fits.toml"] {
         let path = PathBuf::from(file);
         if !path.exists() {
-            println!("{file}: skipped (run from the repository root)");
+            outln!("{file}: skipped (run from the repository root)");
             continue;
         }
         match navband::report::paper_report::drive_on_map(&a.out, &path)? {
-            None => println!("{file}: skipped: its map is not there (../shared/data absent)"),
+            None => outln!("{file}: skipped: its map is not there (../shared/data absent)"),
             Some(m) => {
-                println!(
+                outln!(
                     "{:<28} {:>9} {:>10} {:>13.3}  {}",
                     m.scenario,
                     m.outcome,
@@ -160,8 +178,8 @@ pub fn run(a: Args) -> Outcome {
         }
     }
     let rows = navband::report::paper_report::write_report(&a.out.join("paper"), 200, &mut |_| {})?;
-    println!();
-    println!("Table 2 (homotopy planner, 200 warm cycles from the fixed start; the paper's figures in brackets)");
+    outln!();
+    outln!("Table 2 (homotopy planner, 200 warm cycles from the fixed start; the paper's figures in brackets)");
     print!("{}", navband::eval::paper::markdown(&rows));
     let table_entries: Vec<Entry> = rows
         .iter()
@@ -205,8 +223,8 @@ pub fn run(a: Args) -> Outcome {
         &index,
         index_html("navband: the paper's experiments", &sections).as_bytes(),
     )?;
-    println!();
-    println!("open {}", index.display());
+    outln!();
+    outln!("open {}", index.display());
     let ok = runs.iter().all(|m| m.reached_goal && !m.collision);
     Ok(if ok { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }

@@ -45,21 +45,27 @@ pub fn run(a: Args) -> Outcome {
             .iter()
             .map(|(d, st, s)| json!({"trajectory_density": d, "status": st, "stats": s}))
             .collect();
-        println!(
+        outln!(
             "{}",
             json!({"scenario": sc.name, "bend_curvature": BEND_CURVATURE, "runs": v})
         );
     } else {
-        println!(
+        outln!(
             "{}: bends are intervals of curvature above {BEND_CURVATURE} 1/m",
             sc.name
         );
-        println!(
+        outln!(
             "{:<8} {:>10} {:>6} {:>11} {:>13} {:>15} {:>17}",
-            "density", "status", "poses", "duration_s", "bend_length_m", "bend_poses_per_m", "straight_poses_per_m"
+            "density",
+            "status",
+            "poses",
+            "duration_s",
+            "bend_length_m",
+            "bend_poses_per_m",
+            "straight_poses_per_m"
         );
         for (d, st, s) in &rows {
-            println!(
+            outln!(
                 "{:<8} {:>10} {:>6} {:>11.2} {:>13.2} {:>15.2} {:>17.2}",
                 if *d { "on" } else { "off" },
                 st,

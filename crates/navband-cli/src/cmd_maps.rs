@@ -19,6 +19,6 @@ pub fn run(a: Args) -> Outcome {
     std::fs::create_dir_all(&a.out)?;
     write_out(&a.out.join("parking.pgm"), &parking::pgm_bytes())?;
     write_out(&a.out.join("parking.yaml"), parking::yaml_text().as_bytes())?;
-    println!("wrote {}/parking.yaml and parking.pgm", a.out.display());
+    outln!("wrote {}/parking.yaml and parking.pgm", a.out.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -41,11 +41,16 @@ pub fn run(a: Args) -> Outcome {
     };
     let r = evaluate(&q, search)?;
     if a.json {
-        println!("{}", serde_json::to_string(&r)?);
+        outln!("{}", serde_json::to_string(&r)?);
     } else {
-        println!(
+        outln!(
             "{} queries: {} solved, {} optimal, max |error| {:.2e}, median {:.1} us, {:.3e} expansions/s",
-            r.queries, r.solved, r.optimal, r.max_abs_error, r.median_us, r.expansions_per_s
+            r.queries,
+            r.solved,
+            r.optimal,
+            r.max_abs_error,
+            r.median_us,
+            r.expansions_per_s
         );
     }
     Ok(if r.optimal == r.queries {

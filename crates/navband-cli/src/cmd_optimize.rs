@@ -42,6 +42,9 @@ pub struct Args {
     max_classes: Option<usize>,
 }
 
+/// Most cycles `optimize` runs (at about a millisecond each, a quarter of an hour).
+const MAX_CYCLES: usize = 1_000_000;
+
 /// Which local planner `optimize` runs.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PlannerKind {
@@ -63,7 +66,11 @@ pub fn run(a: Args) -> Outcome {
             eprintln!("navband: {}: parameter `{k}` is not used by navband", f.display());
         }
     }
-    anyhow::ensure!(a.cycles >= 1, "--cycles: expected at least 1");
+    anyhow::ensure!(
+        (1..=MAX_CYCLES).contains(&a.cycles),
+        "--cycles: expected 1 to {MAX_CYCLES}, found {}",
+        a.cycles
+    );
     if let Some(n) = a.max_classes {
         params.homotopy.max_number_classes = n;
     }
@@ -121,9 +128,9 @@ pub fn run(a: Args) -> Outcome {
             "unknown_params": unknown,
             "trajectory": plan.trajectory(),
         });
-        println!("{out}");
+        outln!("{out}");
     } else {
-        println!(
+        outln!(
             "{}: {} ({}), {} class(es), {} poses, {:.2} s, clearance {:.3} m (predicted {:.3} m), max speed {:.3} m/s, limit violation {:.4}, cycle median {:.2} ms",
             sc.name,
             plan.status.as_str(),

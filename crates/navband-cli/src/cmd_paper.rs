@@ -24,10 +24,10 @@ pub fn run(a: Args) -> Outcome {
     let rows =
         navband::report::paper_report::write_report(&a.out, a.cycles, &mut |name| eprintln!("navband: paper: {name}"))?;
     if a.json {
-        println!("{}", serde_json::to_string(&rows)?);
+        outln!("{}", serde_json::to_string(&rows)?);
     } else {
         print!("{}", navband::eval::paper::markdown(&rows));
-        println!("report: {}", a.out.join("table.md").display());
+        outln!("report: {}", a.out.join("table.md").display());
     }
     Ok(if rows.iter().all(|r| r.status == "ok") {
         ExitCode::SUCCESS

@@ -137,9 +137,9 @@ pub fn run(a: Args) -> Outcome {
             "goal_used": [g.x, g.y, g.theta],
             "smoothness": sm,
         });
-        println!("{out}");
+        outln!("{out}");
     } else {
-        println!(
+        outln!(
             "ok: {} poses, length {:.3}, {} cells expanded, {:.2} ms, total turn {:.2} rad",
             plan.poses.len(),
             plan.length_m,
@@ -156,7 +156,7 @@ fn report_failure(e: &PlanError, json: bool) -> Outcome {
         anyhow::bail!("{e}");
     }
     if json {
-        println!("{}", json!({"status": e.status(), "message": e.to_string()}));
+        outln!("{}", json!({"status": e.status(), "message": e.to_string()}));
     } else {
         eprintln!("navband: {}: {e}", e.status());
     }

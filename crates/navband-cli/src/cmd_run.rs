@@ -34,7 +34,9 @@ pub fn run(a: Args) -> Outcome {
     }
     let cm = sc.costmap(&a.scenario)?;
     let log = navband::sim::run(&sc, cm.as_ref()).map_err(|e| anyhow::anyhow!("{}: {e}", a.scenario.display()))?;
-    let out = a.out.unwrap_or_else(|| PathBuf::from("navband-out").join(&sc.name));
+    let out = a
+        .out
+        .unwrap_or_else(|| PathBuf::from("navband-out").join(navband::fsio::safe_file_name(&sc.name)));
     navband::report::run_report::write_run(
         &out,
         &log,
@@ -44,9 +46,9 @@ pub fn run(a: Args) -> Outcome {
     )?;
     let m = &log.metrics;
     if a.json {
-        println!("{}", serde_json::to_string(m)?);
+        outln!("{}", serde_json::to_string(m)?);
     } else {
-        println!(
+        outln!(
             "{}: {} — {}; min clearance {:.3} m, path {:.2} m, {} cycles (median {:.2} ms), {} deadline misses, {} safe stops",
             m.scenario,
             m.outcome,
@@ -58,7 +60,7 @@ pub fn run(a: Args) -> Outcome {
             m.deadline_misses,
             m.safe_stops
         );
-        println!("open {}", out.join("replay.html").display());
+        outln!("open {}", out.join("replay.html").display());
     }
     Ok(if m.reached_goal && !m.collision {
         ExitCode::SUCCESS

@@ -16,6 +16,6 @@ pub struct Args {
 /// Runs the subcommand.
 pub fn run(a: Args) -> Outcome {
     write_out(&a.out, navband::scenario::file::json_schema().as_bytes())?;
-    println!("wrote {}", a.out.display());
+    outln!("wrote {}", a.out.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -57,10 +57,10 @@ pub fn run(a: Args) -> Outcome {
         write_out(f, figure(&e.name, label, &r).as_bytes())?;
     }
     if a.json {
-        println!("{}", serde_json::to_string(&r)?);
+        outln!("{}", serde_json::to_string(&r)?);
     } else {
         let m = &r.rmse;
-        println!(
+        outln!(
             "{}: {} steps at {} s, {label}\n  RMSE measured pos {:.3} / {:.3} m, pos {:.3} / {:.3} m, vel {:.3} / {:.3} m/s, acc {:.3} / {:.3} m/s² (x / y)",
             e.name, r.steps, r.dt, m.measured_pos[0], m.measured_pos[1], m.pos[0], m.pos[1], m.vel[0], m.vel[1], m.acc[0], m.acc[1]
         );

@@ -1,6 +1,17 @@
 //! `navband`: the command-line face of the navband library. Each subcommand lives in its own
 //! file and only parses arguments, calls the library and prints.
 
+/// `println!` that returns a failed write (a closed pipe, a full disk) as the enclosing
+/// subcommand's error instead of panicking.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout().lock(), $($arg)*) {
+            return Err(anyhow::Error::new(e).context("cannot write to standard output"));
+        }
+    }};
+}
+
 mod cli_map;
 mod cmd_batch;
 mod cmd_costmap;
@@ -82,11 +93,21 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(code) => code,
+        // The reader went away (`navband plan --json | head -c 600`): it has what it wanted.
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("navband: error: {}", message(&e));
             ExitCode::from(2)
         }
     }
+}
+
+/// Whether `e` is a write to a pipe whose reader has closed it.
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
 }
 
 /// The error and its causes joined by ": ", leaving out a cause already in the text before it

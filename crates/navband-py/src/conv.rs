@@ -2,7 +2,7 @@
 //! flat names, checked by the library), JSON-shaped results as dicts.
 
 use crate::err::bad_input;
-use navband::geom::{Pose2, Vec2};
+use navband::geom::{Pose2, Vec2, MAX_COORDINATE_M};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -16,6 +16,11 @@ pub fn pose(v: &Bound<'_, PyAny>, what: &str) -> PyResult<Pose2> {
     if !(xs.len() == 2 || xs.len() == 3) || xs.iter().any(|x| !x.is_finite()) {
         return Err(bad_input(format!(
             "{what}: expected (x, y) or (x, y, yaw) with finite numbers, found {xs:?}"
+        )));
+    }
+    if xs[0].abs() > MAX_COORDINATE_M || xs[1].abs() > MAX_COORDINATE_M {
+        return Err(bad_input(format!(
+            "{what}: expected x and y within ±{MAX_COORDINATE_M:e} m, found {xs:?}"
         )));
     }
     Ok(Pose2::new(xs[0], xs[1], xs.get(2).copied().unwrap_or(0.0)))

@@ -168,12 +168,10 @@ pub fn obstacles(v: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<PredictedObstacle
     if v.is_none() {
         return Ok(Vec::new());
     }
-    if let Ok(list) = v.cast::<PyList>() {
-        if list.iter().all(|o| o.is_instance_of::<Obstacle>()) {
-            return list
-                .iter()
-                .map(|o| Ok(o.extract::<PyRef<'_, Obstacle>>()?.inner.clone()))
-                .collect();
+    // A list or tuple of Obstacle objects (an empty one included).
+    if v.cast::<PyList>().is_ok() || v.cast::<pyo3::types::PyTuple>().is_ok() {
+        if let Ok(objs) = v.extract::<Vec<PyRef<'_, Obstacle>>>() {
+            return Ok(objs.iter().map(|o| o.inner.clone()).collect());
         }
     }
     let (_, c, d) = conv::matrix(v, "obstacles", &[3, 5, 7])?;

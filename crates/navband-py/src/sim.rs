@@ -123,6 +123,7 @@ pub fn batch<'py>(
     out: Option<PathBuf>,
     keep_all: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
+    runs::check_threads(jobs).map_err(|e| bad_input(format!("jobs: {e}")))?;
     let mut list: Vec<Job> = match (scenarios, random) {
         (Some(s), None) => {
             if let Ok(l) = s.cast::<PyList>() {
@@ -134,7 +135,7 @@ pub fn batch<'py>(
                 runs::load_dir(&dir).map_err(bad_input)?
             }
         }
-        (None, Some(n)) => runs::random_jobs(seed, n),
+        (None, Some(n)) => runs::random_jobs(seed, n).map_err(|e| bad_input(format!("random: {e}")))?,
         _ => return Err(bad_input("give either scenarios (a folder or a list) or random=N")),
     };
     if params.is_some() {

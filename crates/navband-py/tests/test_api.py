@@ -79,6 +79,12 @@ def test_bad_parameters_raise_with_their_names():
         navband.Navigator(nav={"deadline_m": 5})
     with pytest.raises(ValueError, match="kinematics"):
         navband.TebPlanner(kinematics="hovercraft")
+    with pytest.raises(ValueError, match="acc_lim_x"):
+        navband.TebPlanner(acc_lim_x=1e-300)  # outside its plausible range, named
+    with pytest.raises(ValueError, match="start"):
+        navband.TebPlanner().plan((1e300, 0.0, 0.0), (1.0, 0.0, 0.0))  # beyond ±1e6 m
+    with pytest.raises(ValueError, match="jobs"):
+        navband.batch(random=1, jobs=100000)
 
 
 def test_planning_failures():

@@ -1,8 +1,71 @@
 //! File input and output shared by the layers: TOML files read with errors that name the file
 //! and field, and output written whole or not at all.
 
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
+
+/// The largest text input navband reads (scenario TOML, parameter YAML, MovingAI files): 64 MiB.
+pub const MAX_TEXT_BYTES: u64 = 64 << 20;
+/// The largest binary input navband reads (map images): 256 MiB.
+pub const MAX_BINARY_BYTES: u64 = 256 << 20;
+
+/// A number as an error message shows it: plain in [1e-4, 1e15), else in scientific notation
+/// (`1e-300`, not three hundred zeros).
+pub fn show(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) {
+        v.to_string()
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// Reads a whole regular file of at most `limit` bytes. A FIFO, a device (`/dev/zero`), a folder
+/// or a larger file is refused at once with an error that says which and names the limit, so that
+/// no input can block the reader or make it read without bound.
+pub fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::{Error, ErrorKind};
+    let not_regular = || {
+        Error::new(
+            ErrorKind::InvalidInput,
+            "not a regular file (a FIFO, device or folder cannot be read as input)",
+        )
+    };
+    let too_large = |n: u64| {
+        Error::new(
+            ErrorKind::InvalidInput,
+            format!("{n} bytes or more, above the input limit of {} MiB", limit >> 20),
+        )
+    };
+    // Checked before opening: opening a FIFO for reading blocks until a writer appears.
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        return Err(not_regular());
+    }
+    if meta.len() > limit {
+        return Err(too_large(meta.len()));
+    }
+    let file = std::fs::File::open(path)?;
+    if !file.metadata()?.is_file() {
+        return Err(not_regular());
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(limit + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
+/// [`read_bounded`] at [`MAX_TEXT_BYTES`], as UTF-8 text.
+pub fn read_text_bounded(path: &Path) -> std::io::Result<String> {
+    let bytes = read_bounded(path, MAX_TEXT_BYTES)?;
+    String::from_utf8(bytes).map_err(|e| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+        )
+    })
+}
 
 /// An output file or folder that could not be written, naming it.
 #[derive(Debug, thiserror::Error)]
@@ -48,6 +111,30 @@ pub fn create_dir(dir: &Path) -> Result<(), WriteError> {
         path: dir.to_path_buf(),
         source,
     })
+}
+
+/// `name` as a single file name that stays inside its folder: letters, digits, `-`, `_` and `.`
+/// kept, anything else (separators, control characters, spaces) replaced by `_`, no leading dot
+/// (so no `..`), at most 100 bytes; an empty result is `unnamed`.
+pub fn safe_file_name(name: &str) -> String {
+    let mut out: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    while out.starts_with('.') {
+        out.replace_range(..1, "_");
+    }
+    out.truncate(100);
+    if out.is_empty() {
+        out.push_str("unnamed");
+    }
+    out
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so that a
@@ -118,7 +205,7 @@ impl FileError {
 
 /// Reads a file's text, naming it in the error.
 pub fn read_text(path: &Path) -> Result<String, FileError> {
-    std::fs::read_to_string(path).map_err(|source| FileError::Io {
+    read_text_bounded(path).map_err(|source| FileError::Io {
         path: path.to_path_buf(),
         source,
     })

@@ -5,6 +5,10 @@ mod hull;
 pub use hull::convex_hull;
 use serde::{Deserialize, Serialize};
 
+/// Largest coordinate navband accepts from a file or a caller (m): beyond it the planners' sums
+/// lose their metres, and 1e300 overflows them.
+pub const MAX_COORDINATE_M: f64 = 1e6;
+
 /// A 2-D vector or point (m).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Vec2 {

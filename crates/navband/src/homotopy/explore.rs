@@ -66,6 +66,16 @@ fn segment_distance(shape: &Shape, at: Vec2, a: Vec2, b: Vec2) -> f64 {
     }
 }
 
+/// `n` samples in the area `lo..hi` along by `±half_w` across (m), or none when a start or goal
+/// so far off makes the bounds overflow (an empty range cannot be sampled).
+fn sample_count(lo: f64, hi: f64, half_w: f64, n: usize) -> usize {
+    if lo.is_finite() && hi.is_finite() && lo < hi && half_w.is_finite() {
+        n
+    } else {
+        0
+    }
+}
+
 /// Up to `want` paths from start to goal whose signatures differ from each other and from
 /// `known`; each path is a polyline (m) with its signature.
 pub fn explore(e: &Exploration, p: &TebParams, known: &[Signature], want: usize) -> Vec<(Vec<Vec2>, Signature)> {
@@ -109,7 +119,7 @@ pub fn explore(e: &Exploration, p: &TebParams, known: &[Signature], want: usize)
     }
     let keypoints = nodes.len();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(e.seed);
-    for _ in 0..p.homotopy.roadmap_graph_no_samples {
+    for _ in 0..sample_count(lo, hi, half_w, p.homotopy.roadmap_graph_no_samples) {
         let a = rng.random_range(lo..hi);
         let c = rng.random_range(-half_w..=half_w);
         let q = e.start + u * a + nrm * c;

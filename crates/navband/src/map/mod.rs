@@ -24,6 +24,10 @@ pub use user::MapFile;
 
 use std::path::Path;
 
+/// The most cells a map may have (2^26, e.g. 8192 x 8192; 410 m square at 0.05 m): larger images
+/// are refused from their header, before they are decoded.
+pub const MAX_MAP_CELLS: usize = 1 << 26;
+
 /// Loads any supported map by its file name: `.yaml`/`.yml` (ROS map_server), `.map`
 /// (MovingAI, resolution 1 m per cell, origin 0), `.pgm`/`.png` (an image read as a trinary
 /// map_server map with resolution 1 m and origin 0).

@@ -43,7 +43,7 @@ fn err(path: &Path, line: usize, msg: impl Into<String>) -> MapError {
 }
 
 fn read(path: &Path) -> Result<String, MapError> {
-    std::fs::read_to_string(path).map_err(|source| MapError::Io {
+    crate::fsio::read_text_bounded(path).map_err(|source| MapError::Io {
         path: path.to_path_buf(),
         source,
     })
@@ -82,7 +82,18 @@ pub fn parse_map(path: &Path, text: &str) -> Result<MovingAiMap, MapError> {
     if width == 0 || height == 0 {
         return Err(err(path, 1, "width and height must be positive"));
     }
-    let mut passable = Vec::with_capacity(width * height);
+    // The header cannot promise more cells than the file holds: no allocation beyond its size.
+    let cells = width.checked_mul(height).filter(|&c| c <= text.len()).ok_or_else(|| {
+        err(
+            path,
+            1,
+            format!(
+                "width {width} x height {height}: more cells than the file's {} bytes can hold",
+                text.len()
+            ),
+        )
+    })?;
+    let mut passable = Vec::with_capacity(cells);
     for y in 0..height {
         let Some((n, row)) = lines.next() else {
             return Err(err(
@@ -212,6 +223,18 @@ mod tests {
         assert_eq!(g.get(1, 1), 100);
         assert_eq!(g.get(0, 0), 100);
         assert_eq!(g.get(1, 0), 0);
+    }
+
+    #[test]
+    fn an_absurd_header_is_refused_before_any_allocation() {
+        let p = Path::new("t.map");
+        for header in [
+            "height 4\nwidth 100000000000\n",
+            "height 18446744073709551615\nwidth 2\n",
+        ] {
+            let e = parse_map(p, &format!("type octile\n{header}map\n....\n")).unwrap_err();
+            assert!(e.to_string().contains("more cells than the file"), "{e}");
+        }
     }
 
     #[test]

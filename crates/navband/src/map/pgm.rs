@@ -56,8 +56,8 @@ pub enum PgmError {
     /// maxval outside 1..=65535.
     #[error("bad PGM maxval {0}: expected 1..=65535")]
     Maxval(u32),
-    /// More than 2^28 pixels.
-    #[error("PGM size {width}x{height} is too large")]
+    /// More than [`super::MAX_MAP_CELLS`] pixels.
+    #[error("PGM size {width}x{height} is above the limit of {} cells", super::MAX_MAP_CELLS)]
     TooLarge {
         /// Width (pixels).
         width: usize,
@@ -149,7 +149,7 @@ pub fn parse_pgm(bytes: &[u8]) -> Result<GrayImage, PgmError> {
     }
     let n = width
         .checked_mul(height)
-        .filter(|&n| n <= 1 << 28)
+        .filter(|&n| n <= super::MAX_MAP_CELLS)
         .ok_or(PgmError::TooLarge { width, height })?;
     let scale = 1.0 / maxval as f64;
     let mut gray = Vec::with_capacity(n);

@@ -158,7 +158,7 @@ pub fn parse_ros_yaml(path: &Path, text: &str) -> Result<RosMapMeta, MapError> {
 
 /// Loads a map_server YAML file and its image.
 pub fn load_ros_map(path: &Path) -> Result<(OccupancyGrid, RosMapMeta), MapError> {
-    let text = std::fs::read_to_string(path).map_err(|source| MapError::Io {
+    let text = crate::fsio::read_text_bounded(path).map_err(|source| MapError::Io {
         path: path.to_path_buf(),
         source,
     })?;
@@ -168,7 +168,7 @@ pub fn load_ros_map(path: &Path) -> Result<(OccupancyGrid, RosMapMeta), MapError
 }
 
 fn read_image(path: &Path) -> Result<GrayImage, MapError> {
-    let bytes = std::fs::read(path).map_err(|source| MapError::Io {
+    let bytes = crate::fsio::read_bounded(path, crate::fsio::MAX_BINARY_BYTES).map_err(|source| MapError::Io {
         path: path.to_path_buf(),
         source,
     })?;
@@ -179,7 +179,27 @@ fn read_image(path: &Path) -> Result<GrayImage, MapError> {
     if bytes.starts_with(b"P2") || bytes.starts_with(b"P5") {
         return parse_pgm(&bytes).map_err(|e| img_err(e.to_string()));
     }
-    let img = image::load_from_memory(&bytes).map_err(|e| img_err(e.to_string()))?;
+    // The header's size is checked before decoding: a small compressed file can decode to
+    // gigabytes.
+    let reader = || {
+        image::ImageReader::new(std::io::Cursor::new(&bytes[..]))
+            .with_guessed_format()
+            .map_err(|e| img_err(e.to_string()))
+    };
+    let (w, h) = reader()?.into_dimensions().map_err(|e| img_err(e.to_string()))?;
+    if (w as u64) * (h as u64) > super::MAX_MAP_CELLS as u64 {
+        return Err(img_err(format!(
+            "image size {w}x{h} is above the limit of {} cells",
+            super::MAX_MAP_CELLS
+        )));
+    }
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(w);
+    limits.max_image_height = Some(h);
+    limits.max_alloc = Some(16 * super::MAX_MAP_CELLS as u64);
+    let mut decoder = reader()?;
+    decoder.limits(limits);
+    let img = decoder.decode().map_err(|e| img_err(e.to_string()))?;
     let has_alpha = img.color().has_alpha();
     let rgba = img.to_rgba32f();
     let (width, height) = (rgba.width() as usize, rgba.height() as usize);

@@ -254,7 +254,10 @@ impl Navigator {
             self.route.ahead(odom.pose.pos())
         };
         let t0 = Instant::now();
-        let budget = Duration::from_secs_f64(OPTIMISATION_SHARE * self.params.deadline_ms * 1e-3);
+        // A deadline too far to represent (deadline_ms 1e300) is no deadline.
+        let deadline = Duration::try_from_secs_f64(OPTIMISATION_SHARE * self.params.deadline_ms * 1e-3)
+            .ok()
+            .and_then(|budget| t0.checked_add(budget));
         let field = self.map.as_ref().map(|m| &m.1);
         let req = Request::new(odom.pose, goal)
             .with_start_vel(odom.v, odom.omega)
@@ -262,7 +265,7 @@ impl Navigator {
             .with_vehicle(self.kinematics, self.footprint.clone())
             .with_initial_path(rest)
             .with_field(field)
-            .with_deadline(Some(t0 + budget));
+            .with_deadline(deadline);
         let timed = run_cycles(self.local.as_mut(), &req, now_s, 1);
         let compute_ms = timed.ms[0];
         self.stats.cycles += 1;

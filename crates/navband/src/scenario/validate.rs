@@ -7,23 +7,45 @@ use crate::obstacle::Shape;
 use crate::vehicle::{Footprint, Kinematics};
 use std::path::Path;
 
+pub use crate::geom::MAX_COORDINATE_M;
+/// Largest obstacle speed a scenario may give (m/s).
+pub const MAX_OBSTACLE_SPEED_MPS: f64 = 1e3;
+/// Largest obstacle acceleration a scenario may give (m/s²).
+pub const MAX_OBSTACLE_ACCELERATION: f64 = 1e3;
+
 impl Scenario {
     /// Checks every field; `path` names the file in errors.
     pub(super) fn validate(&self, path: &Path) -> Result<(), ScenarioError> {
         let s = self;
         let bad = |field: &str, expected: &str| bad(path, field, expected);
-        if !s.via_points.iter().all(|v| finite(v)) {
-            return Err(bad("via_points", "finite [x, y] pairs (m)"));
+        let coords = format!("finite numbers within ±{MAX_COORDINATE_M:e} m");
+        if !s.via_points.iter().all(|v| within(v, MAX_COORDINATE_M)) {
+            return Err(bad("via_points", &format!("[x, y] pairs of {coords}")));
         }
-        if !finite(&s.start) || !finite(&s.goal) || !finite(&s.start_velocity) {
-            return Err(bad("start", "finite numbers in start, goal and start_velocity"));
+        if !within(&s.start[..2], MAX_COORDINATE_M) || !s.start[2].is_finite() {
+            return Err(bad(
+                "start",
+                &format!("[x, y, θ] with x, y {coords} and a finite θ (rad)"),
+            ));
+        }
+        if !within(&s.goal[..2], MAX_COORDINATE_M) || !s.goal[2].is_finite() {
+            return Err(bad(
+                "goal",
+                &format!("[x, y, θ] with x, y {coords} and a finite θ (rad)"),
+            ));
+        }
+        if !within(&s.start_velocity, MAX_OBSTACLE_SPEED_MPS) {
+            return Err(bad("start_velocity", "finite [v m/s, ω rad/s] within ±1e3"));
         }
         s.validate_obstacles(path)?;
         s.sim.validate(path)?;
         s.vehicle.validate(path)?;
-        s.planner
-            .validate(&path.display().to_string())
-            .map_err(|e| bad("planner", &e.to_string()))?;
+        s.planner.validate(&path.display().to_string()).map_err(|e| match e {
+            crate::teb::TebParamError::Invalid {
+                name, expected, found, ..
+            } => bad(&format!("planner.{name}"), &format!("{expected}, found {found}")),
+            e => bad("planner", &e.to_string()),
+        })?;
         Ok(())
     }
 
@@ -31,19 +53,37 @@ impl Scenario {
         let s = self;
         let bad = |field: &str, expected: &str| bad(path, field, expected);
         for (i, o) in s.obstacles.iter().enumerate() {
-            let ok = finite(&o.position)
-                && o.velocity.is_none_or(|v| finite(&v))
-                && o.acceleration.is_none_or(|v| finite(&v));
-            if !ok {
+            if !within(&o.position, MAX_COORDINATE_M) {
                 return Err(bad(
-                    &format!("obstacles[{i}]"),
-                    "finite position, velocity and acceleration",
+                    &format!("obstacles[{i}].position"),
+                    &format!("finite [x, y] within ±{MAX_COORDINATE_M:e} m"),
                 ));
             }
-            if let Shape::Circle { radius } = o.shape {
-                if !(radius.is_finite() && radius >= 0.0) {
-                    return Err(bad(&format!("obstacles[{i}].shape.radius"), "a finite number >= 0 [m]"));
+            if !o.velocity.is_none_or(|v| within(&v, MAX_OBSTACLE_SPEED_MPS)) {
+                return Err(bad(
+                    &format!("obstacles[{i}].velocity"),
+                    &format!("finite [vx, vy] within ±{MAX_OBSTACLE_SPEED_MPS:e} m/s"),
+                ));
+            }
+            if !o.acceleration.is_none_or(|v| within(&v, MAX_OBSTACLE_ACCELERATION)) {
+                return Err(bad(
+                    &format!("obstacles[{i}].acceleration"),
+                    &format!("finite [ax, ay] within ±{MAX_OBSTACLE_ACCELERATION:e} m/s²"),
+                ));
+            }
+            let extent_ok = match &o.shape {
+                Shape::Point => true,
+                Shape::Circle { radius } => radius.is_finite() && (0.0..=MAX_COORDINATE_M).contains(radius),
+                Shape::Segment { a, b } => within(&[a.x, a.y, b.x, b.y], MAX_COORDINATE_M),
+                Shape::Polygon { vertices } => {
+                    !vertices.is_empty() && vertices.iter().all(|v| within(&[v.x, v.y], MAX_COORDINATE_M))
                 }
+            };
+            if !extent_ok {
+                return Err(bad(
+                    &format!("obstacles[{i}].shape"),
+                    &format!("a radius >= 0, or at least one vertex, of finite numbers within ±{MAX_COORDINATE_M:e} m"),
+                ));
             }
         }
         for (i, o) in s.obstacles.iter().enumerate() {
@@ -76,6 +116,11 @@ impl Scenario {
     }
 }
 
+/// The shortest simulation step (s).
+pub const MIN_STEP_S: f64 = 1e-4;
+/// The most simulation steps a run takes (`max_time_s / step_s`): the log holds one row each.
+pub const MAX_SIM_STEPS: f64 = 1e6;
+
 /// The error for `field` of the scenario file at `path`.
 pub(super) fn bad(path: &Path, field: &str, expected: &str) -> ScenarioError {
     ScenarioError::File(FileError::field(path, field, expected))
@@ -85,49 +130,73 @@ pub(super) fn finite(v: &[f64]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
+/// Every value finite and within ±`limit`.
+pub(super) fn within(v: &[f64], limit: f64) -> bool {
+    v.iter().all(|x| x.is_finite() && x.abs() <= limit)
+}
+
 impl SimSpec {
     pub(super) fn validate(&self, path: &Path) -> Result<(), ScenarioError> {
         let bad = |field: &str, expected: &str| bad(path, field, expected);
         let sim = self;
-        for (name, v, ok) in [
+        for (name, v, ok, expected) in [
             (
                 "sim.control_rate",
                 sim.control_rate,
                 sim.control_rate > 0.0 && sim.control_rate <= 1000.0,
+                "a rate above 0 and at most 1000 (Hz)",
             ),
             (
                 "sim.step_s",
                 sim.step_s,
-                sim.step_s > 0.0 && sim.step_s <= 1.0 / sim.control_rate,
+                sim.step_s >= MIN_STEP_S && sim.step_s <= 1.0 / sim.control_rate,
+                "from 1e-4 to 1 / control_rate (s)",
             ),
             (
                 "sim.max_time_s",
                 sim.max_time_s,
                 sim.max_time_s > 0.0 && sim.max_time_s <= 1e5,
+                "above 0 and at most 1e5 (s)",
             ),
             (
                 "sim.deadline_ms",
                 sim.deadline_ms,
                 sim.deadline_ms > 0.0 && sim.deadline_ms.is_finite(),
+                "a finite number above 0 (ms)",
             ),
             (
                 "sim.noise_std_m",
                 sim.noise_std_m,
                 sim.noise_std_m >= 0.0 && sim.noise_std_m.is_finite(),
+                "a finite number >= 0 (m)",
             ),
-            ("sim.dropout", sim.dropout, (0.0..1.0).contains(&sim.dropout)),
+            (
+                "sim.dropout",
+                sim.dropout,
+                (0.0..1.0).contains(&sim.dropout),
+                "a probability in [0, 1)",
+            ),
             (
                 "sim.global_rate",
                 sim.global_rate,
                 sim.global_rate >= 0.0 && sim.global_rate.is_finite(),
+                "a finite number >= 0 (Hz; 0 plans once)",
             ),
         ] {
             if !ok {
-                return Err(bad(
-                    name,
-                    &format!("a value in its range (found {v}; step_s at most 1 / control_rate)"),
-                ));
+                return Err(bad(name, &format!("{expected}, found {}", crate::fsio::show(v))));
             }
+        }
+        let steps = sim.max_time_s / sim.step_s;
+        if steps > MAX_SIM_STEPS {
+            return Err(bad(
+                "sim.max_time_s",
+                &format!(
+                    "at most {MAX_SIM_STEPS} simulation steps (max_time_s / step_s), found {} / {} = {steps:.0}",
+                    crate::fsio::show(sim.max_time_s),
+                    crate::fsio::show(sim.step_s)
+                ),
+            ));
         }
         Ok(())
     }
@@ -166,10 +235,13 @@ impl VehicleSpec {
             wheelbase,
         } = self.kinematics
         {
-            if !(min_turning_radius.is_finite() && min_turning_radius > 0.0 && wheelbase.is_finite()) {
+            if !(min_turning_radius.is_finite() && min_turning_radius > 0.0 && wheelbase.is_finite() && wheelbase > 0.0)
+            {
                 return Err(bad(
                     "vehicle.kinematics",
-                    "min_turning_radius > 0 and a finite wheelbase (m)",
+                    &format!(
+                        "min_turning_radius > 0 and wheelbase > 0 (m), found {min_turning_radius} and {wheelbase}"
+                    ),
                 ));
             }
         }

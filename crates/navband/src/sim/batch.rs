@@ -53,6 +53,16 @@ pub enum BatchError {
     /// A compute deadline override outside its domain.
     #[error("deadline_ms: expected a positive number of milliseconds, found {0}")]
     Deadline(f64),
+    /// More runs or worker threads than a batch takes.
+    #[error("expected at most {limit} {what}, found {found}")]
+    TooMany {
+        /// What is counted (runs, worker threads).
+        what: &'static str,
+        /// The request.
+        found: u64,
+        /// The limit.
+        limit: u64,
+    },
     /// A scenario could not be written back as TOML.
     #[error("{name}: cannot write the scenario as TOML: {msg}")]
     Toml {
@@ -101,8 +111,32 @@ pub fn load_dir(dir: &Path) -> Result<Vec<Job>, BatchError> {
 }
 
 /// `n` seeded random scenarios (`sim::random::scenario(seed, i)`, i = 0 .. n), without maps.
-pub fn random_jobs(seed: u64, n: u64) -> Vec<Job> {
-    (0..n).map(|i| (super::random::scenario(seed, i), None)).collect()
+pub fn random_jobs(seed: u64, n: u64) -> Result<Vec<Job>, BatchError> {
+    if n > MAX_RUNS {
+        return Err(BatchError::TooMany {
+            what: "runs",
+            found: n,
+            limit: MAX_RUNS,
+        });
+    }
+    Ok((0..n).map(|i| (super::random::scenario(seed, i), None)).collect())
+}
+
+/// The most runs one batch holds (its scenarios are kept in memory; split larger sweeps).
+pub const MAX_RUNS: u64 = 100_000;
+/// The most worker threads a batch starts.
+pub const MAX_THREADS: usize = 1024;
+
+/// Checks a worker-thread count (0: one per core) against [`MAX_THREADS`].
+pub fn check_threads(threads: usize) -> Result<usize, BatchError> {
+    if threads > MAX_THREADS {
+        return Err(BatchError::TooMany {
+            what: "worker threads",
+            found: threads as u64,
+            limit: MAX_THREADS as u64,
+        });
+    }
+    Ok(threads)
 }
 
 /// Sets every job's compute deadline per cycle (ms); a long one makes runs reproducible on a
@@ -142,7 +176,8 @@ pub fn write_outputs(out: &Path, jobs: &[Job], metrics: &[Metrics], keep_all: bo
                 msg: e.to_string(),
             })?;
             let text = format!("# {}: {} — {}\n{body}", sc.name, m.outcome, m.reason);
-            fsio::write_file(&out.join(sub).join(format!("{}.toml", sc.name)), text.as_bytes())?;
+            let file = out.join(sub).join(format!("{}.toml", fsio::safe_file_name(&sc.name)));
+            fsio::write_file(&file, text.as_bytes())?;
         }
     }
     Ok(())
@@ -168,6 +203,8 @@ pub fn run_all(jobs: &[Job], threads: usize, tick: &(dyn Fn() + Sync)) -> Vec<Me
             })
             .collect()
     };
+    // More threads than runs would only idle.
+    let threads = threads.min(jobs.len().max(1)).min(MAX_THREADS);
     match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
         Ok(pool) => pool.install(work),
         Err(_) => work(),
@@ -241,5 +278,24 @@ mod tests {
         assert!(back[0].min_clearance_m.is_nan());
         assert_eq!(summarize(&back), summarize(&[m]));
         assert!(set_deadline(&mut [], f64::INFINITY).is_err());
+    }
+
+    #[test]
+    fn hostile_names_are_written_inside_the_output_folder() {
+        let out = std::env::temp_dir().join(format!("navband-hostile-{}", std::process::id()));
+        let mut jobs = random_jobs(1, 3).unwrap();
+        jobs[0].0.name = "../../../x".into();
+        jobs[1].0.name = "/etc/passwd\u{7}".into();
+        jobs[2].0.name = String::new();
+        let metrics: Vec<Metrics> = jobs.iter().map(|(sc, _)| failed(sc, "for the test")).collect();
+        write_outputs(&out, &jobs, &metrics, true).unwrap();
+        let mut names: Vec<String> = std::fs::read_dir(out.join("failed"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert_eq!(names, ["_._.._.._x.toml", "_etc_passwd_.toml", "unnamed.toml"]);
+        assert!(!out.parent().unwrap().join("x.toml").exists());
+        std::fs::remove_dir_all(&out).unwrap();
     }
 }

@@ -76,6 +76,18 @@ pub enum SimError {
     /// The navigator refused the set-up or the goal.
     #[error("{0}")]
     Navigator(#[from] NavError),
+    /// The costmap perception would cover more cells than it may.
+    #[error(
+        "sim.perception: the costmap perception covers start, goal and every obstacle with a 6 m margin: {width} x {height} cells at 0.05 m, above the limit of {limit} cells; keep the obstacles within a few hundred metres or use perception = \"centroids\""
+    )]
+    PerceptionTooLarge {
+        /// Cells across.
+        width: usize,
+        /// Cells up.
+        height: usize,
+        /// The limit (cells).
+        limit: usize,
+    },
 }
 
 impl SimError {
@@ -83,6 +95,7 @@ impl SimError {
     pub fn field(&self) -> &'static str {
         match self {
             Self::StartBlocked => "start",
+            Self::PerceptionTooLarge { .. } => "sim.perception",
             Self::Navigator(NavError::Planner(_)) => "planner",
             Self::Navigator(NavError::Params(_)) => "navigator",
             Self::Navigator(_) => "goal",

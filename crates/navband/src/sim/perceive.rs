@@ -3,6 +3,7 @@
 //! Kalman tracker, or a noisy costmap scan through cluster extraction and the tracker — always as
 //! the optimiser's obstacles with their predicted motion from now.
 
+use super::outcome::SimError;
 use super::world::TrueObstacle;
 use crate::geom::Vec2;
 use crate::map::{Costmap, GridInfo};
@@ -28,10 +29,14 @@ pub enum Perceiver {
     Costmap(Costmap, CostmapSensor, Box<CostmapPerception>),
 }
 
+/// Most cells the costmap perception may cover (64 Mi: 410 m square at 0.05 m, 64 MB).
+pub const MAX_PERCEPTION_CELLS: usize = 1 << 26;
+
 impl Perceiver {
-    /// The perception of `sim`; a costmap covers `area` and the obstacles with a 6 m margin.
-    pub fn new(sim: &SimSpec, area: &[Vec2], truth: &[TrueObstacle]) -> Self {
-        match sim.perception {
+    /// The perception of `sim`; a costmap covers `area` and the obstacles with a 6 m margin,
+    /// refused above [`MAX_PERCEPTION_CELLS`].
+    pub fn new(sim: &SimSpec, area: &[Vec2], truth: &[TrueObstacle]) -> Result<Self, SimError> {
+        Ok(match sim.perception {
             PerceptionKind::GroundTruth => Self::Truth,
             PerceptionKind::Centroids => Self::Centroids(
                 CentroidSensor::new(sim.noise_std_m, sim.dropout, sim.seed),
@@ -47,9 +52,17 @@ impl Perceiver {
                 let x1 = pts.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max);
                 let y1 = pts.iter().map(|p| p.y).fold(f64::NEG_INFINITY, f64::max);
                 let res = COSTMAP_RESOLUTION;
+                let (w, h) = (((x1 - x0 + 12.0) / res).ceil(), ((y1 - y0 + 12.0) / res).ceil());
+                if !(w * h <= MAX_PERCEPTION_CELLS as f64) {
+                    return Err(SimError::PerceptionTooLarge {
+                        width: w.min(usize::MAX as f64) as usize,
+                        height: h.min(usize::MAX as f64) as usize,
+                        limit: MAX_PERCEPTION_CELLS,
+                    });
+                }
                 let info = GridInfo {
-                    width: ((x1 - x0 + 12.0) / res).ceil() as usize,
-                    height: ((y1 - y0 + 12.0) / res).ceil() as usize,
+                    width: w as usize,
+                    height: h as usize,
                     resolution: res,
                     origin: Vec2::new(x0 - 6.0, y0 - 6.0),
                     origin_yaw: 0.0,
@@ -66,7 +79,7 @@ impl Perceiver {
                     )),
                 )
             }
-        }
+        })
     }
 
     /// The obstacles as perceived now, `dt` (s) after the previous call.

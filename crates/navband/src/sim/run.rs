@@ -73,7 +73,7 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
     )?;
     nav.set_goal(goal)?;
     nav.plan_route(start, 0.0)?;
-    let mut perception = Perceiver::new(sim, &[start.pos(), goal.pos()], &plant.truth);
+    let mut perception = Perceiver::new(sim, &[start.pos(), goal.pos()], &plant.truth)?;
     let per_cycle = ((1.0 / sim.control_rate) / plant.dt).round().max(1.0) as usize;
     let ctrl_dt = per_cycle as f64 * plant.dt;
     let max_steps = (sim.max_time_s / plant.dt).ceil() as usize;

@@ -13,6 +13,9 @@ pub struct Band {
     pub dts: Vec<f64>,
 }
 
+/// Most segments an initial band gets, whatever the distance.
+const MAX_INITIAL_SEGMENTS: f64 = 100_000.0;
+
 impl Band {
     /// A straight band from `start` to `goal`, poses every `step` (m) heading along the line
     /// (the ends keep their headings), each interval `dt` (s); at least `min_samples` poses.
@@ -21,11 +24,30 @@ impl Band {
     }
 
     /// A band along the polyline `path` (m) (first point = start, last = goal), resampled every
-    /// `step` (m), with intervals `dt` (s).
+    /// `step` (m), with intervals `dt` (s); at least `min_samples` poses. A path longer than
+    /// `max_samples` poses at `step` gets `max_samples` poses, spaced wider, their intervals
+    /// stretched in proportion (the band stays as fast as `step / dt`, and bounded in size).
     pub fn through(path: &[Vec2], start: Pose2, goal: Pose2, step: f64, dt: f64, min_samples: usize) -> Self {
+        Self::through_at_most(path, start, goal, step, dt, (min_samples, usize::MAX))
+    }
+
+    /// [`Band::through`] with at most `samples.1` poses and at least `samples.0`.
+    pub fn through_at_most(
+        path: &[Vec2],
+        start: Pose2,
+        goal: Pose2,
+        step: f64,
+        dt: f64,
+        samples: (usize, usize),
+    ) -> Self {
+        let (min_samples, max_samples) = samples;
         let total = crate::global::path::length(path);
-        let n_seg = ((total / step.max(1e-6)).ceil() as usize).max(min_samples.max(2) - 1);
+        let step = step.max(1e-6);
+        // Capped so that an absurd request (a goal 1e300 m away) costs a bounded allocation.
+        let cap = (max_samples.max(2) - 1).min(MAX_INITIAL_SEGMENTS as usize) as f64;
+        let n_seg = ((total / step).ceil().min(cap) as usize).max(min_samples.max(2) - 1);
         let spacing = total / n_seg as f64;
+        let dt = if spacing > step { dt * spacing / step } else { dt };
         let mut pts = crate::global::path::resample(path, spacing.max(1e-9));
         if pts.len() < 2 {
             pts = vec![start.pos(), goal.pos()];

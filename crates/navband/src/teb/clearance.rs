@@ -38,6 +38,8 @@ pub struct Clearance {
 const TURN_STEP_RAD: f64 = 0.05;
 /// Largest distance between samples over time (m).
 const TIME_STEP_M: f64 = 0.05;
+/// Most samples per interval, whatever its length or duration (bounds the work on absurd bands).
+const MAX_SAMPLES_PER_INTERVAL: f64 = 10_000.0;
 
 /// Samples the clearance of `b`'s footprint as `sampling` says.
 pub fn sample(
@@ -67,7 +69,7 @@ pub fn sample(
             Sampling::Path { step_m } => (len / step_m).max(turn),
             Sampling::Time { dt_s } => (b.dts[k] / dt_s).max(len / TIME_STEP_M).max(turn),
         };
-        let m = (m.ceil() as usize).max(1);
+        let m = (m.ceil().min(MAX_SAMPLES_PER_INTERVAL) as usize).max(1);
         // An obstacle whose distance at the interval's start exceeds the best clearance so far
         // (of the figure it counts in) by more than both can move during the interval cannot
         // lower it: skip its samples.

@@ -115,7 +115,7 @@ pub struct TimedCycles {
 /// Runs `cycles` (at least 1) warm-started cycles of `planner` on the same `req` at `now_s` (s),
 /// timing each.
 pub fn run_cycles<P: LocalPlanner + ?Sized>(planner: &mut P, req: &Request, now_s: f64, cycles: usize) -> TimedCycles {
-    let mut ms = Vec::with_capacity(cycles.max(1));
+    let mut ms = Vec::with_capacity(cycles.clamp(1, 4096));
     let mut timed = || {
         let t0 = Instant::now();
         let out = planner.plan_cycle(req, now_s);

@@ -29,6 +29,11 @@ pub enum TebParamError {
     },
 }
 
+/// The most poses a band may have (`max_samples`).
+pub const MAX_SAMPLES: usize = 10_000;
+/// The most inner or outer iterations per cycle (`no_inner_iterations`, `no_outer_iterations`).
+pub const MAX_ITERATIONS: usize = 1000;
+
 impl TebParams {
     /// The vehicle limits these parameters promise, for the motion model of `kin` (m/s, rad/s,
     /// m/s², rad/s²).
@@ -42,6 +47,55 @@ impl TebParams {
         )
     }
 
+    /// The checks of [`TebParams::validate`] against plausible physical ranges and the size limits.
+    fn validate_ranges(&self, source_name: &str) -> Result<(), TebParamError> {
+        let bad = |name, expected, found: f64| {
+            Err(TebParamError::Invalid {
+                source_name: source_name.into(),
+                name,
+                expected,
+                found: crate::fsio::show(found),
+            })
+        };
+        // Plausible physical ranges: outside them a band's intervals grow without bound (an
+        // acceleration of 1e-300 m/s² makes every interval 1e150 s) and the work with them.
+        for (name, v, lo, hi, expected) in [
+            ("dt_ref", self.trajectory.dt_ref, 1e-3, 100.0, "0.001 to 100 (s)"),
+            ("max_vel_x", self.robot.max_vel_x, 1e-3, 1e3, "0.001 to 1000 (m/s)"),
+            (
+                "max_vel_theta",
+                self.robot.max_vel_theta,
+                1e-3,
+                1e3,
+                "0.001 to 1000 (rad/s)",
+            ),
+            ("acc_lim_x", self.robot.acc_lim_x, 1e-3, 1e4, "0.001 to 10000 (m/s²)"),
+            (
+                "acc_lim_theta",
+                self.robot.acc_lim_theta,
+                1e-3,
+                1e4,
+                "0.001 to 10000 (rad/s²)",
+            ),
+        ] {
+            if !(lo..=hi).contains(&v) {
+                return bad(name, expected, v);
+            }
+        }
+        if self.trajectory.max_samples > MAX_SAMPLES {
+            return bad("max_samples", "at most 10000", self.trajectory.max_samples as f64);
+        }
+        for (name, v) in [
+            ("no_inner_iterations", self.optim.no_inner_iterations),
+            ("no_outer_iterations", self.optim.no_outer_iterations),
+        ] {
+            if v == 0 || v > MAX_ITERATIONS {
+                return bad(name, "1 to 1000", v as f64);
+            }
+        }
+        Ok(())
+    }
+
     /// Checks every value; `source_name` names the origin in errors.
     pub fn validate(&self, source_name: &str) -> Result<(), TebParamError> {
         let bad = |name, expected, found: f64| {
@@ -49,7 +103,7 @@ impl TebParams {
                 source_name: source_name.into(),
                 name,
                 expected,
-                found: found.to_string(),
+                found: crate::fsio::show(found),
             })
         };
         let pos = |v: f64| v.is_finite() && v > 0.0;
@@ -65,6 +119,7 @@ impl TebParams {
                 return bad(name, "a positive number", v);
             }
         }
+        self.validate_ranges(source_name)?;
         for (name, v) in [
             ("dt_hysteresis", self.trajectory.dt_hysteresis),
             ("max_vel_x_backwards", self.robot.max_vel_x_backwards),
@@ -118,9 +173,6 @@ impl TebParams {
                 "at least 2 and at most max_samples",
                 self.trajectory.min_samples as f64,
             );
-        }
-        if self.optim.no_inner_iterations == 0 || self.optim.no_outer_iterations == 0 {
-            return bad("no_inner_iterations", "at least 1 (and no_outer_iterations too)", 0.0);
         }
         if self.optim.penalty_epsilon * 2.0 >= self.robot.max_vel_x.min(self.robot.max_vel_theta) {
             return bad(

@@ -298,13 +298,13 @@ impl TebPlanner {
                 detour(req.start.pos(), req.goal.pos(), &at, radius, &clears)
             }
         };
-        let mut b = Band::through(
+        let mut b = Band::through_at_most(
             &path,
             req.start,
             req.goal,
             step,
             p.trajectory.dt_ref,
-            p.trajectory.min_samples,
+            (p.trajectory.min_samples, p.trajectory.max_samples),
         );
         if let Some(f) = req.field {
             push_out(&mut b, f, radius, clear);

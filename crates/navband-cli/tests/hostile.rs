@@ -1,0 +1,239 @@
+//! Hostile input, one regression test per class found by generated and mutated inputs: every
+//! one is refused at once with exit 2 and a message naming the file, field or flag and the limit
+//! — never a panic (101), an abort (134), a hang or an unbounded allocation.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn navband(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_navband"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run navband")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("navband-hostile-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn scenario(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name)
+}
+
+/// `scenario`'s text with `from` replaced by `to` (which must occur) and `extra` appended.
+fn mutated(dir: &Path, file: &str, from: &str, to: &str, extra: &str) -> String {
+    let text = std::fs::read_to_string(scenario("car-like.toml")).unwrap();
+    assert!(text.contains(from), "car-like.toml lacks `{from}`");
+    let p = dir.join(file);
+    std::fs::write(&p, text.replace(from, to) + extra).unwrap();
+    p.display().to_string()
+}
+
+/// Exit 2, no panic, and stderr names `needle`.
+fn refused(o: &Output, needle: &str) {
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "stderr: {err}");
+    assert!(err.contains(needle), "stderr `{err}` lacks `{needle}`");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn a_movingai_header_larger_than_its_file_is_refused() {
+    let d = tmp("movingai");
+    let f = d.join("big.map");
+    std::fs::write(&f, "type octile\nheight 3\nwidth 99999999999\nmap\n...\n").unwrap();
+    let o = navband(&["plan", "--map", f.to_str().unwrap(), "--start", "0,0", "--goal", "1,1"]);
+    refused(&o, "more cells than the file");
+}
+
+#[test]
+fn non_finite_or_absurd_scenario_values_name_their_field() {
+    let d = tmp("values");
+    let cases = [
+        ("start = [-4.0", "start = [-4e300", "", "`start`"),
+        (
+            "position = [0.0, 0.5]",
+            "position = [0.0, 0.5]\nacceleration = [1e308, 0.0]",
+            "",
+            "obstacles[0].acceleration",
+        ),
+        (
+            "position = [0.0, 0.5]",
+            "position = [0.0, 0.5]\nshape = { type = \"segment\", a = { x = 0.0, y = 0.0 }, b = { x = 1e308, y = 0.0 } }",
+            "",
+            "obstacles[0]",
+        ),
+        ("wheelbase = 1.0", "wheelbase = 0.0", "", "vehicle.kinematics"),
+        ("wheelbase = 1.0", "wheelbase = -1.0", "", "vehicle.kinematics"),
+        ("min_turning_radius = 1.5\n", "min_turning_radius = 1.5\nacc_lim_x = 1e-300\n", "", "planner.acc_lim_x"),
+        ("min_turning_radius = 1.5\n", "min_turning_radius = 1.5\nmax_samples = 100000000\n", "", "planner.max_samples"),
+        ("name = \"car-like\"", "name = \"car-like\"", "\n[sim]\nstep_s = 1e-9\n", "sim.step_s"),
+        ("name = \"car-like\"", "name = \"car-like\"", "\n[sim]\nmax_time_s = 90000\n", "sim.max_time_s"),
+        (
+            "position = [0.0, 0.5]",
+            "position = [900000.0, 0.5]",
+            "\n[sim]\nperception = \"costmap\"\n",
+            "sim.perception",
+        ),
+    ];
+    for (i, (from, to, extra, needle)) in cases.into_iter().enumerate() {
+        let f = mutated(&d, &format!("case{i}.toml"), from, to, extra);
+        refused(&navband(&["run", &f, "--out", d.join("out").to_str().unwrap()]), needle);
+    }
+}
+
+#[test]
+fn absurd_flags_are_refused_or_bounded() {
+    let sc = scenario("paper-static.toml");
+    let sc = sc.to_str().unwrap();
+    refused(&navband(&["optimize", sc, "--cycles", "99999999999"]), "--cycles");
+    let d = tmp("flags");
+    let out = d.join("b");
+    let out = out.to_str().unwrap();
+    refused(
+        &navband(&["batch", "--random", "4", "--jobs", "100000", "--out", out]),
+        "--jobs",
+    );
+    refused(&navband(&["batch", "--random", "4000000", "--out", out]), "--random");
+    // A deadline too long for a Duration is no deadline: the run completes.
+    let short = mutated(
+        &d,
+        "short.toml",
+        "name = \"car-like\"",
+        "name = \"car-like\"",
+        "\n[sim]\nmax_time_s = 1\n",
+    );
+    let o = navband(&[
+        "run",
+        &short,
+        "--deadline-ms",
+        "1e300",
+        "--out",
+        d.join("run").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn a_goal_a_thousand_kilometres_away_gets_a_band_of_max_samples_poses() {
+    let d = tmp("far");
+    let f = mutated(
+        &d,
+        "far.toml",
+        "goal = [4.0, 1.5, 0.0]",
+        "goal = [999000.0, 1.5, 0.0]",
+        "",
+    );
+    let o = navband(&["optimize", &f, "--cycles", "1", "--json"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    // teb's default max_samples is 500; the initial band may hold one more pose than resize adds.
+    let poses = v["poses"].as_u64().unwrap();
+    assert!((3..=501).contains(&poses), "{poses} poses");
+}
+
+/// A PNG of `w` x `h` pixels that holds only its header (no pixel data).
+fn png_header(w: u32, h: u32) -> Vec<u8> {
+    fn crc32(bytes: &[u8]) -> u32 {
+        let mut c = 0xffff_ffffu32;
+        for &b in bytes {
+            c ^= b as u32;
+            for _ in 0..8 {
+                c = if c & 1 == 1 { 0xedb8_8320 ^ (c >> 1) } else { c >> 1 };
+            }
+        }
+        !c
+    }
+    let mut ihdr = Vec::new();
+    ihdr.extend(w.to_be_bytes());
+    ihdr.extend(h.to_be_bytes());
+    ihdr.extend([8, 0, 0, 0, 0]);
+    let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
+    // IHDR, then an empty IDAT and IEND: the header is complete, the pixels are missing.
+    for (kind, data) in [(&b"IHDR"[..], &ihdr[..]), (b"IDAT", &[]), (b"IEND", &[])] {
+        png.extend((data.len() as u32).to_be_bytes());
+        let body: Vec<u8> = kind.iter().chain(data).copied().collect();
+        png.extend(&body);
+        png.extend(crc32(&body).to_be_bytes());
+    }
+    png
+}
+
+#[test]
+fn map_images_that_would_decode_without_bound_are_refused_from_their_header() {
+    let d = tmp("images");
+    let bomb = d.join("bomb.png");
+    std::fs::write(&bomb, png_header(16_000, 16_000)).unwrap();
+    refused(
+        &navband(&[
+            "plan",
+            "--map",
+            bomb.to_str().unwrap(),
+            "--start",
+            "1,1",
+            "--goal",
+            "2,2",
+        ]),
+        "above the limit",
+    );
+    // A map_server YAML whose image is a device or a FIFO: refused, not read forever or blocked on.
+    let yaml = |name: &str, image: &str| {
+        let p = d.join(name);
+        std::fs::write(
+            &p,
+            format!("image: {image}\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"),
+        )
+        .unwrap();
+        p.display().to_string()
+    };
+    let zero = yaml("zero.yaml", "/dev/zero");
+    refused(
+        &navband(&["plan", "--map", &zero, "--start", "1,1", "--goal", "2,2"]),
+        "not a regular file",
+    );
+    let fifo = d.join("fifo.pgm");
+    let made = Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success());
+    if made {
+        let f = yaml("fifo.yaml", fifo.to_str().unwrap());
+        refused(
+            &navband(&["plan", "--map", &f, "--start", "1,1", "--goal", "2,2"]),
+            "not a regular file",
+        );
+    } else {
+        eprintln!("skipped the FIFO case: mkfifo is not available");
+    }
+}
+
+#[test]
+fn stdout_closed_by_the_reader_ends_quietly() {
+    let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/maps/parking.yaml");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_navband"))
+        .args([
+            "plan",
+            "--map",
+            map.to_str().unwrap(),
+            "--start",
+            "2,8,0",
+            "--goal",
+            "24.25,17.6,-1.57",
+        ])
+        .arg("--json")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run navband");
+    // The reader goes away before navband writes (as `| head -c 0` would).
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    let _ = std::io::stderr().flush();
+}
