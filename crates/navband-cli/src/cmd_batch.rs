@@ -66,12 +66,14 @@ pub fn run(a: Args) -> Outcome {
         outln!("{}", serde_json::to_string(&summary)?);
     } else {
         outln!(
-            "{} runs: {} reached the goal, {} collisions, {} safe stops; cycle p99 {:.2} ms; failed: {}",
+            "{} runs: {} reached the goal, {} collisions, {} safe stops; cycle p99 {:.2} ms, {} deadline misses, {} deadline stops; failed: {}",
             summary.runs,
             summary.reached_goal,
             summary.collisions,
             summary.safe_stops,
             summary.cycle_ms_p99,
+            summary.deadline_misses,
+            summary.deadline_stops,
             if summary.failed_seeds.is_empty() {
                 "none".to_string()
             } else {
@@ -79,6 +81,13 @@ pub fn run(a: Args) -> Outcome {
             }
         );
         outln!("summary: {}", a.out.join("summary.json").display());
+    }
+    if summary.runs_cut_by_deadline > 0 {
+        eprintln!(
+            "navband: warning: the compute deadline cut {} of {} runs short ({} deadline stops): their \
+             figures depend on this machine's load; --deadline-ms 1e9 gives the runs of the scenarios alone",
+            summary.runs_cut_by_deadline, summary.runs, summary.deadline_stops
+        );
     }
     let bad = metrics
         .iter()

@@ -3,7 +3,6 @@
 
 use crate::cli_map::write_out;
 use crate::Outcome;
-use anyhow::Context;
 use navband::homotopy::HomotopyPlanner;
 use navband::report::band_svg::band_svg;
 use navband::report::xyt_svg::xyt_svg;
@@ -25,6 +24,10 @@ pub struct Args {
     /// teb_local_planner parameter YAML applied over the scenario's parameters.
     #[arg(long)]
     params: Option<PathBuf>,
+    /// Accept names in --params that neither navband nor teb_local_planner has (with a warning)
+    /// instead of refusing them.
+    #[arg(long)]
+    allow_unknown: bool,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
@@ -56,16 +59,29 @@ pub enum PlannerKind {
 
 /// Runs the subcommand; exit code 1 when the final plan is not feasible.
 pub fn run(a: Args) -> Outcome {
-    let sc = Scenario::load(&a.scenario)?;
-    let mut params = sc.planner.clone();
+    let mut sc = Scenario::load(&a.scenario)?;
     let mut unknown = Vec::new();
     if let Some(f) = &a.params {
-        let text = std::fs::read_to_string(f).with_context(|| format!("cannot read {}", f.display()))?;
-        unknown = params.merge_yaml(&f.display().to_string(), &text)?;
-        for k in &unknown {
-            eprintln!("navband: {}: parameter `{k}` is not used by navband", f.display());
+        let text = navband::fsio::read_text(f)?;
+        let applied = sc.apply_teb_yaml(&f.display().to_string(), &text, a.allow_unknown)?;
+        if !applied.ignored.is_empty() {
+            eprintln!(
+                "navband: {}: {} parameter(s) not used by navband: {}",
+                f.display(),
+                applied.ignored.len(),
+                applied.ignored.join(", ")
+            );
         }
+        if let Some(fp) = &applied.footprint {
+            eprintln!(
+                "navband: {}: footprint_model {} replaces the scenario's footprint",
+                f.display(),
+                serde_json::to_string(fp)?
+            );
+        }
+        unknown = applied.ignored;
     }
+    let mut params = sc.planner.clone();
     anyhow::ensure!(
         (1..=MAX_CYCLES).contains(&a.cycles),
         "--cycles: expected 1 to {MAX_CYCLES}, found {}",

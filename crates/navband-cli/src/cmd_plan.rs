@@ -69,7 +69,7 @@ pub struct Args {
 fn params_of(a: &Args) -> anyhow::Result<GlobalPlannerParams> {
     let mut p = match &a.params {
         Some(f) => {
-            let text = std::fs::read_to_string(f).with_context(|| format!("cannot read {}", f.display()))?;
+            let text = navband::fsio::read_text(f)?;
             GlobalPlannerParams::from_yaml(f, &text)?
         }
         None => GlobalPlannerParams::default(),

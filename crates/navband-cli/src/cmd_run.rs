@@ -49,7 +49,7 @@ pub fn run(a: Args) -> Outcome {
         outln!("{}", serde_json::to_string(m)?);
     } else {
         outln!(
-            "{}: {} — {}; min clearance {:.3} m, path {:.2} m, {} cycles (median {:.2} ms), {} deadline misses, {} safe stops",
+            "{}: {} — {}; min clearance {:.3} m, path {:.2} m, {} cycles (median {:.2} ms), {} deadline misses, {} deadline stops, {} safe stops",
             m.scenario,
             m.outcome,
             m.reason,
@@ -58,8 +58,12 @@ pub fn run(a: Args) -> Outcome {
             m.cycles,
             m.cycle_ms.median,
             m.deadline_misses,
+            m.deadline_stops,
             m.safe_stops
         );
+        if let Some(w) = m.load_warning(sc.sim.deadline_ms) {
+            eprintln!("navband: warning: {w}");
+        }
         outln!("open {}", out.join("replay.html").display());
     }
     Ok(if m.reached_goal && !m.collision {

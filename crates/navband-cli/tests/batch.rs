@@ -68,8 +68,8 @@ fn two_hundred_random_runs_without_a_collision() {
     }
     // Same seed, one worker and two, with a deadline long enough never to cut work short on a
     // loaded machine: the same results, bit for bit (timing aside).
-    let (_, one) = batch("20", "1", &d.join("one"), &["--deadline-ms", "5000"]);
-    let (_, two) = batch("20", "2", &d.join("two20"), &["--deadline-ms", "5000"]);
+    let (_, one) = batch("20", "1", &d.join("one"), &["--deadline-ms", "1e7"]);
+    let (_, two) = batch("20", "2", &d.join("two20"), &["--deadline-ms", "1e7"]);
     let mut compared = 0;
     for (a, b) in one.iter().zip(&two) {
         if a["deadline_stops"] == 0 && b["deadline_stops"] == 0 {
@@ -78,5 +78,5 @@ fn two_hundred_random_runs_without_a_collision() {
         }
     }
     eprintln!("{compared} of 20 runs compared (no deadline stop in either)");
-    assert_eq!(compared, 20, "a 5 s deadline cut work short");
+    assert_eq!(compared, 20, "a deadline of 1e7 ms cut work short");
 }

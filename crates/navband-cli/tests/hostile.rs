@@ -237,3 +237,132 @@ fn stdout_closed_by_the_reader_ends_quietly() {
     assert_eq!(o.status.code(), Some(0), "{err}");
     let _ = std::io::stderr().flush();
 }
+
+#[test]
+fn nonsense_that_was_silently_accepted_is_refused_naming_the_key() {
+    let d = tmp("nonsense");
+    let planner = "min_turning_radius = 1.5\n";
+    let cases = [
+        (
+            planner,
+            "min_turning_radius = 1.5\nmin_obstacle_dst = 0.15\n",
+            "did you mean `min_obstacle_dist`?",
+        ),
+        (
+            planner,
+            "min_turning_radius = 1.5\nodom_topic = \"odom\"\n",
+            "planner.odom_topic",
+        ),
+        (
+            planner,
+            "min_turning_radius = 1.5\nmax_vel_x = \"fast\"\n",
+            "planner.max_vel_x`: expected a number",
+        ),
+        (
+            planner,
+            "min_turning_radius = 1.5\nxy_goal_tolerance = nan\n",
+            "planner.xy_goal_tolerance",
+        ),
+        (
+            planner,
+            "min_turning_radius = 1.5\nweight_obstacle = -5.0\n",
+            "planner.weight_obstacle",
+        ),
+        (
+            planner,
+            "min_turning_radius = 1.5\nweight_kinematics_nh = -5.0\n",
+            "planner.weight_kinematics_nh",
+        ),
+        (
+            "start = [-4.0, 0.0, 0.0]",
+            "start = [-4.0, 0.0, 0.0, 7.0]",
+            "`start`: expected 3 elements, found 4",
+        ),
+    ];
+    for (i, (from, to, needle)) in cases.into_iter().enumerate() {
+        let f = mutated(&d, &format!("case{i}.toml"), from, to, "");
+        refused(&navband(&["optimize", &f, "--cycles", "1"]), needle);
+    }
+    // teb YAML: a typo is an error with the closest name; --allow-unknown takes it with a warning;
+    // teb names navband does not use are listed; footprint_model becomes the footprint.
+    let sc = scenario("test-optim.toml");
+    let sc = sc.to_str().unwrap();
+    let yaml = d.join("teb.yaml");
+    std::fs::write(
+        &yaml,
+        "TebLocalPlannerROS:\n  max_vel_x: 0.4\n  min_obstacle_dst: 0.2\n",
+    )
+    .unwrap();
+    let y = yaml.to_str().unwrap();
+    refused(
+        &navband(&["optimize", sc, "--params", y]),
+        "did you mean `min_obstacle_dist`?",
+    );
+    let o = navband(&["optimize", sc, "--params", y, "--allow-unknown", "--cycles", "1"]);
+    assert!(
+        matches!(o.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("min_obstacle_dst"));
+    std::fs::write(
+        &yaml,
+        "TebLocalPlannerROS:\n  odom_topic: odom\n  map_frame: map\n  footprint_model:\n    type: polygon\n    vertices: [[-0.1, -0.1], [-0.1, 0.1], [0.05, 0.1], [0.05, -0.1]]\n",
+    )
+    .unwrap();
+    let o = navband(&["optimize", sc, "--params", y, "--cycles", "1", "--json"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{err}");
+    assert!(err.contains("odom_topic") && err.contains("map_frame"), "{err}");
+    assert!(err.contains("footprint_model {\"type\":\"polygon\""), "{err}");
+    std::fs::write(
+        &yaml,
+        "TebLocalPlannerROS:\n  footprint_model:\n    type: circular\n    radius: -1\n",
+    )
+    .unwrap();
+    refused(&navband(&["optimize", sc, "--params", y]), "footprint_model");
+    // global_planner YAML: the key and the range, not "invalid u8".
+    let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/maps/parking.yaml");
+    let map = map.to_str().unwrap();
+    let gp = d.join("gp.yaml");
+    std::fs::write(&gp, "GlobalPlanner:\n  lethal_cost: 300\n").unwrap();
+    let plan = |extra: &[&str]| {
+        let mut a = vec!["plan", "--map", map, "--start", "2,8", "--goal", "3,8"];
+        a.extend_from_slice(extra);
+        navband(&a)
+    };
+    refused(
+        &plan(&["--params", gp.to_str().unwrap()]),
+        "`lethal_cost`: expected a whole number from 0 to 255, found 300",
+    );
+    refused(
+        &plan(&["--robot-radius", "0.5", "--inflation-radius", "0.2"]),
+        "inflation_radius",
+    );
+    let o = navband(&["plan", "--map", map, "--start", "2,8", "--goal", "-5,2"]);
+    refused(&o, "goal");
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("start"));
+}
+
+#[test]
+fn a_movingai_query_outside_its_map_is_bad_input_not_unsolved() {
+    let Some(src) = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data/movingai/arena.map")
+        .canonicalize()
+        .ok()
+    else {
+        eprintln!("skipped: shared data movingai/arena.map not found");
+        return;
+    };
+    let d = tmp("movingai-query");
+    std::fs::copy(src, d.join("arena.map")).unwrap();
+    let scen = d.join("out.map.scen");
+    std::fs::write(&scen, "version 1\n0\tarena.map\t49\t49\t1\t11\t500\t12\t1\n").unwrap();
+    refused(
+        &navband(&["movingai", scen.to_str().unwrap()]),
+        "goal (500, 12) lies outside",
+    );
+    // The line's declared size larger than the map itself: caught against the map.
+    std::fs::write(&scen, "version 1\n0\tarena.map\t600\t600\t1\t11\t500\t12\t1\n").unwrap();
+    refused(&navband(&["movingai", scen.to_str().unwrap()]), "query 0 goal");
+}

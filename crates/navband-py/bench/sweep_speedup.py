@@ -23,9 +23,9 @@ def timed_sweep(cpus: int, runs: int, seed: int):
     ray.init(num_cpus=cpus, include_dashboard=False, log_to_driver=False, configure_logging=False)
     try:
         # Start the workers and import navband in them before the clock starts.
-        navband.sweep.sweep(random=cpus, seed=seed + 1000, deadline_ms=1000)
+        navband.sweep.sweep(random=cpus, seed=seed + 1000, deadline_ms=1e7)
         t0 = time.perf_counter()
-        rows = navband.sweep.sweep(random=runs, seed=seed, deadline_ms=1000)
+        rows = navband.sweep.sweep(random=runs, seed=seed, deadline_ms=1e7)
         return time.perf_counter() - t0, rows
     finally:
         ray.shutdown()
@@ -42,7 +42,7 @@ def main():
     out = {"runs": a.runs, "seed": a.seed, "ray_1_worker_s": t1, "ray_2_workers_s": t2, "ray_speedup": t1 / t2}
     for jobs in (1, 2):
         t0 = time.perf_counter()
-        batch = navband.batch(random=a.runs, seed=a.seed, deadline_ms=1000, jobs=jobs)
+        batch = navband.batch(random=a.runs, seed=a.seed, deadline_ms=1e7, jobs=jobs)
         out[f"batch_{jobs}_threads_s"] = time.perf_counter() - t0
     out["batch_speedup"] = out["batch_1_threads_s"] / out["batch_2_threads_s"]
     out["equal_to_batch"] = strip(rows1) == strip(batch) and strip(rows2) == strip(batch)

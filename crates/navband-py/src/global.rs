@@ -82,7 +82,7 @@ impl GlobalPlanner {
     fn new(params_file: Option<PathBuf>, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let base = match &params_file {
             Some(f) => {
-                let text = std::fs::read_to_string(f).map_err(|e| bad_input(format!("{}: {e}", f.display())))?;
+                let text = navband::fsio::read_text(f).map_err(bad_input)?;
                 GlobalPlannerParams::from_yaml(f, &text).map_err(bad_input)?
             }
             None => GlobalPlannerParams::default(),

@@ -214,20 +214,41 @@ pub fn teb_params(
 ) -> PyResult<TebParams> {
     let mut p = TebParams::default();
     if let Some(f) = params_file {
-        let text = std::fs::read_to_string(f).map_err(|e| bad_input(format!("{}: {e}", f.display())))?;
+        let text = navband::fsio::read_text(f).map_err(bad_input)?;
         let unknown = p.merge_yaml(&f.display().to_string(), &text).map_err(bad_input)?;
         warn_unknown(py, &f.display().to_string(), &unknown)?;
+        if text.contains("footprint_model") {
+            let msg = format!(
+                "{}: footprint_model is not applied through params_file; pass footprint=navband.load_teb_yaml(path)[\"footprint\"]",
+                f.display()
+            );
+            py.import("warnings")?.call_method1("warn", (msg,))?;
+        }
     }
     let unknown = p
-        .merge_map("keyword arguments", conv::kwargs_json(params)?)
+        .merge_map_with("keyword arguments", conv::kwargs_json(params)?, true)
         .map_err(bad_input)?;
     if !unknown.is_empty() {
-        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
-            "unknown teb parameter(s): {} (navband's names are teb_local_planner's: see navband.teb_defaults())",
-            unknown.join(", ")
-        )));
+        return Err(unknown_names("", &unknown));
     }
     Ok(p)
+}
+
+/// A TypeError for keyword names that are not parameters navband uses, with the closest names.
+pub fn unknown_names(prefix: &str, unknown: &[String]) -> PyErr {
+    let known = TebParams::names();
+    let named: Vec<String> = unknown
+        .iter()
+        .map(|n| match TebParams::check_name("", n, &known) {
+            Some(navband::teb::TebParamError::Unknown { hint: Some(h), .. }) => format!("{n} (did you mean {h}?)"),
+            Some(_) => n.clone(),
+            None => format!("{n} (a teb_local_planner parameter navband does not use)"),
+        })
+        .collect();
+    pyo3::exceptions::PyTypeError::new_err(format!(
+        "{prefix}unknown teb parameter(s): {} (navband's names are teb_local_planner's: see navband.teb_defaults())",
+        named.join(", ")
+    ))
 }
 
 fn warn_unknown(py: Python<'_>, source: &str, unknown: &[String]) -> PyResult<()> {
@@ -268,7 +289,10 @@ pub fn footprint(v: Option<&Bound<'_, PyAny>>) -> PyResult<Footprint> {
         }
         return Ok(Footprint::Circular { radius: r });
     }
-    serde_json::from_value(conv::to_json(v)?).map_err(|e| bad_input(format!("footprint: {e}")))
+    let f: Footprint = serde_json::from_value(conv::to_json(v)?).map_err(|e| bad_input(format!("footprint: {e}")))?;
+    f.check()
+        .map_err(|(_, expected)| bad_input(format!("footprint: expected {expected}")))?;
+    Ok(f)
 }
 
 /// What a plan call carries across the GIL release.
@@ -598,18 +622,29 @@ impl Band {
 }
 
 /// Reads a teb_local_planner ROS parameter YAML (under `TebLocalPlannerROS:` or at the top level)
-/// into a dict of the parameters navband uses (pass it as `TebPlanner(**d)`); the keys it does
-/// not use are warned about.
+/// into a dict of the parameters navband uses (pass it as `TebPlanner(**d)`), its
+/// `footprint_model` as `"footprint"`; teb keys navband does not use are warned about, and a key
+/// neither has is a ValueError naming the closest one.
 #[pyfunction]
 pub fn load_teb_yaml<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyAny>> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(&path).map_err(|e| bad_input(format!("{name}: {e}")))?;
+    let text = navband::fsio::read_text(&path).map_err(bad_input)?;
     let entries = TebParams::yaml_entries(&name, &text).map_err(bad_input)?;
+    let footprint = TebParams::footprint_model(&name, &entries).map_err(bad_input)?;
     let unknown = TebParams::default()
         .merge_map(&name, entries.clone())
         .map_err(bad_input)?;
     warn_unknown(py, &name, &unknown)?;
-    let known: serde_json::Map<_, _> = entries.into_iter().filter(|(k, _)| !unknown.contains(k)).collect();
+    let mut known: serde_json::Map<_, _> = entries
+        .into_iter()
+        .filter(|(k, _)| !unknown.contains(k) && k != "footprint_model")
+        .collect();
+    if let Some(f) = footprint {
+        known.insert(
+            "footprint".into(),
+            serde_json::to_value(f).map_err(|e| bad_input(format!("{name}: footprint_model: {e}")))?,
+        );
+    }
     conv::to_py(py, &known)
 }
 

@@ -75,7 +75,7 @@ impl Command {
 
 fn nav_error(py: Python<'_>, e: NavError) -> PyErr {
     match &e {
-        NavError::GoalInWall { .. } => planning(py, "goal_blocked", &e),
+        NavError::GoalInWall { .. } | NavError::GoalInUnknown { .. } => planning(py, "goal_blocked", &e),
         NavError::NoGlobalPath { .. } => planning(py, "no_path", &e),
         _ => bad_input(e),
     }

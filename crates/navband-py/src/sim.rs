@@ -52,12 +52,9 @@ fn override_params(sc: &mut Scenario, params: Option<&Bound<'_, PyDict>>) -> PyR
     if map.is_empty() {
         return Ok(());
     }
-    let unknown = sc.planner.merge_map("params", map).map_err(bad_input)?;
+    let unknown = sc.planner.merge_map_with("params", map, true).map_err(bad_input)?;
     if !unknown.is_empty() {
-        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
-            "params: unknown teb parameter(s): {}",
-            unknown.join(", ")
-        )));
+        return Err(crate::local::unknown_names("params: ", &unknown));
     }
     Ok(())
 }

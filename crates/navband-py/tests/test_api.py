@@ -85,6 +85,28 @@ def test_bad_parameters_raise_with_their_names():
         navband.TebPlanner().plan((1e300, 0.0, 0.0), (1.0, 0.0, 0.0))  # beyond ±1e6 m
     with pytest.raises(ValueError, match="jobs"):
         navband.batch(random=1, jobs=100000)
+    with pytest.raises(TypeError, match="did you mean min_obstacle_dist"):
+        navband.TebPlanner(min_obstacle_dst=0.2)
+    with pytest.raises(ValueError, match="footprint"):
+        navband.TebPlanner(footprint={"type": "circular", "radius": -1.0})
+
+
+def test_teb_yaml_footprint_model_becomes_the_footprint(tmp_path):
+    f = tmp_path / "teb.yaml"
+    f.write_text(
+        "TebLocalPlannerROS:\n  max_vel_x: 0.3\n  odom_topic: odom\n"
+        "  footprint_model:\n    type: two_circles\n    front_offset: 0.2\n    front_radius: 0.2\n"
+        "    rear_offset: 0.2\n    rear_radius: 0.2\n"
+    )
+    with pytest.warns(UserWarning, match="odom_topic"):
+        d = navband.load_teb_yaml(f)
+    assert d["footprint"] == {"type": "two_circles", "front_offset": 0.2, "front_radius": 0.2, "rear_offset": 0.2, "rear_radius": 0.2}
+    assert "footprint_model" not in d and "odom_topic" not in d
+    band = navband.TebPlanner(**d).plan((0.0, 0.0, 0.0), (2.0, 0.0, 0.0))
+    assert band.status == "ok"
+    f.write_text("TebLocalPlannerROS:\n  min_obstacle_dst: 0.2\n")
+    with pytest.raises(ValueError, match="did you mean `min_obstacle_dist`"):
+        navband.load_teb_yaml(f)
 
 
 def test_planning_failures():
@@ -193,7 +215,7 @@ def test_navigator_drives_a_simulated_robot_to_the_goal():
     occ[0, :] = occ[-1, :] = occ[:, 0] = occ[:, -1] = 100
     occ[20:40, 45:55] = 100  # a block in the way
     cm = navband.Costmap(navband.Map.from_array(occ, 0.1), robot_radius=0.2, inflation_radius=0.4)
-    nav = navband.Navigator(footprint=0.2, costmap=cm, min_obstacle_dist=0.2, nav={"deadline_ms": 1000.0})
+    nav = navband.Navigator(footprint=0.2, costmap=cm, min_obstacle_dist=0.2, nav={"deadline_ms": 1e7})
     nav.set_goal((8.5, 3.0, 0.0))
     x, y, th, v, w = 1.5, 3.0, 0.0, 0.0, 0.0
     nav.plan_route((x, y, th), 0.0)
@@ -273,7 +295,7 @@ def test_scenario_inputs_and_errors(tmp_path):
         navband.run(SCENARIOS / "paper-static.toml", deadline_ms=-1)
     with pytest.raises(TypeError, match="max_vel_xx"):
         navband.run(SCENARIOS / "paper-static.toml", params={"max_vel_xx": 1})
-    m = navband.run(SCENARIOS / "paper-static.toml", deadline_ms=1000, params={"max_vel_x": 0.3})
+    m = navband.run(SCENARIOS / "paper-static.toml", deadline_ms=1e7, params={"max_vel_x": 0.3})
     assert m["reached_goal"] and m["time_to_goal_s"] > 20.6
     with pytest.raises(ValueError, match="random=N"):
         navband.batch()

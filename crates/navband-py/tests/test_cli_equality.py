@@ -92,9 +92,9 @@ def test_band_equals_cli_optimize(cli, scenario, planner):
 @pytest.mark.parametrize("scenario", ["paper-static", "paper-all"])
 def test_run_equals_cli_run(cli, tmp_path, scenario):
     f = SCENARIOS / f"{scenario}.toml"
-    run_cli(cli, "run", str(f), "--deadline-ms", "1000", "--out", str(tmp_path / "cli"))
+    run_cli(cli, "run", str(f), "--deadline-ms", "1e7", "--out", str(tmp_path / "cli"))
     want = json.loads((tmp_path / "cli" / "metrics.json").read_text())
-    got = navband.run(f, deadline_ms=1000, out=tmp_path / "py")
+    got = navband.run(f, deadline_ms=1e7, out=tmp_path / "py")
     assert set(got) == set(want)
     assert without_wall_clock(got) == without_wall_clock(want)
     assert without_wall_clock(json.loads((tmp_path / "py" / "metrics.json").read_text())) == without_wall_clock(want)
@@ -103,14 +103,14 @@ def test_run_equals_cli_run(cli, tmp_path, scenario):
     import tomllib
 
     text = f.read_text()
-    assert without_wall_clock(navband.run(text, deadline_ms=1000)) == without_wall_clock(want)
-    assert without_wall_clock(navband.run(tomllib.loads(text), deadline_ms=1000)) == without_wall_clock(want)
+    assert without_wall_clock(navband.run(text, deadline_ms=1e7)) == without_wall_clock(want)
+    assert without_wall_clock(navband.run(tomllib.loads(text), deadline_ms=1e7)) == without_wall_clock(want)
 
 
 def test_batch_equals_cli_batch(cli, tmp_path):
-    run_cli(cli, "batch", "--random", "6", "--seed", "3", "--deadline-ms", "1000", "--jobs", "2", "--out", str(tmp_path / "cli"), ok=(0, 1))
+    run_cli(cli, "batch", "--random", "6", "--seed", "3", "--deadline-ms", "1e7", "--jobs", "2", "--out", str(tmp_path / "cli"), ok=(0, 1))
     want = json.loads((tmp_path / "cli" / "runs.json").read_text())
-    got = navband.batch(random=6, seed=3, deadline_ms=1000, jobs=2, out=tmp_path / "py")
+    got = navband.batch(random=6, seed=3, deadline_ms=1e7, jobs=2, out=tmp_path / "py")
     assert without_wall_clock(got) == without_wall_clock(want)
     summary = json.loads((tmp_path / "cli" / "summary.json").read_text())
     mine = navband.summarize(got)

@@ -9,6 +9,45 @@ pub const MAX_TEXT_BYTES: u64 = 64 << 20;
 /// The largest binary input navband reads (map images): 256 MiB.
 pub const MAX_BINARY_BYTES: u64 = 256 << 20;
 
+/// The first entry of `map` that `T` cannot take, each entry tried alone over `T::default()`
+/// (so the error names the key, not only the type): its name, the value as found, and what the
+/// deserialiser expected. Keys `T` does not have are skipped (the caller reports them).
+pub fn first_bad_entry<T>(map: &serde_json::Map<String, serde_json::Value>) -> Option<(String, String, String)>
+where
+    T: serde::Serialize + serde::de::DeserializeOwned + Default,
+{
+    let base = serde_json::to_value(T::default()).ok()?;
+    let known = base.as_object()?;
+    for (k, v) in map {
+        if !known.contains_key(k) {
+            continue;
+        }
+        let mut trial = base.clone();
+        trial[k] = v.clone();
+        if let Err(e) = serde_json::from_value::<T>(trial) {
+            let expected = match &known[k] {
+                serde_json::Value::Bool(_) => "true or false".to_string(),
+                serde_json::Value::Number(n) if n.is_u64() => {
+                    let msg = e.to_string();
+                    match msg.split("expected ").nth(1) {
+                        Some("u8") => "a whole number from 0 to 255".to_string(),
+                        _ => "a whole number >= 0".to_string(),
+                    }
+                }
+                serde_json::Value::Number(_) => "a number".to_string(),
+                _ => e.to_string(),
+            };
+            let found = if v.is_null() {
+                "NaN, an infinity or null".to_string()
+            } else {
+                v.to_string()
+            };
+            return Some((k.clone(), found, expected));
+        }
+    }
+    None
+}
+
 /// A number as an error message shows it: plain in [1e-4, 1e15), else in scientific notation
 /// (`1e-300`, not three hundred zeros).
 pub fn show(v: f64) -> String {

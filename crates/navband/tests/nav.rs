@@ -95,6 +95,11 @@ fn a_goal_inside_a_wall_is_refused_by_name() {
         Err(e @ NavError::GoalInWall { .. }) => assert!(e.to_string().starts_with("goal:"), "{e}"),
         r => panic!("a goal in a wall was taken: {r:?}"),
     }
+    // Off the map: its own outcome, not "inside a wall".
+    match nav.set_goal(Pose2::new(info.origin.x - 50.0, info.origin.y, 0.0)) {
+        Err(e @ NavError::GoalOffMap { .. }) => assert!(e.to_string().contains("outside the map"), "{e}"),
+        r => panic!("a goal off the map was taken: {r:?}"),
+    }
     let bad = NavParams {
         deadline_ms: -1.0,
         ..NavParams::default()

@@ -9,7 +9,7 @@ cannot bind, e.g. 1000, so that a loaded worker does not cut a cycle short).
 On one machine::
 
     import navband.sweep
-    rows = navband.sweep.sweep(random=40, seed=1, deadline_ms=1000, num_cpus=2)
+    rows = navband.sweep.sweep(random=40, seed=1, deadline_ms=1e7, num_cpus=2)
 
 On a cluster, start Ray there (``ray start --head`` on one node, ``ray start --address=HEAD:6379``
 on the others) and pass ``address="auto"`` (on a node) or ``address="ray://HEAD:10001"`` (Ray
@@ -19,7 +19,7 @@ same path on every worker).
 
 From the shell::
 
-    python -m navband.sweep --random 40 --seed 1 --deadline-ms 1000 --num-cpus 2 --csv sweep.csv
+    python -m navband.sweep --random 40 --seed 1 --deadline-ms 1e7 --num-cpus 2 --csv sweep.csv
     python -m navband.sweep scenarios/ --grid max_vel_x=0.3,0.4 --grid min_obstacle_dist=0.3,0.5 --json
 """
 

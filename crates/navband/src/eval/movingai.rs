@@ -54,6 +54,20 @@ pub fn evaluate(queries: &[Query], search: OctileSearch) -> Result<MovingAiRepor
             grids.insert(q.map.clone(), OctileGrid::new(m.width, m.height, &m.passable));
         }
     }
+    // A query outside its map is bad input, not an unsolved query.
+    for (k, q) in queries.iter().enumerate() {
+        let g = &grids[&q.map];
+        for (what, (x, y)) in [("start", q.start), ("goal", q.goal)] {
+            if x >= g.width() || y >= g.height() {
+                return Err(MapError::Field {
+                    path: q.map.clone(),
+                    field: format!("query {k} {what}"),
+                    expected: format!("a cell of the map's {} x {}", g.width(), g.height()),
+                    found: format!("({x}, {y})"),
+                });
+            }
+        }
+    }
     let (mut astar, mut jps) = (OctileAStar::default(), OctileJps::default());
     let mut run = |g: &OctileGrid, s, t| -> Option<OctilePath> {
         match search {

@@ -189,6 +189,22 @@ impl GlobalPlannerParams {
             msg: e.to_string(),
         };
         let namespaced = text.lines().any(|l| l.trim_start().starts_with("GlobalPlanner:"));
+        // Each entry checked alone first, so that a wrong type or size names its key.
+        if let Ok(doc) = serde_saphyr::from_str::<serde_json::Value>(text) {
+            let inner = if namespaced {
+                doc.get("GlobalPlanner")
+            } else {
+                Some(&doc)
+            };
+            if let Some(serde_json::Value::Object(map)) = inner {
+                if let Some((name, found, expected)) = crate::fsio::first_bad_entry::<Self>(map) {
+                    return Err(ParamFileError::Yaml {
+                        path: path.to_path_buf(),
+                        msg: format!("parameter `{name}`: expected {expected}, found {found}"),
+                    });
+                }
+            }
+        }
         let p = if namespaced {
             serde_saphyr::from_str::<Namespaced>(text).map_err(yaml_err)?.inner
         } else {

@@ -72,6 +72,22 @@ impl CostmapParams {
                 self.inflation_radius,
             ));
         }
+        if self.robot_radius > 1e3 || self.inflation_radius > 1e3 {
+            return Err(bad(
+                "inflation_radius",
+                "at most 1000 [m] (and robot_radius too)",
+                self.inflation_radius.max(self.robot_radius),
+            ));
+        }
+        // Below the robot's radius the inflation layer would leave cells within the inscribed
+        // radius uncosted, and a path through them would touch the walls.
+        if self.inflation_radius < self.robot_radius {
+            return Err(bad(
+                "inflation_radius",
+                "at least robot_radius [m] (cells within the robot's radius must be inscribed)",
+                self.inflation_radius,
+            ));
+        }
         if !(self.cost_scaling_factor.is_finite() && self.cost_scaling_factor >= 0.0) {
             return Err(bad(
                 "cost_scaling_factor",

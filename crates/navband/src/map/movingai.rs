@@ -163,11 +163,23 @@ pub fn parse_scen(path: &Path, text: &str) -> Result<Vec<Query>, MapError> {
                 )
             })?;
         let name = Path::new(f[1]).file_name().map(PathBuf::from).unwrap_or_default();
+        let (w, h) = (num(2, "map width")?, num(3, "map height")?);
+        let start = (num(4, "start x")?, num(5, "start y")?);
+        let goal = (num(6, "goal x")?, num(7, "goal y")?);
+        for (what, (x, y)) in [("start", start), ("goal", goal)] {
+            if x >= w || y >= h {
+                return Err(err(
+                    path,
+                    n + 1,
+                    format!("{what} ({x}, {y}) lies outside the {w} x {h} map the line declares"),
+                ));
+            }
+        }
         out.push(Query {
             bucket: num(0, "bucket")? as u32,
             map: dir.join(name),
-            start: (num(4, "start x")?, num(5, "start y")?),
-            goal: (num(6, "goal x")?, num(7, "goal y")?),
+            start,
+            goal,
             optimal,
         });
     }

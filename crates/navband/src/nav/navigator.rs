@@ -94,9 +94,17 @@ impl Navigator {
         })
     }
 
-    /// Sets (or replaces) the goal (m, rad); fails when it lies inside a wall of the map.
+    /// Sets (or replaces) the goal (m, rad); fails when it lies outside the map, in its unknown
+    /// space or inside a wall.
     pub fn set_goal(&mut self, goal: Pose2) -> Result<(), NavError> {
-        if let Some((_, field, _)) = &self.map {
+        if let Some((costmap, field, _)) = &self.map {
+            match costmap.info.world_to_cell(goal.pos()) {
+                None => return Err(NavError::GoalOffMap { x: goal.x, y: goal.y }),
+                Some((cx, cy)) if costmap.get(cx, cy) == crate::map::cost::NO_INFORMATION => {
+                    return Err(NavError::GoalInUnknown { x: goal.x, y: goal.y })
+                }
+                Some(_) => {}
+            }
             if self.footprint.field_clearance(goal, field).0 <= 0.0 {
                 return Err(NavError::GoalInWall { x: goal.x, y: goal.y });
             }

@@ -20,6 +20,22 @@ pub enum NavError {
         /// Goal y (m).
         y: f64,
     },
+    /// The goal lies outside the map.
+    #[error("goal: the goal ({x:.2}, {y:.2}) is outside the map")]
+    GoalOffMap {
+        /// Goal x (m).
+        x: f64,
+        /// Goal y (m).
+        y: f64,
+    },
+    /// The goal lies in space the map marks unknown.
+    #[error("goal: the goal ({x:.2}, {y:.2}) is in unknown space of the map")]
+    GoalInUnknown {
+        /// Goal x (m).
+        x: f64,
+        /// Goal y (m).
+        y: f64,
+    },
     /// No global path from the robot to the goal on the map.
     #[error("goal: no global path from ({x:.2}, {y:.2}) to the goal on the map")]
     NoGlobalPath {

@@ -166,6 +166,43 @@ pub struct Scenario {
     pub sim: SimSpec,
 }
 
+/// The first array of `file` longer than the same array read back in `read` (its field path,
+/// the length read, the length in the file).
+fn longer_array(file: &toml::Table, read: &toml::Table, prefix: &str) -> Option<(String, usize, usize)> {
+    fn walk(a: &toml::Value, b: &toml::Value, at: String) -> Option<(String, usize, usize)> {
+        match (a, b) {
+            (toml::Value::Table(a), toml::Value::Table(b)) => longer_array(a, b, &at),
+            (toml::Value::Array(a), toml::Value::Array(b)) => {
+                if a.len() > b.len() {
+                    return Some((at, b.len(), a.len()));
+                }
+                a.iter()
+                    .zip(b)
+                    .enumerate()
+                    .find_map(|(i, (x, y))| walk(x, y, format!("{at}[{i}]")))
+            }
+            _ => None,
+        }
+    }
+    file.iter().find_map(|(k, v)| {
+        let at = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        read.get(k).and_then(|w| walk(v, w, at))
+    })
+}
+
+/// What [`Scenario::apply_teb_yaml`] did besides setting parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TebYamlApplied {
+    /// teb names (or, allowed, unknown names) that navband does not use, sorted.
+    pub ignored: Vec<String>,
+    /// The footprint taken from `footprint_model`, if the file had one.
+    pub footprint: Option<crate::vehicle::Footprint>,
+}
+
 /// Why a scenario file is unusable.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
@@ -196,7 +233,26 @@ impl Scenario {
 
     /// Parses and validates scenario text; `path` names it in errors.
     pub fn parse(path: &Path, text: &str) -> Result<Self, ScenarioError> {
+        // `planner` flattens teb's groups, which serde cannot check for unknown names itself,
+        // nor name the key of a wrong type: checked first, entry by entry.
+        // (A generic table cannot hold an integer above i64::MAX, as a u64 seed may be: then
+        // the typed parse below is the only check.)
+        let table: Option<toml::Table> = toml::from_str(text).ok();
+        if let Some(toml::Value::Table(planner)) = table.as_ref().and_then(|t| t.get("planner")) {
+            super::validate::planner_entries(path, planner)?;
+        }
         let s: Scenario = parse_toml(path, text)?;
+        // A fixed-size array ([x, y, θ]) given more elements than it holds is an error, not
+        // truncated: found by comparing the file with what was read.
+        if let (Some(table), Ok(toml::Value::Table(back))) = (&table, toml::Value::try_from(&s)) {
+            if let Some((field, want, got)) = longer_array(table, &back, "") {
+                return Err(super::validate::bad(
+                    path,
+                    &field,
+                    &format!("{want} elements, found {got}"),
+                ));
+            }
+        }
         s.validate(path)?;
         Ok(s)
     }
@@ -237,6 +293,27 @@ impl Scenario {
             .with_vehicle(self.vehicle.kinematics, self.vehicle.footprint.clone())
             .with_field(field)
             .with_via_points(via_points)
+    }
+
+    /// Applies a teb_local_planner parameter YAML over the scenario: its parameters over
+    /// `planner`, its `footprint_model` as the vehicle's footprint. Returns the teb names navband
+    /// ignores and the footprint it took; a name that is neither navband's nor teb's is an error
+    /// unless `allow_unknown` (then it is among the ignored). Unchanged on error.
+    pub fn apply_teb_yaml(
+        &mut self,
+        source_name: &str,
+        text: &str,
+        allow_unknown: bool,
+    ) -> Result<TebYamlApplied, crate::teb::TebParamError> {
+        let map = TebParams::yaml_entries(source_name, text)?;
+        let footprint = TebParams::footprint_model(source_name, &map)?;
+        let mut planner = self.planner.clone();
+        let ignored = planner.merge_map_with(source_name, map, allow_unknown)?;
+        self.planner = planner;
+        if let Some(f) = &footprint {
+            self.vehicle.footprint = f.clone();
+        }
+        Ok(TebYamlApplied { ignored, footprint })
     }
 
     /// The via-points as points (m).

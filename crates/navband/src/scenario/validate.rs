@@ -4,7 +4,7 @@
 use super::file::{Scenario, ScenarioError, SimSpec, TruthMotion, VehicleSpec};
 use crate::fsio::FileError;
 use crate::obstacle::Shape;
-use crate::vehicle::{Footprint, Kinematics};
+use crate::vehicle::Kinematics;
 use std::path::Path;
 
 pub use crate::geom::MAX_COORDINATE_M;
@@ -42,6 +42,9 @@ impl Scenario {
         s.vehicle.validate(path)?;
         s.planner.validate(&path.display().to_string()).map_err(|e| match e {
             crate::teb::TebParamError::Invalid {
+                name, expected, found, ..
+            } => bad(&format!("planner.{name}"), &format!("{expected}, found {found}")),
+            crate::teb::TebParamError::Type {
                 name, expected, found, ..
             } => bad(&format!("planner.{name}"), &format!("{expected}, found {found}")),
             e => bad("planner", &e.to_string()),
@@ -120,6 +123,42 @@ impl Scenario {
 pub const MIN_STEP_S: f64 = 1e-4;
 /// The most simulation steps a run takes (`max_time_s / step_s`): the log holds one row each.
 pub const MAX_SIM_STEPS: f64 = 1e6;
+
+/// Every entry of a scenario's `[planner]` table has its parameter's type, and every name is one navband uses: a misspelt name (with the
+/// closest known one), a teb name navband ignores or `footprint_model` (the vehicle's footprint
+/// is `[vehicle] footprint`) is an error naming the field.
+pub(super) fn planner_entries(path: &Path, planner: &toml::Table) -> Result<(), ScenarioError> {
+    let known = crate::teb::TebParams::names();
+    if let Ok(serde_json::Value::Object(map)) = serde_json::to_value(planner) {
+        if let Some((name, found, expected)) = crate::fsio::first_bad_entry::<crate::teb::TebParams>(&map) {
+            return Err(bad(
+                path,
+                &format!("planner.{name}"),
+                &format!("{expected}, found {found}"),
+            ));
+        }
+    }
+    for name in planner.keys() {
+        if known.contains(name) {
+            continue;
+        }
+        let field = format!("planner.{name}");
+        let expected = if name == "footprint_model" {
+            "no footprint_model here: the footprint is [vehicle] footprint (same types and fields)".to_string()
+        } else if crate::teb::ros_names::IGNORED.contains(&name.as_str()) {
+            "a parameter navband uses: this teb_local_planner parameter has no effect in navband".to_string()
+        } else {
+            match crate::teb::TebParams::check_name("", name, &known) {
+                Some(crate::teb::TebParamError::Unknown { hint: Some(h), .. }) => {
+                    format!("a navband or teb_local_planner parameter name (did you mean `{h}`?)")
+                }
+                _ => "a navband or teb_local_planner parameter name".to_string(),
+            }
+        };
+        return Err(bad(path, &field, &expected));
+    }
+    Ok(())
+}
 
 /// The error for `field` of the scenario file at `path`.
 pub(super) fn bad(path: &Path, field: &str, expected: &str) -> ScenarioError {
@@ -205,30 +244,13 @@ impl SimSpec {
 impl VehicleSpec {
     pub(super) fn validate(&self, path: &Path) -> Result<(), ScenarioError> {
         let bad = |field: &str, expected: &str| bad(path, field, expected);
-        let dims: Vec<f64> = match &self.footprint {
-            Footprint::Point => vec![],
-            Footprint::Circular { radius } => vec![*radius],
-            Footprint::TwoCircles {
-                front_offset,
-                front_radius,
-                rear_offset,
-                rear_radius,
-            } => vec![*front_offset, *front_radius, *rear_offset, *rear_radius],
-            Footprint::Line { line_start, line_end } => vec![
-                line_start[0].abs(),
-                line_start[1].abs(),
-                line_end[0].abs(),
-                line_end[1].abs(),
-            ],
-            Footprint::Polygon { vertices } => {
-                if vertices.len() < 3 {
-                    return Err(bad("vehicle.footprint.vertices", "at least three [x, y] vertices (m)"));
-                }
-                vertices.iter().flat_map(|v| [v[0].abs(), v[1].abs()]).collect()
-            }
-        };
-        if !dims.iter().all(|v| v.is_finite() && *v >= 0.0) {
-            return Err(bad("vehicle.footprint", "finite, non-negative radii and offsets (m)"));
+        if let Err((sub, expected)) = self.footprint.check() {
+            let field = if sub.is_empty() {
+                "vehicle.footprint".to_string()
+            } else {
+                format!("vehicle.footprint.{sub}")
+            };
+            return Err(bad(&field, expected));
         }
         if let Kinematics::CarLike {
             min_turning_radius,

@@ -26,6 +26,12 @@ pub struct Summary {
     pub safe_stops: usize,
     /// Largest per-run 99th-percentile planning time (ms) (wall clock).
     pub cycle_ms_p99: f64,
+    /// Cycles over all runs whose planning ran past the deadline.
+    pub deadline_misses: usize,
+    /// Cycles over all runs in which the deadline cut an optimisation short.
+    pub deadline_stops: usize,
+    /// Runs with at least one deadline stop: their figures depend on the machine's load.
+    pub runs_cut_by_deadline: usize,
     /// Names of the runs that did not reach the goal or collided.
     pub failed_seeds: Vec<String>,
 }
@@ -175,7 +181,11 @@ pub fn write_outputs(out: &Path, jobs: &[Job], metrics: &[Metrics], keep_all: bo
                 name: sc.name.clone(),
                 msg: e.to_string(),
             })?;
-            let text = format!("# {}: {} — {}\n{body}", sc.name, m.outcome, m.reason);
+            let load = m
+                .load_warning(sc.sim.deadline_ms)
+                .map(|w| format!("# {w}\n"))
+                .unwrap_or_default();
+            let text = format!("# {}: {} — {}\n{load}{body}", sc.name, m.outcome, m.reason);
             let file = out.join(sub).join(format!("{}.toml", fsio::safe_file_name(&sc.name)));
             fsio::write_file(&file, text.as_bytes())?;
         }
@@ -241,6 +251,9 @@ pub fn summarize(metrics: &[Metrics]) -> Summary {
         collisions: metrics.iter().filter(|m| m.collision).count(),
         safe_stops: metrics.iter().filter(|m| m.outcome == Outcome::SafeStop).count(),
         cycle_ms_p99: metrics.iter().map(|m| m.cycle_ms.p99).fold(0.0, f64::max),
+        deadline_misses: metrics.iter().map(|m| m.deadline_misses).sum(),
+        deadline_stops: metrics.iter().map(|m| m.deadline_stops).sum(),
+        runs_cut_by_deadline: metrics.iter().filter(|m| m.deadline_stops > 0).count(),
         failed_seeds: metrics
             .iter()
             .filter(|m| is_failure(m))

@@ -53,6 +53,24 @@ pub struct Metrics {
     pub shrink_horizon_backups: usize,
 }
 
+impl Metrics {
+    /// A warning when the compute deadline (`deadline_ms`, ms) shaped this run: its cycles missed
+    /// the deadline or were cut short by it, so its figures depend on the machine's load and a
+    /// replay may differ. None when the run is a function of its scenario alone.
+    pub fn load_warning(&self, deadline_ms: f64) -> Option<String> {
+        (self.deadline_misses > 0 || self.deadline_stops > 0).then(|| {
+            format!(
+                "{} deadline misses and {} deadline stops at deadline_ms = {}: this run depends on the \
+                 machine's load; replay it with a deadline that cannot bind (e.g. 1e9 ms) to get the \
+                 run of the scenario alone",
+                self.deadline_misses,
+                self.deadline_stops,
+                crate::fsio::show(deadline_ms)
+            )
+        })
+    }
+}
+
 /// One simulation step of the log.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StepRow {

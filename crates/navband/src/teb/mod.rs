@@ -15,6 +15,7 @@ mod penalty;
 mod planner;
 mod problem;
 mod retime;
+pub mod ros_names;
 #[cfg(feature = "internals")]
 pub mod solver;
 #[cfg(not(feature = "internals"))]

@@ -1,8 +1,10 @@
 //! Checking and reading TEB parameters: every value against its domain (the error names the
 //! parameter and where it came from), and a teb ROS parameter YAML (`TebLocalPlannerROS:`
-//! namespace or top level) loaded as is — keys navband does not use are reported, not dropped.
+//! namespace or top level) loaded as is — keys navband does not use
+//! are reported, not dropped.
 
 use super::params::TebParams;
+use super::ros_names;
 
 /// A parameter problem, naming the parameter.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -18,6 +20,28 @@ pub enum TebParamError {
         expected: &'static str,
         /// The value.
         found: String,
+    },
+    /// A value of the wrong type or size for its parameter.
+    #[error("{source_name}: parameter `{name}`: expected {expected}, found {found}")]
+    Type {
+        /// Where the parameters came from.
+        source_name: String,
+        /// The parameter.
+        name: String,
+        /// What it takes.
+        expected: String,
+        /// The value.
+        found: String,
+    },
+    /// A name that is neither navband's nor teb_local_planner's.
+    #[error("{source_name}: unknown parameter `{name}`{}; neither navband nor teb_local_planner has it (allow_unknown accepts it with a warning)", hint.as_ref().map(|h| format!(" (did you mean `{h}`?)")).unwrap_or_default())]
+    Unknown {
+        /// Where the parameters came from.
+        source_name: String,
+        /// The name.
+        name: String,
+        /// The closest known name, when close.
+        hint: Option<String>,
     },
     /// The YAML could not be read.
     #[error("{source_name}: {msg}")]
@@ -45,6 +69,42 @@ impl TebParams {
             (self.robot.acc_lim_x, self.robot.acc_lim_theta),
             kin,
         )
+    }
+
+    /// Every number finite; every weight (`weight_*`) and tolerance (`*_tolerance`) >= 0.
+    fn validate_all_finite(&self, source_name: &str) -> Result<(), TebParamError> {
+        let (Ok(now), Ok(base)) = (serde_json::to_value(self), serde_json::to_value(Self::default())) else {
+            return Ok(());
+        };
+        let (Some(now), Some(base)) = (now.as_object(), base.as_object()) else {
+            return Ok(());
+        };
+        for (name, v) in now {
+            let number = base.get(name).is_some_and(serde_json::Value::is_number);
+            // serde_json writes NaN and infinities as null.
+            let bad = if number && v.is_null() {
+                Some("a finite number")
+            } else if (name.starts_with("weight_") || name.ends_with("_tolerance"))
+                && v.as_f64().is_some_and(|x| x < 0.0)
+            {
+                Some("a finite number >= 0")
+            } else {
+                None
+            };
+            if let Some(expected) = bad {
+                return Err(TebParamError::Type {
+                    source_name: source_name.into(),
+                    name: name.clone(),
+                    expected: expected.into(),
+                    found: if v.is_null() {
+                        "NaN or an infinity".into()
+                    } else {
+                        v.to_string()
+                    },
+                });
+            }
+        }
+        Ok(())
     }
 
     /// The checks of [`TebParams::validate`] against plausible physical ranges and the size limits.
@@ -120,6 +180,7 @@ impl TebParams {
             }
         }
         self.validate_ranges(source_name)?;
+        self.validate_all_finite(source_name)?;
         for (name, v) in [
             ("dt_hysteresis", self.trajectory.dt_hysteresis),
             ("max_vel_x_backwards", self.robot.max_vel_x_backwards),
@@ -185,10 +246,61 @@ impl TebParams {
     }
 
     /// Reads teb parameters from a ROS parameter YAML (under `TebLocalPlannerROS:` or at the top
-    /// level) over `self`; returns the keys that navband does not use.
+    /// level) over `self`; returns the teb names that navband does not use. A name that is
+    /// neither navband's nor teb's is an error naming the closest known one.
     pub fn merge_yaml(&mut self, source_name: &str, text: &str) -> Result<Vec<String>, TebParamError> {
         let map = Self::yaml_entries(source_name, text)?;
         self.merge_map(source_name, map)
+    }
+
+    /// The names navband reads as parameters (teb's flat names and navband's own), sorted.
+    pub fn names() -> Vec<String> {
+        let mut v: Vec<String> = serde_json::to_value(Self::default())
+            .ok()
+            .and_then(|v| v.as_object().map(|o| o.keys().cloned().collect()))
+            .unwrap_or_default();
+        v.sort();
+        v
+    }
+
+    /// The error for `name` when it is neither navband's nor teb's (None when it is either).
+    pub fn check_name(source_name: &str, name: &str, known: &[String]) -> Option<TebParamError> {
+        if known.iter().any(|k| k == name) || name == "footprint_model" || ros_names::IGNORED.contains(&name) {
+            return None;
+        }
+        let candidates = known
+            .iter()
+            .map(String::as_str)
+            .chain(ros_names::IGNORED.iter().copied());
+        let hint = ros_names::suggestion(name, candidates).map(str::to_string);
+        Some(TebParamError::Unknown {
+            source_name: source_name.into(),
+            name: name.into(),
+            hint,
+        })
+    }
+
+    /// The footprint a teb YAML's `footprint_model` describes (teb's types `point`, `circular`,
+    /// `two_circles`, `line`, `polygon` with their fields, in m), checked; None without one.
+    pub fn footprint_model(
+        source_name: &str,
+        map: &serde_json::Map<String, serde_json::Value>,
+    ) -> Result<Option<crate::vehicle::Footprint>, TebParamError> {
+        let Some(v) = map.get("footprint_model") else {
+            return Ok(None);
+        };
+        let invalid = |found: String| TebParamError::Invalid {
+            source_name: source_name.into(),
+            name: "footprint_model",
+            expected: "a teb footprint model: type point, circular (radius), two_circles (front_offset, \
+                       front_radius, rear_offset, rear_radius), line (line_start, line_end) or polygon \
+                       (vertices), in m",
+            found,
+        };
+        // teb's `is_footprint_dynamic` and the like sit beside the model, not in it.
+        let fp: crate::vehicle::Footprint = serde_json::from_value(v.clone()).map_err(|e| invalid(e.to_string()))?;
+        fp.check().map_err(|(_, expected)| invalid(expected.to_string()))?;
+        Ok(Some(fp))
     }
 
     /// The entries of a teb ROS parameter YAML (under `TebLocalPlannerROS:` or at the top level),
@@ -213,16 +325,37 @@ impl TebParams {
     }
 
     /// Sets the parameters named in `map` (teb's flat names) over `self` and checks the result;
-    /// returns the names that navband does not use, sorted. `self` is unchanged on error.
+    /// returns the teb names that navband does not use, sorted (`footprint_model` is not among
+    /// them: [`TebParams::footprint_model`] reads it). A name that is neither navband's nor teb's
+    /// is an error. `self` is unchanged on error.
     pub fn merge_map(
         &mut self,
         source_name: &str,
         map: serde_json::Map<String, serde_json::Value>,
     ) -> Result<Vec<String>, TebParamError> {
+        self.merge_map_with(source_name, map, false)
+    }
+
+    /// [`TebParams::merge_map`]; with `allow_unknown`, names that are neither navband's nor
+    /// teb's are returned among the ignored ones instead of being an error.
+    pub fn merge_map_with(
+        &mut self,
+        source_name: &str,
+        map: serde_json::Map<String, serde_json::Value>,
+        allow_unknown: bool,
+    ) -> Result<Vec<String>, TebParamError> {
         let err = |msg: String| TebParamError::Yaml {
             source_name: source_name.into(),
             msg,
         };
+        if let Some((name, found, expected)) = crate::fsio::first_bad_entry::<TebParams>(&map) {
+            return Err(TebParamError::Type {
+                source_name: source_name.into(),
+                name,
+                expected,
+                found,
+            });
+        }
         let mut current = serde_json::to_value(&*self).map_err(|e| err(e.to_string()))?;
         let known = current
             .as_object()
@@ -232,6 +365,13 @@ impl TebParams {
         for (k, v) in map {
             if known.contains(&k) {
                 current[&k] = v;
+            } else if k == "footprint_model" {
+                continue;
+            } else if let Some(e) = Self::check_name(source_name, &k, &known) {
+                if !allow_unknown {
+                    return Err(e);
+                }
+                unknown.push(k);
             } else {
                 unknown.push(k);
             }

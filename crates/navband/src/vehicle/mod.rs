@@ -58,6 +58,47 @@ pub enum Footprint {
     },
 }
 
+/// The largest footprint coordinate, radius or offset (m).
+pub const MAX_FOOTPRINT_M: f64 = 1e3;
+
+impl Footprint {
+    /// Checks the dimensions: radii and offsets finite and non-negative, every coordinate within
+    /// ±[`MAX_FOOTPRINT_M`], a polygon of at least three vertices. The error names the sub-field
+    /// (`vertices`, or empty for the whole footprint) and what was expected.
+    pub fn check(&self) -> Result<(), (&'static str, &'static str)> {
+        let dims: Vec<f64> = match self {
+            Footprint::Point => vec![],
+            Footprint::Circular { radius } => vec![*radius],
+            Footprint::TwoCircles {
+                front_offset,
+                front_radius,
+                rear_offset,
+                rear_radius,
+            } => vec![*front_offset, *front_radius, *rear_offset, *rear_radius],
+            Footprint::Line { line_start, line_end } => vec![
+                line_start[0].abs(),
+                line_start[1].abs(),
+                line_end[0].abs(),
+                line_end[1].abs(),
+            ],
+            Footprint::Polygon { vertices } => {
+                if vertices.len() < 3 {
+                    return Err(("vertices", "at least three [x, y] vertices (m)"));
+                }
+                vertices.iter().flat_map(|v| [v[0].abs(), v[1].abs()]).collect()
+            }
+        };
+        if dims
+            .iter()
+            .all(|v| v.is_finite() && (0.0..=MAX_FOOTPRINT_M).contains(v))
+        {
+            Ok(())
+        } else {
+            Err(("", "finite, non-negative radii and offsets, coordinates within ±1e3 m"))
+        }
+    }
+}
+
 mod footprint;
 pub mod model;
 
