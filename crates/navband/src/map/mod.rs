@@ -19,7 +19,7 @@ pub use edt::squared_edt;
 pub use error::MapError;
 pub use grid::{GridInfo, OccupancyGrid};
 pub use pgm::{parse_pgm, GrayImage, PgmError};
-pub use ros::{load_ros_map, MapMode, RosMapMeta};
+pub use ros::{load_ros_map, parse_ros_yaml, MapMode, RosMapMeta};
 pub use user::MapFile;
 
 use std::path::Path;

@@ -1,0 +1,2 @@
+TebLocalPlannerROS:
+  acc_lim_x: 1e-300

@@ -1,0 +1,2 @@
+TebLocalPlannerROS:
+  xy_goal_tolerance: .nan

@@ -1,0 +1,2 @@
+TebLocalPlannerROS:
+  min_obstacle_dst: 0.2

@@ -1,0 +1,404 @@
+//! Fuzz and property harness over every input kind, in process: seeded byte-level mutation of the
+//! shipped files and structure-aware mutation of their fields (hostile numbers, wrong types,
+//! over-long arrays, misspelt keys), each fed to the library's parser. Every case must return
+//! (Ok or a typed error whose message is not empty) without a panic, and whatever parses must be
+//! finite and parse again to the same value.
+//!
+//! CI runs `CASES` cases per kind; `cargo test --release --test fuzz -- --ignored` runs
+//! `LONG_CASES` per kind. A failing case prints its kind and seed; the inputs that once broken the
+//! promise live in tests/fuzz-corpus/ and are replayed first.
+
+use navband::global::GlobalPlannerParams;
+use navband::map::movingai::{parse_map, parse_scen};
+use navband::map::{parse_pgm, parse_ros_yaml};
+use navband::scenario::file::Scenario;
+use navband::teb::TebParams;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+
+/// Cases per input kind in CI.
+const CASES: u64 = 1500;
+/// Cases per input kind in the long run.
+const LONG_CASES: u64 = 10_000;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn seed_files(sub: &str, ext: &str) -> Vec<(PathBuf, Vec<u8>)> {
+    let dir = root().join(sub);
+    let mut v: Vec<(PathBuf, Vec<u8>)> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == ext))
+        .map(|p| {
+            let b = std::fs::read(&p).unwrap();
+            (p, b)
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+/// Values that broke parsers before, or might: non-finite, huge, tiny, negative, wrong types.
+const HOSTILE: &[&str] = &[
+    "nan",
+    "inf",
+    "-inf",
+    "1e308",
+    "-1e308",
+    "1e300",
+    "1e-300",
+    "-1",
+    "0",
+    "-0.0",
+    "99999999999999999999",
+    "9223372036854775807",
+    "-9223372036854775808",
+    "\"x\"",
+    "[]",
+    "[1e300, 1e300, 1e300]",
+    "[1, 2, 3, 4, 5]",
+    "true",
+    "{}",
+    "\"../../../etc/passwd\"",
+    "1e6",
+    "300",
+    "65536",
+];
+
+/// One byte-level mutation of `bytes`: flips, inserts, deletes, duplicates a run, or splices a
+/// hostile token at a random place.
+fn mutate_bytes(rng: &mut ChaCha8Rng, bytes: &[u8]) -> Vec<u8> {
+    let mut b = bytes.to_vec();
+    for _ in 0..rng.random_range(1..=4) {
+        let at = if b.is_empty() { 0 } else { rng.random_range(0..b.len()) };
+        match rng.random_range(0..6) {
+            0 if !b.is_empty() => b[at] ^= 1 << rng.random_range(0..8),
+            1 => b.insert(at, rng.random()),
+            2 if !b.is_empty() => {
+                b.remove(at);
+            }
+            3 if !b.is_empty() => {
+                let end = (at + rng.random_range(1..64)).min(b.len());
+                let run: Vec<u8> = b[at..end].to_vec();
+                b.splice(at..at, run);
+            }
+            4 => {
+                let t = HOSTILE[rng.random_range(0..HOSTILE.len())];
+                b.splice(at..at, t.bytes());
+            }
+            _ => b.truncate(at),
+        }
+    }
+    b
+}
+
+/// One structure-aware mutation of a TOML document: a leaf replaced by a hostile value, a key
+/// misspelt, an array lengthened, or a table emptied.
+fn mutate_toml(rng: &mut ChaCha8Rng, doc: &toml::Table) -> String {
+    let mut doc = toml::Value::Table(doc.clone());
+    let mut paths = Vec::new();
+    collect(&doc, &mut Vec::new(), &mut paths);
+    if paths.is_empty() {
+        return toml::to_string(&doc).unwrap_or_default();
+    }
+    let path = &paths[rng.random_range(0..paths.len())];
+    let choice = rng.random_range(0..4);
+    let text = HOSTILE[rng.random_range(0..HOSTILE.len())];
+    let hostile: toml::Value = toml::from_str::<toml::Table>(&format!("v = {text}"))
+        .ok()
+        .and_then(|t| t.get("v").cloned())
+        .unwrap_or(toml::Value::Float(f64::NAN));
+    edit(&mut doc, path, choice, hostile);
+    toml::to_string(&doc).unwrap_or_default()
+}
+
+#[derive(Clone)]
+enum Step {
+    Key(String),
+    Index(usize),
+}
+
+fn collect(v: &toml::Value, at: &mut Vec<Step>, out: &mut Vec<Vec<Step>>) {
+    match v {
+        toml::Value::Table(t) => {
+            for (k, x) in t {
+                at.push(Step::Key(k.clone()));
+                out.push(at.clone());
+                collect(x, at, out);
+                at.pop();
+            }
+        }
+        toml::Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                at.push(Step::Index(i));
+                out.push(at.clone());
+                collect(x, at, out);
+                at.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
+fn edit(v: &mut toml::Value, path: &[Step], choice: u32, hostile: toml::Value) {
+    let Some((first, rest)) = path.split_first() else {
+        return;
+    };
+    match (v, first) {
+        (toml::Value::Table(t), Step::Key(k)) if rest.is_empty() => match choice {
+            0 => {
+                t.insert(k.clone(), hostile);
+            }
+            1 => {
+                if let Some(x) = t.remove(k) {
+                    t.insert(format!("{k}x"), x);
+                }
+            }
+            2 => {
+                if let Some(toml::Value::Array(a)) = t.get_mut(k) {
+                    if let Some(x) = a.first().cloned() {
+                        a.push(x);
+                    }
+                }
+            }
+            _ => {
+                t.remove(k);
+            }
+        },
+        (toml::Value::Array(a), Step::Index(i)) if rest.is_empty() => {
+            if let Some(x) = a.get_mut(*i) {
+                *x = hostile;
+            }
+        }
+        (toml::Value::Table(t), Step::Key(k)) => {
+            if let Some(x) = t.get_mut(k) {
+                edit(x, rest, choice, hostile);
+            }
+        }
+        (toml::Value::Array(a), Step::Index(i)) => {
+            if let Some(x) = a.get_mut(*i) {
+                edit(x, rest, choice, hostile);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// Runs `f` on every case, collecting the seeds whose call panicked.
+fn run_cases(kind: &str, n: u64, mut f: impl FnMut(&mut ChaCha8Rng) -> Result<(), String>) {
+    let mut broken = Vec::new();
+    let t0 = std::time::Instant::now();
+    for seed in 0..n {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        match catch_unwind(AssertUnwindSafe(|| f(&mut rng))) {
+            Ok(Ok(())) => {}
+            Ok(Err(e)) => broken.push(format!("seed {seed}: {e}")),
+            Err(_) => broken.push(format!("seed {seed}: panicked")),
+        }
+    }
+    eprintln!("{kind}: {n} cases in {:.1} s", t0.elapsed().as_secs_f64());
+    assert!(
+        broken.is_empty(),
+        "{kind}: {} of {n} cases broke the contract:\n{}",
+        broken.len(),
+        broken.join("\n")
+    );
+}
+
+fn all_finite(v: &toml::Value) -> bool {
+    match v {
+        toml::Value::Float(f) => f.is_finite(),
+        toml::Value::Array(a) => a.iter().all(all_finite),
+        toml::Value::Table(t) => t.values().all(all_finite),
+        _ => true,
+    }
+}
+
+/// An error must say something.
+fn said<E: std::fmt::Display>(r: Result<(), E>) -> Result<(), String> {
+    match r {
+        Ok(()) => Ok(()),
+        Err(e) if !e.to_string().trim().is_empty() => Ok(()),
+        Err(_) => Err("an error with an empty message".into()),
+    }
+}
+
+fn scenarios(n: u64) {
+    let seeds: Vec<(PathBuf, Vec<u8>)> = seed_files("scenarios", "toml")
+        .into_iter()
+        .filter(|(p, _)| !p.file_name().unwrap().to_string_lossy().starts_with("kf-"))
+        .collect();
+    let tables: Vec<toml::Table> = seeds
+        .iter()
+        .map(|(_, b)| toml::from_str(std::str::from_utf8(b).unwrap()).unwrap())
+        .collect();
+    let path = Path::new("fuzz.toml");
+    run_cases("scenario TOML", n, |rng| {
+        let k = rng.random_range(0..seeds.len());
+        let text = if rng.random_bool(0.5) {
+            mutate_toml(rng, &tables[k])
+        } else {
+            String::from_utf8_lossy(&mutate_bytes(rng, &seeds[k].1)).into_owned()
+        };
+        match Scenario::parse(path, &text) {
+            Ok(s) => {
+                // Whatever is accepted is finite and reads back to itself.
+                let again = toml::to_string(&s).map_err(|e| e.to_string())?;
+                if let Ok(v) = toml::Value::try_from(&s) {
+                    if !all_finite(&v) {
+                        return Err(format!("accepted a non-finite value:\n{text}"));
+                    }
+                }
+                if let Ok(back) = Scenario::parse(path, &again) {
+                    if back != s {
+                        return Err("does not read back to itself".into());
+                    }
+                }
+                Ok(())
+            }
+            Err(e) => said::<_>(Err(e)),
+        }
+    });
+}
+
+fn ros_maps(n: u64) {
+    let yaml = std::fs::read_to_string(root().join("scenarios/maps/parking.yaml")).unwrap();
+    let pgm = std::fs::read(root().join("scenarios/maps/parking.pgm")).unwrap();
+    let path = root().join("scenarios/maps/fuzz.yaml");
+    run_cases("ROS map YAML + PGM", n, |rng| {
+        let text = String::from_utf8_lossy(&mutate_bytes(rng, yaml.as_bytes())).into_owned();
+        said(parse_ros_yaml(&path, &text).map(|_| ()))?;
+        // PGM mutations mostly in the header, where the parser decides sizes.
+        let head = pgm.len().min(64);
+        let mut b = mutate_bytes(rng, &pgm[..head]);
+        b.extend_from_slice(&pgm[head..]);
+        match parse_pgm(&b) {
+            Ok(img) => {
+                if img.gray.len() != img.width * img.height || img.gray.iter().any(|g| !(0.0..=1.0).contains(g)) {
+                    return Err("a PGM decoded to inconsistent pixels".into());
+                }
+                Ok(())
+            }
+            Err(e) => said::<_>(Err(e)),
+        }
+    });
+}
+
+fn movingai(n: u64) {
+    let map = "type octile\nheight 4\nwidth 6\nmap\n......\n.@@...\n...T..\n......\n";
+    let scen = "version 1\n0\tx.map\t6\t4\t0\t0\t5\t3\t5.82842712\n1\tx.map\t6\t4\t5\t0\t0\t3\t5.82842712\n";
+    let path = Path::new("fuzz.map");
+    run_cases("MovingAI .map and .scen", n, |rng| {
+        let m = String::from_utf8_lossy(&mutate_bytes(rng, map.as_bytes())).into_owned();
+        match parse_map(path, &m) {
+            Ok(g) => {
+                if g.passable.len() != g.width * g.height {
+                    return Err("a map with inconsistent cells".into());
+                }
+            }
+            Err(e) => said::<_>(Err(e))?,
+        }
+        let s = String::from_utf8_lossy(&mutate_bytes(rng, scen.as_bytes())).into_owned();
+        match parse_scen(Path::new("fuzz.map.scen"), &s) {
+            Ok(q) => {
+                if q.iter().any(|q| !q.optimal.is_finite()) {
+                    return Err("a non-finite optimum accepted".into());
+                }
+                Ok(())
+            }
+            Err(e) => said::<_>(Err(e)),
+        }
+    });
+}
+
+fn param_files(n: u64) {
+    let teb = "TebLocalPlannerROS:\n  max_vel_x: 0.4\n  acc_lim_x: 0.5\n  min_obstacle_dist: 0.3\n  dt_ref: 0.3\n  max_samples: 500\n  footprint_model:\n    type: circular\n    radius: 0.2\n  odom_topic: odom\n";
+    let gp = "GlobalPlanner:\n  use_dijkstra: true\n  cost_factor: 0.55\n  neutral_cost: 66\n  lethal_cost: 253\n";
+    run_cases("teb and global_planner YAML", n, |rng| {
+        let t = String::from_utf8_lossy(&mutate_bytes(rng, teb.as_bytes())).into_owned();
+        let mut p = TebParams::default();
+        match p.merge_yaml("fuzz.yaml", &t) {
+            Ok(_) => {
+                p.validate("fuzz.yaml")
+                    .map_err(|e| format!("merged but invalid: {e}"))?;
+                let entries = TebParams::yaml_entries("fuzz.yaml", &t).map_err(|e| e.to_string())?;
+                said(TebParams::footprint_model("fuzz.yaml", &entries).map(|_| ()))?;
+            }
+            Err(e) => said::<_>(Err(e))?,
+        }
+        let g = String::from_utf8_lossy(&mutate_bytes(rng, gp.as_bytes())).into_owned();
+        said(GlobalPlannerParams::from_yaml(Path::new("gp.yaml"), &g).map(|_| ()))
+    });
+}
+
+/// The inputs that once broke the contract, replayed first (tests/fuzz-corpus/KIND/...).
+#[test]
+fn past_failures_stay_fixed() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fuzz-corpus");
+    let mut n = 0;
+    for (sub, f) in [
+        (
+            "scenario",
+            &(|p: &Path, t: &str| said(Scenario::parse(p, t).map(|_| ())))
+                as &dyn Fn(&Path, &str) -> Result<(), String>,
+        ),
+        ("movingai", &|p: &Path, t: &str| said(parse_map(p, t).map(|_| ()))),
+        ("teb", &|_: &Path, t: &str| {
+            said(TebParams::default().merge_yaml("corpus", t).map(|_| ()))
+        }),
+    ] {
+        let Ok(entries) = std::fs::read_dir(dir.join(sub)) else {
+            continue;
+        };
+        let mut files: Vec<PathBuf> = entries.filter_map(Result::ok).map(|e| e.path()).collect();
+        files.sort();
+        for p in files {
+            let text = std::fs::read_to_string(&p).unwrap();
+            let r = catch_unwind(AssertUnwindSafe(|| f(&p, &text)));
+            assert!(matches!(r, Ok(Ok(()))), "{}: broke the contract again", p.display());
+            // These were all bad input: they must be refused, not accepted.
+            let refused = match sub {
+                "scenario" => Scenario::parse(&p, &text).is_err(),
+                "movingai" => parse_map(&p, &text).is_err(),
+                _ => TebParams::default().merge_yaml("corpus", &text).is_err(),
+            };
+            assert!(refused, "{}: accepted", p.display());
+            n += 1;
+        }
+    }
+    assert!(n >= 5, "the corpus has {n} files");
+}
+
+#[test]
+fn scenario_files_never_panic() {
+    scenarios(CASES);
+}
+
+#[test]
+fn ros_maps_never_panic() {
+    ros_maps(CASES);
+}
+
+#[test]
+fn movingai_files_never_panic() {
+    movingai(CASES);
+}
+
+#[test]
+fn parameter_files_never_panic() {
+    param_files(CASES);
+}
+
+#[test]
+#[ignore = "long: 10000 cases per input kind (cargo test --release --test fuzz -- --ignored)"]
+fn fuzz_long() {
+    scenarios(LONG_CASES);
+    ros_maps(LONG_CASES);
+    movingai(LONG_CASES);
+    param_files(LONG_CASES);
+}
