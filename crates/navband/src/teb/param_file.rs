@@ -53,6 +53,16 @@ pub enum TebParamError {
     },
 }
 
+/// The error for parameter `name` of `source_name`: `expected`, `found`.
+fn invalid(source_name: &str, name: &'static str, expected: &'static str, found: f64) -> TebParamError {
+    TebParamError::Invalid {
+        source_name: source_name.into(),
+        name,
+        expected,
+        found: crate::fsio::show(found),
+    }
+}
+
 /// The most poses a band may have (`max_samples`).
 pub const MAX_SAMPLES: usize = 10_000;
 /// The most inner or outer iterations per cycle (`no_inner_iterations`, `no_outer_iterations`).
@@ -109,14 +119,7 @@ impl TebParams {
 
     /// The checks of [`TebParams::validate`] against plausible physical ranges and the size limits.
     fn validate_ranges(&self, source_name: &str) -> Result<(), TebParamError> {
-        let bad = |name, expected, found: f64| {
-            Err(TebParamError::Invalid {
-                source_name: source_name.into(),
-                name,
-                expected,
-                found: crate::fsio::show(found),
-            })
-        };
+        let bad = |name, expected, found: f64| Err(invalid(source_name, name, expected, found));
         // Plausible physical ranges: outside them a band's intervals grow without bound (an
         // acceleration of 1e-300 m/s² makes every interval 1e150 s) and the work with them.
         for (name, v, lo, hi, expected) in [
@@ -158,14 +161,7 @@ impl TebParams {
 
     /// Checks every value; `source_name` names the origin in errors.
     pub fn validate(&self, source_name: &str) -> Result<(), TebParamError> {
-        let bad = |name, expected, found: f64| {
-            Err(TebParamError::Invalid {
-                source_name: source_name.into(),
-                name,
-                expected,
-                found: crate::fsio::show(found),
-            })
-        };
+        let bad = |name, expected, found: f64| Err(invalid(source_name, name, expected, found));
         let pos = |v: f64| v.is_finite() && v > 0.0;
         let nonneg = |v: f64| v.is_finite() && v >= 0.0;
         for (name, v) in [
