@@ -1,17 +1,12 @@
 //! The `navband` binary's contract: JSON shapes, exit codes (0 ok, 1 no plan, 2 bad input) and
 //! error messages that name the file or argument.
 
+mod common;
+
+use common::navband;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn navband(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_navband"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run navband")
-}
+use std::process::Output;
 
 fn parking() -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -209,11 +204,7 @@ fn bad_input_exits_2_naming_the_problem() {
     ];
     for (args, needle) in cases {
         let a: Vec<&str> = args.iter().map(String::as_str).collect();
-        let o = navband(&a);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains(needle), "{args:?}: stderr `{err}` lacks `{needle}`");
-        assert!(!err.contains("panicked"), "{err}");
+        common::refused(&navband(&a), needle);
     }
 }
 

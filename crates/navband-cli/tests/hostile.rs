@@ -2,17 +2,12 @@
 //! one is refused at once with exit 2 and a message naming the file, field or flag and the limit
 //! — never a panic (101), an abort (134), a hang or an unbounded allocation.
 
+mod common;
+
+use common::{navband, refused};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-
-fn navband(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_navband"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run navband")
-}
+use std::process::{Command, Stdio};
 
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("navband-hostile-{name}-{}", std::process::id()));
@@ -31,14 +26,6 @@ fn mutated(dir: &Path, file: &str, from: &str, to: &str, extra: &str) -> String 
     let p = dir.join(file);
     std::fs::write(&p, text.replace(from, to) + extra).unwrap();
     p.display().to_string()
-}
-
-/// Exit 2, no panic, and stderr names `needle`.
-fn refused(o: &Output, needle: &str) {
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "stderr: {err}");
-    assert!(err.contains(needle), "stderr `{err}` lacks `{needle}`");
-    assert!(!err.contains("panicked"), "{err}");
 }
 
 #[test]

@@ -214,10 +214,13 @@ pub fn teb_params(
 ) -> PyResult<TebParams> {
     let mut p = TebParams::default();
     if let Some(f) = params_file {
+        let name = f.display().to_string();
         let text = navband::fsio::read_text(f).map_err(bad_input)?;
-        let unknown = p.merge_yaml(&f.display().to_string(), &text).map_err(bad_input)?;
-        warn_unknown(py, &f.display().to_string(), &unknown)?;
-        if text.contains("footprint_model") {
+        let entries = TebParams::yaml_entries(&name, &text).map_err(bad_input)?;
+        let has_footprint = entries.contains_key("footprint_model");
+        let unknown = p.merge_map(&name, entries).map_err(bad_input)?;
+        warn_unknown(py, &name, &unknown)?;
+        if has_footprint {
             let msg = format!(
                 "{}: footprint_model is not applied through params_file; pass footprint=navband.load_teb_yaml(path)[\"footprint\"]",
                 f.display()

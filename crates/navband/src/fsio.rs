@@ -28,10 +28,16 @@ where
             let expected = match &known[k] {
                 serde_json::Value::Bool(_) => "true or false".to_string(),
                 serde_json::Value::Number(n) if n.is_u64() => {
-                    let msg = e.to_string();
-                    match msg.split("expected ").nth(1) {
-                        Some("u8") => "a whole number from 0 to 255".to_string(),
-                        _ => "a whole number >= 0".to_string(),
+                    // The field's width, probed rather than read from the message.
+                    let fits = |x: u64| {
+                        let mut t = base.clone();
+                        t[k] = x.into();
+                        serde_json::from_value::<T>(t).is_ok()
+                    };
+                    if fits(255) && !fits(256) {
+                        "a whole number from 0 to 255".to_string()
+                    } else {
+                        "a whole number >= 0".to_string()
                     }
                 }
                 serde_json::Value::Number(_) => "a number".to_string(),

@@ -336,22 +336,30 @@ fn param_files(n: u64) {
     });
 }
 
+/// A parser of one input kind: Ok, or the error's message.
+type Parser = dyn Fn(&Path, &str) -> Result<(), String>;
+
 /// The inputs that once broke the contract, replayed first (tests/fuzz-corpus/KIND/...).
 #[test]
 fn past_failures_stay_fixed() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fuzz-corpus");
     let mut n = 0;
-    for (sub, f) in [
-        (
-            "scenario",
-            &(|p: &Path, t: &str| said(Scenario::parse(p, t).map(|_| ())))
-                as &dyn Fn(&Path, &str) -> Result<(), String>,
-        ),
-        ("movingai", &|p: &Path, t: &str| said(parse_map(p, t).map(|_| ()))),
-        ("teb", &|_: &Path, t: &str| {
-            said(TebParams::default().merge_yaml("corpus", t).map(|_| ()))
+    // Every corpus file was bad input: it must be refused with a message, not panic or pass.
+    let parsers: [(&str, &Parser); 3] = [
+        ("scenario", &|p, t| {
+            Scenario::parse(p, t).map(|_| ()).map_err(|e| e.to_string())
         }),
-    ] {
+        ("movingai", &|p, t| {
+            parse_map(p, t).map(|_| ()).map_err(|e| e.to_string())
+        }),
+        ("teb", &|_, t| {
+            TebParams::default()
+                .merge_yaml("corpus", t)
+                .map(|_| ())
+                .map_err(|e| e.to_string())
+        }),
+    ];
+    for (sub, parse) in parsers {
         let Ok(entries) = std::fs::read_dir(dir.join(sub)) else {
             continue;
         };
@@ -359,15 +367,11 @@ fn past_failures_stay_fixed() {
         files.sort();
         for p in files {
             let text = std::fs::read_to_string(&p).unwrap();
-            let r = catch_unwind(AssertUnwindSafe(|| f(&p, &text)));
-            assert!(matches!(r, Ok(Ok(()))), "{}: broke the contract again", p.display());
-            // These were all bad input: they must be refused, not accepted.
-            let refused = match sub {
-                "scenario" => Scenario::parse(&p, &text).is_err(),
-                "movingai" => parse_map(&p, &text).is_err(),
-                _ => TebParams::default().merge_yaml("corpus", &text).is_err(),
-            };
-            assert!(refused, "{}: accepted", p.display());
+            match catch_unwind(AssertUnwindSafe(|| parse(&p, &text))) {
+                Ok(Err(msg)) => assert!(!msg.trim().is_empty(), "{}: an empty message", p.display()),
+                Ok(Ok(())) => panic!("{}: accepted", p.display()),
+                Err(_) => panic!("{}: panicked again", p.display()),
+            }
             n += 1;
         }
     }
