@@ -19,6 +19,14 @@ pub struct Args {
     /// Seed of the random scenarios.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Generator of the random scenarios: `mixed` (navband::sim::random) or `patterns`
+    /// (streams, head-on, overtaking, random walkers, bouncers: navband::sim::patterns).
+    #[arg(long, default_value = "mixed", value_parser = ["mixed", "patterns"])]
+    generator: String,
+    /// Override every scenario's perception: ground_truth, centroids (noisy centroids through
+    /// the Kalman tracker) or costmap (a costmap scan through extraction and tracking).
+    #[arg(long, value_parser = ["ground_truth", "centroids", "costmap"])]
+    perception: Option<String>,
     /// Worker threads (0: one per core).
     #[arg(long, default_value_t = 0)]
     jobs: usize,
@@ -42,9 +50,18 @@ pub fn run(a: Args) -> Outcome {
     batch::check_threads(a.jobs).context("--jobs")?;
     let mut jobs: Vec<Job> = match (&a.dir, a.random) {
         (Some(dir), None) => batch::load_dir(dir)?,
-        (None, Some(n)) => batch::random_jobs(a.seed, n).context("--random")?,
+        (None, Some(n)) => {
+            let generator = a.generator.parse().map_err(anyhow::Error::msg).context("--generator")?;
+            batch::generated_jobs(generator, a.seed, n).context("--random")?
+        }
         _ => anyhow::bail!("give either a folder of scenarios or --random N"),
     };
+    if let Some(p) = &a.perception {
+        batch::set_perception(
+            &mut jobs,
+            p.parse().map_err(anyhow::Error::msg).context("--perception")?,
+        );
+    }
     if let Some(d) = a.deadline_ms {
         batch::set_deadline(&mut jobs, d).context("--deadline-ms")?;
     }

@@ -33,6 +33,9 @@ impl Default for Args {
     }
 }
 
+/// Runs per generator in the main job's random batches.
+const BATCH_RUNS: u64 = 20;
+
 /// Runs the main job.
 pub fn run(a: Args) -> Outcome {
     let grid = parking::occupancy();
@@ -177,6 +180,50 @@ pub fn run(a: Args) -> Outcome {
             }
         }
     }
+    outln!();
+    outln!("seeded random batches (seed 1, {BATCH_RUNS} runs each, deadline 1 s: the scenarios' own figures; `navband batch` for more)");
+    let batches =
+        navband::report::paper_report::random_batches(&a.out, BATCH_RUNS, &mut |l| eprintln!("navband: batch {l}"))?;
+    outln!(
+        "{:<20} {:>5} {:>8} {:>11} {:>11} {:>16}",
+        "generator",
+        "runs",
+        "reached",
+        "collisions",
+        "safe_stops",
+        "deadline_misses"
+    );
+    let mut batch_entries = Vec::new();
+    for (label, s) in &batches {
+        outln!(
+            "{:<20} {:>5} {:>8} {:>11} {:>11} {:>16}",
+            label,
+            s.runs,
+            s.reached_goal,
+            s.collisions,
+            s.safe_stops,
+            s.deadline_misses
+        );
+        batch_entries.push(Entry {
+            title: label.clone(),
+            summary: format!(
+                "{} of {} reached the goal, {} collisions, {} safe stops; failed: {}",
+                s.reached_goal,
+                s.runs,
+                s.collisions,
+                s.safe_stops,
+                if s.failed_seeds.is_empty() {
+                    "none".to_string()
+                } else {
+                    s.failed_seeds.join(", ")
+                }
+            ),
+            links: ["summary.json", "runs.json"]
+                .iter()
+                .map(|f| (f.to_string(), format!("batch-{label}/{f}")))
+                .collect(),
+        });
+    }
     let rows = navband::report::paper_report::write_report(&a.out.join("paper"), 200, &mut |_| {})?;
     outln!();
     outln!("Table 2 (homotopy planner, 200 warm cycles from the fixed start; the paper's figures in brackets)");
@@ -195,6 +242,7 @@ pub fn run(a: Args) -> Outcome {
     let sections = vec![
         ("Closed-loop runs".to_string(), run_entries),
         ("The navigator on real maps (../shared/data)".to_string(), map_entries),
+        ("Seeded random batches".to_string(), batch_entries),
         (
             "Table 2 (open loop, warm-started)".to_string(),
             std::iter::once(Entry {

@@ -104,16 +104,20 @@ pub fn run<'py>(
 
 /// Runs many scenarios closed-loop in parallel (as `navband batch`): `scenarios` is a folder of
 /// scenario files or a list of scenarios (paths, TOML text, dicts), or `random` seeded random
-/// scenarios from `seed`. Returns the runs' metrics in order (the dicts of runs.json); `out`
-/// also writes summary.json, runs.json and failed/*.toml there. `jobs` threads (0: one per core).
+/// scenarios from `seed` (`generator` "mixed" or "patterns"); `perception` ("ground_truth",
+/// "centroids", "costmap") overrides every scenario's. Returns the runs' metrics in order (the
+/// dicts of runs.json); `out` also writes summary.json, runs.json and failed/*.toml there. `jobs`
+/// threads (0: one per core).
 #[pyfunction]
-#[pyo3(signature = (scenarios = None, *, random = None, seed = 1, jobs = 0, deadline_ms = None, params = None, out = None, keep_all = false))]
+#[pyo3(signature = (scenarios = None, *, random = None, seed = 1, generator = "mixed", perception = None, jobs = 0, deadline_ms = None, params = None, out = None, keep_all = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn batch<'py>(
     py: Python<'py>,
     scenarios: Option<&Bound<'py, PyAny>>,
     random: Option<u64>,
     seed: u64,
+    generator: &str,
+    perception: Option<&str>,
     jobs: usize,
     deadline_ms: Option<f64>,
     params: Option<&Bound<'py, PyDict>>,
@@ -132,13 +136,19 @@ pub fn batch<'py>(
                 runs::load_dir(&dir).map_err(bad_input)?
             }
         }
-        (None, Some(n)) => runs::random_jobs(seed, n).map_err(|e| bad_input(format!("random: {e}")))?,
+        (None, Some(n)) => {
+            let g = generator.parse().map_err(|e| bad_input(format!("generator: {e}")))?;
+            runs::generated_jobs(g, seed, n).map_err(|e| bad_input(format!("random: {e}")))?
+        }
         _ => return Err(bad_input("give either scenarios (a folder or a list) or random=N")),
     };
     if params.is_some() {
         for (sc, _) in &mut list {
             override_params(sc, params)?;
         }
+    }
+    if let Some(p) = perception {
+        runs::set_perception(&mut list, p.parse().map_err(|e| bad_input(format!("perception: {e}")))?);
     }
     if let Some(d) = deadline_ms {
         runs::set_deadline(&mut list, d).map_err(bad_input)?;
@@ -184,11 +194,13 @@ pub fn scenario_toml(path: PathBuf) -> PyResult<String> {
     toml::to_string(&sc).map_err(bad_input)
 }
 
-/// The seeded random scenario number `index` of `seed` (as `navband batch --random` makes it)
-/// as TOML text, which `run` takes.
+/// The seeded random scenario number `index` of `seed` (as `navband batch --random` makes it;
+/// `generator` "mixed" or "patterns") as TOML text, which `run` takes.
 #[pyfunction]
-pub fn random_scenario(seed: u64, index: u64) -> PyResult<String> {
-    toml::to_string(&navband::sim::random::scenario(seed, index)).map_err(bad_input)
+#[pyo3(signature = (seed, index, generator = "mixed"))]
+pub fn random_scenario(seed: u64, index: u64, generator: &str) -> PyResult<String> {
+    let g: navband::sim::random::Generator = generator.parse().map_err(|e| bad_input(format!("generator: {e}")))?;
+    toml::to_string(&g.scenario(seed, index)).map_err(bad_input)
 }
 
 /// Times `cycles` warm TEB cycles of a scenario file inside Rust (the bindings' overhead

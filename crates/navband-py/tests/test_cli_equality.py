@@ -132,6 +132,24 @@ def test_random_scenario_is_the_batch_one(cli, tmp_path):
         assert tomllib.loads(navband.random_scenario(5, i)) == cli_sc
 
 
+def test_patterns_generator_with_centroids_equals_cli_batch(cli, tmp_path):
+    run_cli(cli, "batch", "--random", "3", "--seed", "2", "--generator", "patterns", "--perception", "centroids",
+            "--deadline-ms", "1e7", "--keep-all", "--out", str(tmp_path / "cli"), ok=(0, 1))
+    want = json.loads((tmp_path / "cli" / "runs.json").read_text())
+    got = navband.batch(random=3, seed=2, generator="patterns", perception="centroids", deadline_ms=1e7, jobs=2)
+    assert without_wall_clock(got) == without_wall_clock(want)
+    import tomllib
+
+    for i in range(3):
+        cli_sc = tomllib.loads((tmp_path / "cli" / "scenarios" / f"patterns-2-{i}.toml").read_text())
+        mine = tomllib.loads(navband.random_scenario(2, i, generator="patterns"))
+        mine["sim"]["perception"] = "centroids"
+        mine["sim"]["deadline_ms"] = 1e7
+        assert mine == cli_sc
+    with pytest.raises(ValueError, match="generator"):
+        navband.random_scenario(2, 0, generator="nope")
+
+
 def test_teb_yaml_loads_as_cli(tmp_path):
     y = tmp_path / "teb.yaml"
     y.write_text("TebLocalPlannerROS:\n  max_vel_x: 0.6\n  odom_topic: odom\n  dt_ref: 0.25\n")

@@ -58,6 +58,56 @@ fn the_same_scenario_gives_the_same_log() {
 }
 
 #[test]
+fn the_paper_suite_gives_the_same_logs_with_a_loaded_core() {
+    // Every paper scenario, ground truth and noisy centroids, once on a quiet machine and once
+    // while two threads spin: with a deadline that cannot bind the logs agree to the byte.
+    let suite: Vec<Scenario> = [
+        "paper-static.toml",
+        "paper-constant-velocity.toml",
+        "paper-constant-acceleration.toml",
+        "paper-all.toml",
+    ]
+    .iter()
+    .flat_map(|name| {
+        let mut sc = scenario(name);
+        sc.sim.deadline_ms = 1e7;
+        let mut noisy = sc.clone();
+        noisy.sim.perception = PerceptionKind::Centroids;
+        [sc, noisy]
+    })
+    .collect();
+    let logs = |sc: &[Scenario]| -> Vec<String> { sc.iter().map(|s| run(s, None).unwrap().csv()).collect() };
+    let quiet = logs(&suite);
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let load: Vec<_> = (0..2)
+        .map(|_| {
+            let stop = stop.clone();
+            std::thread::spawn(move || {
+                let mut x = 0u64;
+                while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+                    x = std::hint::black_box(x.wrapping_mul(6364136223846793005).wrapping_add(1));
+                }
+                x
+            })
+        })
+        .collect();
+    let loaded = logs(&suite);
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    for t in load {
+        t.join().unwrap();
+    }
+    for (k, (a, b)) in quiet.iter().zip(&loaded).enumerate() {
+        assert!(a.lines().count() > 100, "{}", suite[k].name);
+        assert!(
+            a == b,
+            "{} ({:?}): the log differs under load",
+            suite[k].name,
+            suite[k].sim.perception
+        );
+    }
+}
+
+#[test]
 fn noisy_centroids_through_the_tracker_reach_the_goal() {
     for name in ["paper-all.toml", "test-optim.toml"] {
         let mut sc = scenario(name);

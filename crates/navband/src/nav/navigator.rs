@@ -35,6 +35,10 @@ pub struct Navigator {
     /// Shrink-horizon backup: a nearer goal on the last band, and until when it holds (s).
     local_goal: Option<(Pose2, f64)>,
     in_stop: bool,
+    /// The escape command held, and until when (s).
+    escape_hold: Option<((f64, f64), f64)>,
+    /// The previous cycle's escape command, if it escaped.
+    last_escape: Option<(f64, f64)>,
     infeasible_since: Option<f64>,
     given_up: Option<StopReason>,
     progress: Progress,
@@ -86,6 +90,8 @@ impl Navigator {
             route: Route::default(),
             local_goal: None,
             in_stop: false,
+            escape_hold: None,
+            last_escape: None,
             infeasible_since: None,
             given_up: None,
             progress: Progress::default(),
@@ -112,6 +118,8 @@ impl Navigator {
         self.goal = Some(goal);
         self.route = Route::default();
         self.local_goal = None;
+        self.escape_hold = None;
+        self.last_escape = None;
         self.given_up = None;
         self.infeasible_since = None;
         self.progress.clear();
@@ -192,6 +200,9 @@ impl Navigator {
         let plan_goal = self.local_goal(now_s, odom.pose).unwrap_or(goal);
         let out = self.plan_local(now_s, odom, plan_goal, obstacles);
         let state = self.state_of(odom);
+        if self.escape_hold.is_some_and(|(_, until)| now_s >= until) {
+            self.escape_hold = None;
+        }
         let choice = {
             let s = Situation {
                 params: self.local.params(),
@@ -201,8 +212,24 @@ impl Navigator {
                 limits: &self.limits,
                 obstacles,
                 field: self.field(),
+                held: self.escape_hold.map(|h| h.0),
+                last_escape: self.last_escape,
             };
             choose(&out.plan, &s)
+        };
+        self.escape_hold = match choice {
+            // The hold runs from the escape that started it: going on past it takes a threat
+            // again (and the gain over standing still a new escape needs).
+            Choice::Escape(command) if self.params.escape_hold_s > 0.0 => Some((
+                command,
+                self.escape_hold.map_or(now_s + self.params.escape_hold_s, |h| h.1),
+            )),
+            Choice::Follow { feasible: true, .. } => None,
+            _ => self.escape_hold,
+        };
+        self.last_escape = match choice {
+            Choice::Escape(command) => Some(command),
+            _ => None,
         };
         let cmd = self.command_of(now_s, odom, &out.plan, choice, (goal, obstacles));
         let followed = match choice {

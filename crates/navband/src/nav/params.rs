@@ -44,6 +44,11 @@ pub struct NavParams {
     pub no_progress_dynamic_range_m: f64,
     /// How far along the path the cause of no progress is looked for (m).
     pub no_progress_lookahead_m: f64,
+    /// An escape command is held this long from the cycle that started it (s): meanwhile a stop
+    /// or a band feasible only at its start does not interrupt it (unless that band keeps more
+    /// clearance); 0 disables the hold. (An escape command, held or not, gives way to another
+    /// only when that keeps 0.25 m more clearance.)
+    pub escape_hold_s: f64,
 }
 
 impl Default for NavParams {
@@ -61,6 +66,7 @@ impl Default for NavParams {
             no_progress_angle_rad: 0.5,
             no_progress_dynamic_range_m: 3.0,
             no_progress_lookahead_m: 3.0,
+            escape_hold_s: 1.0,
         }
     }
 }
@@ -107,6 +113,7 @@ impl NavParams {
                 self.no_progress_lookahead_m,
                 self.no_progress_lookahead_m >= 0.0,
             ),
+            ("escape_hold_s", self.escape_hold_s, self.escape_hold_s >= 0.0),
         ];
         for (name, v, ok) in checks {
             if !(ok && v.is_finite()) {

@@ -5,7 +5,7 @@
 //! when it follows the candidate that stays farthest away or, if it keeps more, a constant escape
 //! command rolled out through the vehicle model.
 
-use super::escape::escape_command;
+use super::escape::{escape_command, rollout_clearance, Scene};
 use crate::map::DistanceField;
 use crate::obstacle::PredictedObstacle;
 use crate::teb::clearance::dense_predicted_clearance;
@@ -18,6 +18,13 @@ const CHECK_DT: f64 = 0.05;
 const LIMIT_TOLERANCE: f64 = 0.01;
 /// Evasion and escape must gain at least this much clearance over standing still (m).
 const EVADE_GAIN_M: f64 = 0.05;
+/// The escape command of the previous cycle gives way only to one that keeps this much more
+/// clearance (m): with a noisy prediction, turning left or right away from an obstacle behind
+/// keep nearly the same clearance and would alternate from cycle to cycle.
+const ESCAPE_SWITCH_GAIN_M: f64 = 0.25;
+/// Escape commands are rolled out at least this long (s): long enough for turning and driving
+/// off ahead to show its worth against backing off from an obstacle faster than reversing.
+const ESCAPE_HORIZON_S: f64 = 3.0;
 
 /// What the cycle does.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,6 +55,10 @@ pub(crate) struct Situation<'a> {
     pub(crate) obstacles: &'a [PredictedObstacle],
     /// The map's walls.
     pub(crate) field: Option<&'a DistanceField>,
+    /// The escape command held from an earlier cycle (v (m/s), ω (rad/s)), while it holds.
+    pub(crate) held: Option<(f64, f64)>,
+    /// The previous cycle's escape command, if it escaped.
+    pub(crate) last_escape: Option<(f64, f64)>,
 }
 
 impl Situation<'_> {
@@ -95,16 +106,19 @@ pub(crate) fn choose(out: &LocalPlan, s: &Situation) -> Choice {
     // Each candidate's head clearance, computed once when first asked for.
     let mut heads: Vec<Option<(f64, f64)>> = vec![None; out.candidates.len()];
     let mut head = |k: usize| *heads[k].get_or_insert_with(|| s.head_clearance(&out.candidates[k].plan));
-    if let Some(k) = order
+    let head_ok = order
         .iter()
         .copied()
-        .find(|&k| limits_ok(&out.candidates[k].plan) && head(k).0 >= needed)
-    {
+        .find(|&k| limits_ok(&out.candidates[k].plan) && head(k).0 >= needed);
+    // While an escape is held, a band that is feasible only at its start does not interrupt it
+    // unless it keeps more clearance: no flip-flop between the two from cycle to cycle.
+    if let (Some(k), None) = (head_ok, s.held) {
         return Choice::Follow { k, feasible: false };
     }
-    // Nothing keeps the clearance even at its start. Standing still is the safe stop unless an
-    // obstacle is coming at the robot: then the candidate that stays farthest from everything
-    // over the same horizon, or an escape command when no band gets away.
+    // Nothing keeps the clearance even at its start (or an escape is held). Standing still is
+    // the safe stop unless an obstacle is coming at the robot: then the candidate that stays
+    // farthest from everything over the same horizon, or an escape command when no band gets
+    // away.
     let horizon = (0..out.candidates.len()).map(|k| head(k).1).fold(0.5, f64::max);
     let stay = s.standing_clearance(horizon);
     let evade = order
@@ -114,21 +128,39 @@ pub(crate) fn choose(out: &LocalPlan, s: &Situation) -> Choice {
         .map(|k| (k, head(k).0))
         .max_by(|a, b| a.1.total_cmp(&b.1));
     let threat = stay < needed;
-    let escape = threat.then(|| {
-        escape_command(
-            &s.state,
-            horizon,
-            s.kinematics,
-            s.limits,
-            s.obstacles,
-            s.field,
-            s.footprint,
-        )
+    let scene = Scene {
+        kinematics: s.kinematics,
+        limits: s.limits,
+        obstacles: s.obstacles,
+        field: s.field,
+        footprint: s.footprint,
+    };
+    let long = horizon.max(ESCAPE_HORIZON_S);
+    let escape = (threat || s.held.is_some()).then(|| {
+        let (command, c) = escape_command(&s.state, long, &scene);
+        match s.held.or(s.last_escape) {
+            Some(h) if h != command => {
+                let c_held = rollout_clearance(&s.state, h, long, &scene);
+                if c > c_held + ESCAPE_SWITCH_GAIN_M {
+                    (command, c)
+                } else {
+                    (h, c_held)
+                }
+            }
+            _ => (command, c),
+        }
     });
+    let stay_long = if escape.is_some() {
+        s.standing_clearance(long)
+    } else {
+        stay
+    };
+    // A held escape goes on while it keeps more than standing still; a new one must gain more.
+    let gain = if s.held.is_some() { 0.0 } else { EVADE_GAIN_M };
     let c_band = evade.map_or(f64::NEG_INFINITY, |e| e.1);
     match (evade, escape) {
-        (_, Some((command, c))) if c > c_band && c > stay + EVADE_GAIN_M => Choice::Escape(command),
+        (_, Some((command, c))) if c > c_band && c > stay_long + gain => Choice::Escape(command),
         (Some((k, c)), _) if threat && c > stay + EVADE_GAIN_M => Choice::Evade(k),
-        _ => Choice::Stop,
+        _ => head_ok.map_or(Choice::Stop, |k| Choice::Follow { k, feasible: false }),
     }
 }

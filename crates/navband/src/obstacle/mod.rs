@@ -7,5 +7,5 @@ mod predicted;
 pub mod shape;
 
 pub use motion::ObstacleMotion;
-pub use predicted::PredictedObstacle;
+pub use predicted::{PredictedObstacle, Spread};
 pub use shape::Shape;

@@ -13,6 +13,44 @@ pub struct PredictedObstacle {
     pub position: Vec2,
     /// Predicted motion from the planning epoch; None for a static obstacle.
     pub motion: Option<ObstacleMotion>,
+    /// Uncertainty of the predicted position, when the perception knows it: the clearance to a
+    /// moving obstacle is counted less its [`Spread::margin`] at each time.
+    pub spread: Option<Spread>,
+}
+
+/// How uncertain a predicted position is: per axis the variance of the position (m²), the
+/// position-velocity covariance (m²/s) and the velocity variance (m²/s²) at the planning epoch,
+/// propagated at constant velocity; the margin is `sigmas` standard deviations of the worse
+/// axis, at most `max_m` (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spread {
+    /// (var_p (m²), cov_pv (m²/s), var_v (m²/s²)) of the x and the y axis.
+    pub axes: [(f64, f64, f64); 2],
+    /// Standard deviations the margin spans.
+    pub sigmas: f64,
+    /// Largest margin (m).
+    pub max_m: f64,
+}
+
+impl Spread {
+    /// The margin at `t` (s) after the epoch (m) and its rate of change (m/s).
+    pub fn margin(&self, t: f64) -> (f64, f64) {
+        let (var, dvar) = self
+            .axes
+            .iter()
+            .map(|&(p, c, v)| (p + 2.0 * t * c + t * t * v, 2.0 * (c + t * v)))
+            .fold((0.0_f64, 0.0), |a, b| if b.0 > a.0 { b } else { a });
+        if !(var > 1e-18) {
+            return (0.0, 0.0);
+        }
+        let sd = var.sqrt();
+        let m = self.sigmas * sd;
+        if m >= self.max_m {
+            (self.max_m, 0.0)
+        } else {
+            (m, self.sigmas * dvar / (2.0 * sd))
+        }
+    }
 }
 
 impl PredictedObstacle {
@@ -22,6 +60,7 @@ impl PredictedObstacle {
             shape,
             position,
             motion: None,
+            spread: None,
         }
     }
 
@@ -36,6 +75,7 @@ impl PredictedObstacle {
             shape,
             position,
             motion,
+            spread: None,
         }
     }
 
@@ -47,6 +87,21 @@ impl PredictedObstacle {
     /// Predicted position at time `t` after the planning epoch (m).
     pub fn at(&self, t: f64) -> Vec2 {
         self.motion.as_ref().map_or(self.position, |m| m.position_at(t))
+    }
+
+    /// With the uncertainty `spread` of its predicted position.
+    pub fn with_spread(mut self, spread: Spread) -> Self {
+        self.spread = Some(spread);
+        self
+    }
+
+    /// The margin (m) the clearance to this obstacle gives up to its uncertainty at `t` (s),
+    /// and its rate (m/s); (0, 0) when static or without a spread.
+    pub fn margin(&self, t: f64) -> (f64, f64) {
+        match (&self.motion, &self.spread) {
+            (Some(_), Some(s)) => s.margin(t),
+            _ => (0.0, 0.0),
+        }
     }
 
     /// Predicted velocity at time `t` (m/s).

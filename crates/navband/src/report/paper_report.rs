@@ -127,3 +127,49 @@ pub fn drive_on_map(dir: &Path, path: &Path) -> Result<Option<crate::sim::Metric
     )?;
     Ok(Some(log.metrics))
 }
+
+/// The seeded random batches of the main job: `n` scenarios of each generator (seed 1), the
+/// second also with noisy centroids through the tracker, every run with a deadline that cannot
+/// bind (1 s per cycle), so the figures are the scenarios' own.
+pub const BATCHES: [(
+    &str,
+    crate::sim::random::Generator,
+    crate::scenario::file::PerceptionKind,
+); 3] = [
+    (
+        "mixed",
+        crate::sim::random::Generator::Mixed,
+        crate::scenario::file::PerceptionKind::GroundTruth,
+    ),
+    (
+        "patterns",
+        crate::sim::random::Generator::Patterns,
+        crate::scenario::file::PerceptionKind::GroundTruth,
+    ),
+    (
+        "patterns-centroids",
+        crate::sim::random::Generator::Patterns,
+        crate::scenario::file::PerceptionKind::Centroids,
+    ),
+];
+
+/// Runs [`BATCHES`] with `n` scenarios each into `dir/batch-LABEL/` (summary.json, runs.json,
+/// failed/*.toml); the label and summary of each.
+pub fn random_batches(
+    dir: &Path,
+    n: u64,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Vec<(String, crate::sim::batch::Summary)>, crate::sim::batch::BatchError> {
+    use crate::sim::batch;
+    let mut out = Vec::new();
+    for (label, generator, perception) in BATCHES {
+        progress(label);
+        let mut jobs = batch::generated_jobs(generator, 1, n)?;
+        batch::set_perception(&mut jobs, perception);
+        batch::set_deadline(&mut jobs, 1000.0)?;
+        let metrics = batch::run_all(&jobs, 0, &|| {});
+        batch::write_outputs(&dir.join(format!("batch-{label}")), &jobs, &metrics, false)?;
+        out.push((label.to_string(), batch::summarize(&metrics)));
+    }
+    Ok(out)
+}

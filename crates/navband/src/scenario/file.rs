@@ -71,6 +71,25 @@ pub enum PerceptionKind {
     Costmap,
 }
 
+impl PerceptionKind {
+    /// Every kind with its name in scenario files.
+    pub const ALL: [(&'static str, PerceptionKind); 3] = [
+        ("ground_truth", PerceptionKind::GroundTruth),
+        ("centroids", PerceptionKind::Centroids),
+        ("costmap", PerceptionKind::Costmap),
+    ];
+}
+
+impl std::str::FromStr for PerceptionKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL.iter().find(|(n, _)| *n == s).map(|(_, k)| *k).ok_or_else(|| {
+            let names: Vec<&str> = Self::ALL.iter().map(|(n, _)| *n).collect();
+            format!("expected one of {}, found {s:?}", names.join(", "))
+        })
+    }
+}
+
 /// Closed-loop simulation settings of a scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]

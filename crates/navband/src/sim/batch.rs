@@ -118,6 +118,11 @@ pub fn load_dir(dir: &Path) -> Result<Vec<Job>, BatchError> {
 
 /// `n` seeded random scenarios (`sim::random::scenario(seed, i)`, i = 0 .. n), without maps.
 pub fn random_jobs(seed: u64, n: u64) -> Result<Vec<Job>, BatchError> {
+    generated_jobs(super::random::Generator::Mixed, seed, n)
+}
+
+/// `n` seeded random scenarios of `generator` (i = 0 .. n), without maps.
+pub fn generated_jobs(generator: super::random::Generator, seed: u64, n: u64) -> Result<Vec<Job>, BatchError> {
     if n > MAX_RUNS {
         return Err(BatchError::TooMany {
             what: "runs",
@@ -125,7 +130,7 @@ pub fn random_jobs(seed: u64, n: u64) -> Result<Vec<Job>, BatchError> {
             limit: MAX_RUNS,
         });
     }
-    Ok((0..n).map(|i| (super::random::scenario(seed, i), None)).collect())
+    Ok((0..n).map(|i| (generator.scenario(seed, i), None)).collect())
 }
 
 /// The most runs one batch holds (its scenarios are kept in memory; split larger sweeps).
@@ -155,6 +160,13 @@ pub fn set_deadline(jobs: &mut [Job], ms: f64) -> Result<(), BatchError> {
         sc.sim.deadline_ms = ms;
     }
     Ok(())
+}
+
+/// Sets every scenario's perception to `kind`.
+pub fn set_perception(jobs: &mut [Job], kind: crate::scenario::file::PerceptionKind) {
+    for (sc, _) in jobs {
+        sc.sim.perception = kind;
+    }
 }
 
 /// Whether a run counts as failed: the goal not reached, or a collision.

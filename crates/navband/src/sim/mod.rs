@@ -5,6 +5,7 @@
 pub mod batch;
 mod log;
 mod outcome;
+pub mod patterns;
 pub mod perceive;
 mod plant;
 pub mod random;

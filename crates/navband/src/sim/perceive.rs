@@ -90,7 +90,7 @@ impl Perceiver {
                 let circles: Vec<(Vec2, f64)> = truth.iter().map(|o| (o.position, o.radius())).collect();
                 let scan = sensor.scan(&circles);
                 tracker.update(dt, &scan);
-                tracker.confirmed().map(|tr| tr.predicted_obstacle()).collect()
+                tracker.predicted_obstacles().collect()
             }
             Self::Costmap(base, sensor, perception) => {
                 // A point obstacle still covers a few cells of the scan.

@@ -18,6 +18,45 @@ use crate::teb::TebParams;
 use crate::vehicle::{Footprint, Kinematics};
 use rand::{Rng, SeedableRng};
 
+/// Which generator draws the random scenarios.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Generator {
+    /// This module's: points crossing at constant velocity or acceleration, bouncing or
+    /// walking at random, and static circles.
+    #[default]
+    Mixed,
+    /// [`super::patterns`]: streams, head-on, overtaking, random walkers and bouncers.
+    Patterns,
+}
+
+impl Generator {
+    /// Every generator with its name.
+    pub const ALL: [(&'static str, Generator); 2] = [("mixed", Generator::Mixed), ("patterns", Generator::Patterns)];
+
+    /// The scenario `index` of `seed` from this generator.
+    pub fn scenario(self, seed: u64, index: u64) -> Scenario {
+        match self {
+            Self::Mixed => scenario(seed, index),
+            Self::Patterns => super::patterns::scenario(seed, index),
+        }
+    }
+
+    /// The generator's name.
+    pub fn name(self) -> &'static str {
+        Self::ALL.iter().find(|(_, g)| *g == self).map_or("mixed", |(n, _)| n)
+    }
+}
+
+impl std::str::FromStr for Generator {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL.iter().find(|(n, _)| *n == s).map(|(_, g)| *g).ok_or_else(|| {
+            let names: Vec<&str> = Self::ALL.iter().map(|(n, _)| *n).collect();
+            format!("expected one of {}, found {s:?}", names.join(", "))
+        })
+    }
+}
+
 /// The random scenario `index` of `seed`.
 pub fn scenario(seed: u64, index: u64) -> Scenario {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed.wrapping_mul(1_000_003).wrapping_add(index));

@@ -95,7 +95,10 @@ pub fn sample(
             let t = t0 + f * b.dts[k];
             for (o, far) in obstacles.iter().zip(&skip) {
                 if !far {
-                    let d = footprint.clearance(pose, &o.shape, at(o, t)).0;
+                    let mut d = footprint.clearance(pose, &o.shape, at(o, t)).0;
+                    if moving(o) {
+                        d -= o.margin(t).0;
+                    }
                     all = all.min(d);
                     if !moving(o) {
                         fixed = fixed.min(d);

@@ -16,6 +16,17 @@ impl Workspace {
         self.lambda0 = 0.0;
         self.w_turn = 0.0;
     }
+
+    /// What a warm start carries over: the damping and the turning-radius weight.
+    pub(crate) fn warm_state(&self) -> (f64, f64) {
+        (self.lambda0, self.w_turn)
+    }
+
+    /// Restores what [`Self::warm_state`] returned.
+    pub(crate) fn set_warm_state(&mut self, (lambda0, w_turn): (f64, f64)) {
+        self.lambda0 = lambda0;
+        self.w_turn = w_turn;
+    }
 }
 
 /// Reusable buffers.

@@ -9,7 +9,7 @@ use super::optimizer::{optimize, Context, OptStats, Workspace};
 use super::params::TebParams;
 use super::problem::Budget;
 use super::retime::{stretch, time_scale};
-use crate::geom::{Pose2, Vec2};
+use crate::geom::{normalize_angle, Pose2, Vec2};
 use crate::obstacle::PredictedObstacle;
 use crate::vehicle::{Footprint, Kinematics};
 
@@ -212,8 +212,12 @@ fn warm_clearance(b: &Band, req: &Request, p: &TebParams) -> f64 {
     let mut best = f64::INFINITY;
     for (k, q) in b.poses.iter().enumerate() {
         for o in req.obstacles {
-            let at = if predict { o.at(t) } else { o.position };
-            best = best.min(req.footprint.clearance(*q, &o.shape, at).0);
+            let (at, margin) = if predict {
+                (o.at(t), o.margin(t).0)
+            } else {
+                (o.position, 0.0)
+            };
+            best = best.min(req.footprint.clearance(*q, &o.shape, at).0 - margin);
         }
         if let Some(f) = req.field {
             best = best.min(req.footprint.field_clearance(*q, f).0);
@@ -241,6 +245,8 @@ pub struct TebPlanner {
     band: Option<Band>,
     /// Whether the last plan was ok (its warm band then gets only the cheap check by poses).
     last_ok: bool,
+    /// Warm bands replaced by a fresh one.
+    renewals: u64,
     ws: Workspace,
 }
 
@@ -252,6 +258,7 @@ impl TebPlanner {
             params,
             band: None,
             last_ok: false,
+            renewals: 0,
             ws: Workspace::default(),
         })
     }
@@ -334,6 +341,7 @@ impl TebPlanner {
                     dense_warm_clearance(b, req, p)
                 } >= 0.99 * p.obstacles.min_obstacle_dist
         });
+        let renewable = warm.is_some();
         let mut band = match warm {
             Some(mut b) => {
                 b.prune_to(req.start, 10, p.trajectory.min_samples);
@@ -358,41 +366,159 @@ impl TebPlanner {
             budget,
         };
         let stats = optimize(&mut band, &ctx, &mut self.ws);
-        self.band = Some(band.clone());
-        let dynamic = p.obstacles.include_dynamic_obstacles && req.obstacles.iter().any(PredictedObstacle::is_dynamic);
-        let mut out = band.clone();
-        time_scale(&mut out, p, req.start_vel, 100);
-        let mut figures = figures(&out, p, req.start_vel, req.obstacles, req.field, &req.footprint);
-        if dynamic && figures.min_predicted_clearance_m < 0.99 * p.obstacles.min_obstacle_dist {
-            // Re-timing moved the band into a moving obstacle's way: keep the optimiser's timing
-            // and only stretch where a limit is exceeded.
-            let mut kept = band;
-            stretch(&mut kept, p, req.start_vel, 100);
-            let f = super::limits::figures(&kept, p, req.start_vel, req.obstacles, req.field, &req.footprint);
-            if f.min_predicted_clearance_m > figures.min_predicted_clearance_m {
-                out = kept;
-                figures = f;
+        let mut plan = finish(&band, stats, req, p);
+        // A warm band can knot itself into loops (a wait that outlived its obstacle: unwinding a
+        // full turn of heading is no continuous deformation, so the optimiser never undoes it) or
+        // wander far off: then a fresh band competes, and the better one is kept.
+        if renewable && degenerate(&band, req) {
+            let kept = self.ws.warm_state();
+            self.ws.forget();
+            let mut fresh = self.initial_band(req);
+            let stats = optimize(&mut fresh, &ctx, &mut self.ws);
+            let alt = finish(&fresh, stats, req, p);
+            if rank(&alt) < rank(&plan) {
+                plan = alt;
+                band = fresh;
+                self.renewals += 1;
+            } else {
+                self.ws.set_warm_state(kept);
             }
         }
-        let clearance = figures.min_clearance_m.min(figures.min_predicted_clearance_m);
-        let status = if figures.limit_violation > 0.01 {
-            Status::Infeasible(Infeasibility::Limits {
-                excess: figures.limit_violation,
-            })
-        } else if clearance < 0.99 * p.obstacles.min_obstacle_dist {
-            Status::Infeasible(Infeasibility::Clearance {
-                got_m: clearance,
-                needed_m: p.obstacles.min_obstacle_dist,
-            })
-        } else {
-            Status::Ok
-        };
-        self.last_ok = status == Status::Ok;
-        Plan {
-            status,
-            band: out,
-            figures,
-            stats,
+        self.band = Some(band);
+        self.last_ok = plan.status == Status::Ok;
+        plan
+    }
+
+    /// Warm bands replaced by a fresh band since the planner was made (see [`degenerate`]).
+    pub fn renewals(&self) -> u64 {
+        self.renewals
+    }
+}
+
+/// Orders plans: feasible first, then shorter in time.
+fn rank(plan: &Plan) -> (bool, f64) {
+    (plan.status != Status::Ok, plan.band.duration())
+}
+
+/// Total |Δθ| along the headings `th` (rad), and how many full turns they wind beyond the net
+/// change from the first to the last (Σ wrapped Δθ minus the wrapped net change is a whole
+/// multiple of 2π: a loop makes it non-zero, a detour or a reversing manoeuvre does not).
+fn turning(th: impl Iterator<Item = f64>) -> (f64, i64) {
+    let (mut first, mut last) = (None, None);
+    let (mut abs, mut signed) = (0.0, 0.0);
+    for t in th {
+        if let Some(prev) = last {
+            let d = normalize_angle(t - prev);
+            abs += d.abs();
+            signed += d;
         }
+        first.get_or_insert(t);
+        last = Some(t);
+    }
+    let net = match (first, last) {
+        (Some(a), Some(b)) => normalize_angle(b - a),
+        _ => 0.0,
+    };
+    (abs, ((signed - net) / std::f64::consts::TAU).round() as i64)
+}
+
+/// Whether the optimised band `b` winds a full turn more (or less) than the reference path (the
+/// request's initial path, else the straight line, between the start and goal headings), turns
+/// more than two full turns beyond it, or is longer than twice the reference plus 1 m.
+pub(crate) fn degenerate(b: &Band, req: &Request) -> bool {
+    let line = [req.start.pos(), req.goal.pos()];
+    let path = match req.initial_path {
+        Some(path) if path.len() >= 2 => path,
+        _ => &line[..],
+    };
+    let dirs = path.windows(2).filter_map(|w| {
+        let d = w[1] - w[0];
+        (d.norm() > 1e-6).then(|| d.y.atan2(d.x))
+    });
+    let (ref_turn, ref_winding) = turning(
+        std::iter::once(req.start.theta)
+            .chain(dirs)
+            .chain(std::iter::once(req.goal.theta)),
+    );
+    let ref_len: f64 = path.windows(2).map(|w| w[0].dist(w[1])).sum();
+    let (turn, winding) = turning(b.poses.iter().map(|q| q.theta));
+    let len: f64 = b.poses.windows(2).map(|w| w[0].pos().dist(w[1].pos())).sum();
+    winding != ref_winding || turn > ref_turn + 2.0 * std::f64::consts::TAU || len > 2.0 * ref_len + 1.0
+}
+
+/// The plan of the optimised `band`: time-scaled so the limits hold, its figures and status.
+fn finish(band: &Band, stats: OptStats, req: &Request, p: &TebParams) -> Plan {
+    let dynamic = p.obstacles.include_dynamic_obstacles && req.obstacles.iter().any(PredictedObstacle::is_dynamic);
+    let mut out = band.clone();
+    time_scale(&mut out, p, req.start_vel, 100);
+    let mut figures = figures(&out, p, req.start_vel, req.obstacles, req.field, &req.footprint);
+    if dynamic && figures.min_predicted_clearance_m < 0.99 * p.obstacles.min_obstacle_dist {
+        // Re-timing moved the band into a moving obstacle's way: keep the optimiser's timing
+        // and only stretch where a limit is exceeded.
+        let mut kept = band.clone();
+        stretch(&mut kept, p, req.start_vel, 100);
+        let f = super::limits::figures(&kept, p, req.start_vel, req.obstacles, req.field, &req.footprint);
+        if f.min_predicted_clearance_m > figures.min_predicted_clearance_m {
+            out = kept;
+            figures = f;
+        }
+    }
+    let clearance = figures.min_clearance_m.min(figures.min_predicted_clearance_m);
+    let status = if figures.limit_violation > 0.01 {
+        Status::Infeasible(Infeasibility::Limits {
+            excess: figures.limit_violation,
+        })
+    } else if clearance < 0.99 * p.obstacles.min_obstacle_dist {
+        Status::Infeasible(Infeasibility::Clearance {
+            got_m: clearance,
+            needed_m: p.obstacles.min_obstacle_dist,
+        })
+    } else {
+        Status::Ok
+    };
+    Plan {
+        status,
+        band: out,
+        figures,
+        stats,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A band from (0, 0) to (4, 0) along x with a full loop of radius 0.3 m at x = 2.
+    fn knotted() -> Band {
+        let mut poses: Vec<Pose2> = (0..=16).map(|k| Pose2::new(0.125 * k as f64, 0.0, 0.0)).collect();
+        for k in 1..24 {
+            let a = std::f64::consts::TAU * k as f64 / 24.0;
+            poses.push(Pose2::new(2.0 + 0.3 * a.sin(), 0.3 - 0.3 * a.cos(), normalize_angle(a)));
+        }
+        poses.extend((16..=32).map(|k| Pose2::new(0.125 * k as f64, 0.0, 0.0)));
+        let dts = vec![0.3; poses.len() - 1];
+        Band { poses, dts }
+    }
+
+    #[test]
+    fn a_knotted_warm_band_is_replaced_by_a_fresh_one_and_a_clean_one_is_kept() {
+        let req = Request::new(Pose2::new(0.0, 0.0, 0.0), Pose2::new(4.0, 0.0, 0.0));
+        let loop_band = knotted();
+        assert!(degenerate(&loop_band, &req));
+        let mut planner = TebPlanner::new(TebParams::default()).unwrap();
+        planner.band = Some(loop_band);
+        planner.last_ok = true;
+        let plan = planner.plan(&req);
+        assert_eq!(planner.renewals(), 1);
+        assert_eq!(plan.status, Status::Ok);
+        let (turn, _) = turning(plan.band.poses.iter().map(|q| q.theta));
+        assert!(turn < 1.0, "the fresh band is straight: it turns {turn} rad");
+        assert!(plan.band.duration() < 12.0, "{}", plan.band.duration());
+        // The next cycles warm-start the clean band and keep it.
+        for _ in 0..3 {
+            planner.plan(&req);
+        }
+        assert_eq!(planner.renewals(), 1);
+        assert!(!degenerate(planner.band.as_ref().unwrap(), &req));
     }
 }

@@ -15,7 +15,7 @@
 use super::assign::Assignment;
 use super::kalman::{CaFilter, CvFilter, Formulation};
 use crate::geom::Vec2;
-use crate::obstacle::{ObstacleMotion, PredictedObstacle, Shape};
+use crate::obstacle::{ObstacleMotion, PredictedObstacle, Shape, Spread};
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -55,6 +55,11 @@ pub struct TrackerParams {
     pub initial_velocity_std: f64,
     /// Standard deviation of a new track's acceleration (m/s²).
     pub initial_acceleration_std: f64,
+    /// The planners count the clearance to a moving track less this many standard deviations
+    /// of its predicted position (its covariance propagated at constant velocity); 0: none.
+    pub prediction_margin_sigmas: f64,
+    /// Largest such margin (m).
+    pub prediction_margin_max_m: f64,
 }
 
 impl Default for TrackerParams {
@@ -71,6 +76,8 @@ impl Default for TrackerParams {
             classifier_sigma_a: 0.05,
             initial_velocity_std: 1.0,
             initial_acceleration_std: 1.0,
+            prediction_margin_sigmas: 1.0,
+            prediction_margin_max_m: 0.5,
         }
     }
 }
@@ -189,6 +196,26 @@ impl Tracker {
     /// Confirmed tracks in id order.
     pub fn confirmed(&self) -> impl Iterator<Item = &Track> {
         self.tracks.iter().filter(|t| t.confirmed)
+    }
+
+    /// The confirmed tracks as the planners are given them ([`Track::predicted_obstacle`]),
+    /// moving ones with the uncertainty of their predicted position
+    /// (prediction_margin_sigmas, prediction_margin_max_m).
+    pub fn predicted_obstacles(&self) -> impl Iterator<Item = PredictedObstacle> + '_ {
+        let p = &self.params;
+        self.confirmed().map(move |t| {
+            let o = t.predicted_obstacle();
+            if !(o.is_dynamic() && p.prediction_margin_sigmas > 0.0) {
+                return o;
+            }
+            let (px, py) = t.covariance();
+            let axis = |m: &Matrix3<f64>| (m[(0, 0)], m[(0, 1)], m[(1, 1)]);
+            o.with_spread(Spread {
+                axes: [axis(&px), axis(&py)],
+                sigmas: p.prediction_margin_sigmas,
+                max_m: p.prediction_margin_max_m,
+            })
+        })
     }
 
     fn find(parent: &mut [u32], mut i: u32) -> u32 {

@@ -1,7 +1,9 @@
 //! Clearance of pose k from a moving obstacle at the pose's time t_k = Σ_{i<k} ΔT_i (teb's
 //! EdgeDynamicObstacle): with c the footprint's clearance from the obstacle at its predicted
 //! position o(t_k), √w_d · max(0, min_obstacle_dist + ε − c) and
-//! √w_di · max(0, dynamic_obstacle_inflation_dist − c).
+//! √w_di · max(0, dynamic_obstacle_inflation_dist − c), where c is counted less the
+//! prediction's uncertainty margin m(t_k) when the obstacle has one (a tracked obstacle's
+//! covariance propagated over the band).
 //!
 //! teb evaluates o at times frozen when the graph is built; here t_k follows the band, and
 //! ∂c/∂ΔT_i = −∇ₚc · ȯ(t_k) for every i < k (translation invariance: moving robot and obstacle
@@ -35,8 +37,15 @@ pub fn add(
 ) {
     let at = obstacle.at(t_k);
     let (c, g) = footprint.clearance(pose, &obstacle.shape, at);
+    // The clearance less the prediction's uncertainty margin m(t_k).
+    let (m, dm_dt) = obstacle.margin(t_k);
+    let c = c - m;
     let v = obstacle.velocity(t_k);
-    let dc_dt = if with_time { -(g[0] * v.x + g[1] * v.y) } else { 0.0 };
+    let dc_dt = if with_time {
+        -(g[0] * v.x + g[1] * v.y) - dm_dt
+    } else {
+        0.0
+    };
     let parts = [
         (spec.min_dist, spec.eps, spec.w_o, true),
         (spec.inflation, 0.0, spec.w_inf, spec.inflation > spec.min_dist),
@@ -94,7 +103,8 @@ mod tests {
     use crate::obstacle::{ObstacleMotion, Shape};
 
     /// d(residual)/d(x, y, θ, ΔT_0, ΔT_1) against central differences, for a crossing obstacle
-    /// under constant acceleration and a two-circle footprint.
+    /// under constant acceleration and a two-circle footprint, without and with an uncertainty
+    /// margin growing over time.
     #[test]
     fn jacobian_over_pose_and_every_earlier_interval_matches_finite_differences() {
         let o = PredictedObstacle::moving(
@@ -105,6 +115,21 @@ mod tests {
                 acceleration: Vec2::new(0.02, -0.03),
             },
         );
+        let spread = crate::obstacle::Spread {
+            axes: [(0.01, 0.002, 0.01), (0.0025, -0.001, 0.02)],
+            sigmas: 1.0,
+            max_m: 0.5,
+        };
+        let (m, dm) = spread.margin(1.6);
+        assert!(
+            m > 0.1 && m < 0.5 && dm > 0.0,
+            "the margin grows at t = 1.6 s: {m} {dm}"
+        );
+        check(&o, "dynamic obstacle");
+        check(&o.clone().with_spread(spread), "dynamic obstacle with a margin");
+    }
+
+    fn check(o: &PredictedObstacle, what: &str) {
         let fp = Footprint::TwoCircles {
             front_offset: 0.2,
             front_radius: 0.15,
@@ -125,7 +150,7 @@ mod tests {
                 &fp,
                 Pose2::new(z[0], z[1], z[2]),
                 2,
-                &o,
+                o,
                 z[3] + z[4],
                 [8, 9, 10],
                 &spec,
@@ -149,7 +174,7 @@ mod tests {
         assert!(s.cost > 0.0, "the obstacle is close enough to matter");
         // ∂cost/∂z = 2 Jᵀr.
         let grad = [2.0 * g[8], 2.0 * g[9], 2.0 * g[10], 2.0 * g[pdt(0)], 2.0 * g[pdt(1)]];
-        crate::teb::terms::fd::check(cost, z, grad, "dynamic obstacle");
+        crate::teb::terms::fd::check(cost, z, grad, what);
         assert!(grad[3].abs() > 1e-3, "the time derivative is not zero here");
     }
 }
