@@ -84,7 +84,13 @@ pub fn sample(
             } else {
                 0.0
             };
-            let d = o.shape.distance(at(o, t0), a.pos()).0 - reach;
+            // The uncertainty margin is largest at an end of the interval (its variance is convex in t).
+            let margin = if moving(o) {
+                o.margin(t0).0.max(o.margin(t1).0)
+            } else {
+                0.0
+            };
+            let d = o.shape.distance(at(o, t0), a.pos()).0 - reach - margin;
             let best = if moving(o) { all } else { fixed };
             best.is_finite() && d - 1.5 * moves - len > best
         }));
