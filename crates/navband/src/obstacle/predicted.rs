@@ -13,8 +13,8 @@ pub struct PredictedObstacle {
     pub position: Vec2,
     /// Predicted motion from the planning epoch; None for a static obstacle.
     pub motion: Option<ObstacleMotion>,
-    /// Uncertainty of the predicted position, when the perception knows it: the clearance to a
-    /// moving obstacle is counted less its [`Spread::margin`] at each time.
+    /// Uncertainty of the predicted position, when the perception knows it: the optimiser counts
+    /// the clearance to a moving obstacle less its [`Spread::margin`] at each time.
     pub spread: Option<Spread>,
 }
 
@@ -95,8 +95,8 @@ impl PredictedObstacle {
         self
     }
 
-    /// The margin (m) the clearance to this obstacle gives up to its uncertainty at `t` (s),
-    /// and its rate (m/s); (0, 0) when static or without a spread.
+    /// The margin (m) the optimised clearance to this obstacle gives up to its uncertainty at `t`
+    /// (s), and its rate (m/s); (0, 0) when static or without a spread.
     pub fn margin(&self, t: f64) -> (f64, f64) {
         match (&self.motion, &self.spread) {
             (Some(_), Some(s)) => s.margin(t),

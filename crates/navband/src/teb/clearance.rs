@@ -84,13 +84,7 @@ pub fn sample(
             } else {
                 0.0
             };
-            // The uncertainty margin is largest at an end of the interval (its variance is convex in t).
-            let margin = if moving(o) {
-                o.margin(t0).0.max(o.margin(t1).0)
-            } else {
-                0.0
-            };
-            let d = o.shape.distance(at(o, t0), a.pos()).0 - reach - margin;
+            let d = o.shape.distance(at(o, t0), a.pos()).0 - reach;
             let best = if moving(o) { all } else { fixed };
             best.is_finite() && d - 1.5 * moves - len > best
         }));
@@ -101,10 +95,7 @@ pub fn sample(
             let t = t0 + f * b.dts[k];
             for (o, far) in obstacles.iter().zip(&skip) {
                 if !far {
-                    let mut d = footprint.clearance(pose, &o.shape, at(o, t)).0;
-                    if moving(o) {
-                        d -= o.margin(t).0;
-                    }
+                    let d = footprint.clearance(pose, &o.shape, at(o, t)).0;
                     all = all.min(d);
                     if !moving(o) {
                         fixed = fixed.min(d);

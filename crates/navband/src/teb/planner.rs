@@ -212,12 +212,8 @@ fn warm_clearance(b: &Band, req: &Request, p: &TebParams) -> f64 {
     let mut best = f64::INFINITY;
     for (k, q) in b.poses.iter().enumerate() {
         for o in req.obstacles {
-            let (at, margin) = if predict {
-                (o.at(t), o.margin(t).0)
-            } else {
-                (o.position, 0.0)
-            };
-            best = best.min(req.footprint.clearance(*q, &o.shape, at).0 - margin);
+            let at = if predict { o.at(t) } else { o.position };
+            best = best.min(req.footprint.clearance(*q, &o.shape, at).0);
         }
         if let Some(f) = req.field {
             best = best.min(req.footprint.field_clearance(*q, f).0);
@@ -389,7 +385,9 @@ impl TebPlanner {
         plan
     }
 
-    /// Warm bands replaced by a fresh band since the planner was made (see [`degenerate`]).
+    /// Warm bands replaced by a fresh band since the planner was made: a warm band that winds a
+    /// full turn more than its reference path, turns two more, or is twice as long plus 1 m
+    /// competes with a fresh one each cycle, and the better is kept.
     pub fn renewals(&self) -> u64 {
         self.renewals
     }

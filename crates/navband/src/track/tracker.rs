@@ -55,7 +55,7 @@ pub struct TrackerParams {
     pub initial_velocity_std: f64,
     /// Standard deviation of a new track's acceleration (m/s²).
     pub initial_acceleration_std: f64,
-    /// The planners count the clearance to a moving track less this many standard deviations
+    /// The optimiser counts the clearance to a moving track less this many standard deviations
     /// of its predicted position (its covariance propagated at constant velocity); 0: none.
     pub prediction_margin_sigmas: f64,
     /// Largest such margin (m).
