@@ -91,11 +91,7 @@ pub fn run(a: Args) -> Outcome {
             summary.cycle_ms_p99,
             summary.deadline_misses,
             summary.deadline_stops,
-            if summary.failed_seeds.is_empty() {
-                "none".to_string()
-            } else {
-                summary.failed_seeds.join(", ")
-            }
+            summary.failed_list()
         );
         outln!("summary: {}", a.out.join("summary.json").display());
     }

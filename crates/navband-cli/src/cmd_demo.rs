@@ -212,11 +212,7 @@ pub fn run(a: Args) -> Outcome {
                 s.runs,
                 s.collisions,
                 s.safe_stops,
-                if s.failed_seeds.is_empty() {
-                    "none".to_string()
-                } else {
-                    s.failed_seeds.join(", ")
-                }
+                s.failed_list()
             ),
             links: ["summary.json", "runs.json"]
                 .iter()

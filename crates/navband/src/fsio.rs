@@ -264,6 +264,14 @@ pub fn parse_toml<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Re
     })
 }
 
+/// The value named `s` in `all` (name, value), or a message listing the names.
+pub fn parse_named<T: Copy>(all: &[(&str, T)], s: &str) -> Result<T, String> {
+    all.iter().find(|(n, _)| *n == s).map(|(_, v)| *v).ok_or_else(|| {
+        let names: Vec<&str> = all.iter().map(|(n, _)| *n).collect();
+        format!("expected one of {}, found {s:?}", names.join(", "))
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -83,10 +83,7 @@ impl PerceptionKind {
 impl std::str::FromStr for PerceptionKind {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        Self::ALL.iter().find(|(n, _)| *n == s).map(|(_, k)| *k).ok_or_else(|| {
-            let names: Vec<&str> = Self::ALL.iter().map(|(n, _)| *n).collect();
-            format!("expected one of {}, found {s:?}", names.join(", "))
-        })
+        crate::fsio::parse_named(&Self::ALL, s)
     }
 }
 

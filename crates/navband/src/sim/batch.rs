@@ -36,6 +36,17 @@ pub struct Summary {
     pub failed_seeds: Vec<String>,
 }
 
+impl Summary {
+    /// The failed runs' names, comma-separated, or "none".
+    pub fn failed_list(&self) -> String {
+        if self.failed_seeds.is_empty() {
+            "none".to_string()
+        } else {
+            self.failed_seeds.join(", ")
+        }
+    }
+}
+
 /// A scenario and its map, ready to run.
 pub type Job = (Scenario, Option<Costmap>);
 

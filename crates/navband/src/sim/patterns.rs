@@ -26,9 +26,7 @@
 //! replays exactly with `navband run`.
 
 use crate::obstacle::Shape;
-use crate::scenario::file::{ObstacleSpec, Scenario, SimSpec, TruthMotion, VehicleSpec};
-use crate::teb::TebParams;
-use crate::vehicle::{Footprint, Kinematics};
+use crate::scenario::file::{ObstacleSpec, Scenario, TruthMotion};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -190,29 +188,16 @@ fn draw(seed: u64, index: u64) -> (Scenario, Pattern) {
             obstacles.push(w);
         }
     }
-    let sc = Scenario {
-        name: format!("patterns-{seed}-{index}"),
-        description: format!(
+    let mut sc = super::random::frame(
+        format!("patterns-{seed}-{index}"),
+        format!(
             "navband batch --random --generator patterns, seed {seed}, scenario {index}: {}",
             pattern.name()
         ),
-        start,
-        goal,
-        start_velocity: [0.0, 0.0],
-        vehicle: VehicleSpec {
-            kinematics: Kinematics::DiffDrive,
-            footprint: Footprint::Circular { radius: 0.2 },
-            plant_limits: None,
-        },
+        (start, goal),
         obstacles,
-        via_points: Vec::new(),
-        map: None,
-        planner: TebParams::default(),
-        sim: SimSpec {
-            max_time_s: 90.0,
-            ..SimSpec::default()
-        },
-    };
+    );
+    sc.sim.max_time_s = 90.0;
     (sc, pattern)
 }
 

@@ -50,10 +50,7 @@ impl Generator {
 impl std::str::FromStr for Generator {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        Self::ALL.iter().find(|(n, _)| *n == s).map(|(_, g)| *g).ok_or_else(|| {
-            let names: Vec<&str> = Self::ALL.iter().map(|(n, _)| *n).collect();
-            format!("expected one of {}, found {s:?}", names.join(", "))
-        })
+        crate::fsio::parse_named(&Self::ALL, s)
     }
 }
 
@@ -124,9 +121,25 @@ pub fn scenario(seed: u64, index: u64) -> Scenario {
             });
         }
     }
+    frame(
+        format!("random-{seed}-{index}"),
+        format!("navband batch --random, seed {seed}, scenario {index}"),
+        (start, goal),
+        obstacles,
+    )
+}
+
+/// A generated scenario around its `obstacles`: a differential-drive vehicle with a circular
+/// footprint of radius 0.2 m, at rest at `start`, teb's default parameters, default sim settings.
+pub(crate) fn frame(
+    name: String,
+    description: String,
+    (start, goal): ([f64; 3], [f64; 3]),
+    obstacles: Vec<ObstacleSpec>,
+) -> Scenario {
     Scenario {
-        name: format!("random-{seed}-{index}"),
-        description: format!("navband batch --random, seed {seed}, scenario {index}"),
+        name,
+        description,
         start,
         goal,
         start_velocity: [0.0, 0.0],

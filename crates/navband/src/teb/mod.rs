@@ -14,6 +14,7 @@ mod params;
 mod penalty;
 mod planner;
 mod problem;
+mod renew;
 mod retime;
 pub mod ros_names;
 #[cfg(feature = "internals")]
