@@ -1,7 +1,8 @@
 //! The main job: the paper's motion-planning scenarios driven closed-loop (static, constant
 //! velocity, constant acceleration, all three, test_optim), its Table 2 with the homotopy
 //! planner, Fig. 1 on the built-in parking lot — gradient path vs grid path — and its three
-//! Kalman filter experiments, written to `navband-out/` with an index.html.
+//! Kalman filter experiments, and the ETH/UCY pedestrian prediction benchmark, written to
+//! `navband-out/` with an index.html.
 
 use crate::cli_map::write_out;
 use crate::Outcome;
@@ -220,6 +221,7 @@ pub fn run(a: Args) -> Outcome {
                 .collect(),
         });
     }
+    let prediction_entries = prediction_section(&a.out)?;
     let rows = navband::report::paper_report::write_report(&a.out.join("paper"), 200, &mut |_| {})?;
     outln!();
     outln!("Table 2 (homotopy planner, 200 warm cycles from the fixed start; the paper's figures in brackets)");
@@ -239,6 +241,10 @@ pub fn run(a: Args) -> Outcome {
         ("Closed-loop runs".to_string(), run_entries),
         ("The navigator on real maps (../shared/data)".to_string(), map_entries),
         ("Seeded random batches".to_string(), batch_entries),
+        (
+            "Pedestrian prediction (ETH/UCY, ../shared/data)".to_string(),
+            prediction_entries,
+        ),
         (
             "Table 2 (open loop, warm-started)".to_string(),
             std::iter::once(Entry {
@@ -271,4 +277,59 @@ pub fn run(a: Args) -> Outcome {
     outln!("open {}", index.display());
     let ok = runs.iter().all(|m| m.reached_goal && !m.collision);
     Ok(if ok { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
+/// The ETH/UCY prediction benchmark on the shared scenes (skipped with a note when absent): a
+/// table printed and the index entries.
+fn prediction_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
+    use navband::report::prediction_report::{shared_scenes, write_report};
+    outln!();
+    outln!("pedestrian prediction, ETH/UCY (observe 3.2 s, predict 4.8 s; ADE/FDE in m; `navband predict` for more)");
+    let Some(files) = shared_scenes(std::path::Path::new("../shared/data/pedestrians")) else {
+        outln!("skipped: ../shared/data/pedestrians not found");
+        return Ok(Vec::new());
+    };
+    let r = write_report(out, &files)?;
+    let mut text = format!("{:<14} {:>9} {:>8}", "scene", "rule", "windows");
+    for m in &r.scores[0].1.models {
+        text += &format!(" {:>13}", m.model);
+    }
+    let mut entries = Vec::new();
+    for (scene, s) in &r.scores {
+        text += &format!("\n{:<14} {:>9} {:>8}", scene, s.protocol.name(), s.windows);
+        let mut summary = format!("{} rule, {} windows:", s.protocol.name(), s.windows);
+        for m in &s.models {
+            let pair = format!("{:.3}/{:.3}", m.errors.ade, m.errors.fde);
+            text += &format!(" {pair:>13}");
+            summary += &format!(" {} {pair}", m.model);
+        }
+        entries.push(Entry {
+            title: scene.clone(),
+            summary,
+            links: vec![
+                ("figure".into(), "prediction.svg".into()),
+                ("scores".into(), "prediction.json".into()),
+            ],
+        });
+    }
+    outln!("{text}");
+    for t in &r.leave_one_out {
+        let beaten = t
+            .scores
+            .iter()
+            .filter(|s| !s.tuning_scene && s.acv.0 < s.cvm.0 && s.acv.1 < s.cvm.1)
+            .count();
+        let held = t.scores.iter().filter(|s| !s.tuning_scene).count();
+        let line = format!(
+            "acv tuned on {}: beats cvm in ADE and FDE on {beaten} of {held} held-out scene-rules",
+            t.tuned_on
+        );
+        outln!("{line}");
+        entries.push(Entry {
+            title: format!("leave-one-out: tuned on {}", t.tuned_on),
+            summary: line,
+            links: vec![("table".into(), "prediction-loo.json".into())],
+        });
+    }
+    Ok(entries)
 }

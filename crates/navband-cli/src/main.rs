@@ -22,6 +22,7 @@ mod cmd_movingai;
 mod cmd_optimize;
 mod cmd_paper;
 mod cmd_plan;
+mod cmd_predict;
 mod cmd_run;
 mod cmd_schema;
 mod cmd_track;
@@ -63,11 +64,14 @@ enum Command {
     Costmap(cmd_costmap::Args),
     /// Run one of the paper's Kalman filter experiments (scenarios/kf-*.toml).
     Track(cmd_track::Args),
+    /// Score pedestrian predictors on ETH/UCY recordings (observe 8 positions, predict 12).
+    Predict(cmd_predict::Args),
     /// Write the JSON Schema of scenario files.
     Schema(cmd_schema::Args),
     /// Write a built-in map as ROS map_server YAML + PGM.
     Maps(cmd_maps::Args),
-    /// The main job (also what runs with no subcommand): the paper's Fig. 1 and filter experiments.
+    /// The main job (also what runs with no subcommand): the paper's closed loops, Table 2, Fig. 1,
+    /// filter experiments, random batches and the ETH/UCY prediction benchmark.
     Demo(cmd_demo::Args),
 }
 
@@ -88,6 +92,7 @@ fn main() -> ExitCode {
         Some(Command::Maps(a)) => cmd_maps::run(a),
         Some(Command::Schema(a)) => cmd_schema::run(a),
         Some(Command::Track(a)) => cmd_track::run(a),
+        Some(Command::Predict(a)) => cmd_predict::run(a),
         Some(Command::Demo(a)) => cmd_demo::run(a),
         None => cmd_demo::run(cmd_demo::Args::default()),
     };

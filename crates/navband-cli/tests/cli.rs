@@ -428,3 +428,60 @@ fn run_writes_metrics_log_figures_and_replay() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--deadline-ms"));
 }
+
+#[test]
+fn predict_prints_the_documented_json_and_names_a_bad_line() {
+    let d = tmp("predict");
+    let file = d.join("walk.txt");
+    let mut text = String::new();
+    for i in 0..30 {
+        text += &format!(
+            "{}\t1.0\t{:.2}\t0.00\n{}\t2.0\t0.00\t{:.2}\n",
+            10 * i,
+            0.4 * i as f64,
+            10 * i,
+            0.5 * i as f64
+        );
+    }
+    std::fs::write(&file, text).unwrap();
+    let f = file.to_str().unwrap();
+    let o = navband(&[
+        "predict",
+        f,
+        "--protocol",
+        "sgan",
+        "--model",
+        "cvm",
+        "--model",
+        "acv",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    assert_eq!(v["protocol"], "sgan");
+    assert_eq!(v["windows"], 2 * 11);
+    assert_eq!(v["files"][0], f);
+    let models = v["models"].as_array().unwrap();
+    assert_eq!(models.len(), 2);
+    assert_eq!(models[0]["model"], "cvm");
+    for m in models {
+        for k in ["ade", "fde", "us_per_prediction"] {
+            assert!(m[k].as_f64().is_some_and(f64::is_finite), "{k}: {m}");
+        }
+        // Straight walkers: acv falls short only by its base heading diffusion.
+        assert!(m["ade"].as_f64().unwrap() < 0.1, "straight walkers: {m}");
+    }
+    assert!(models[0]["calibration"].is_null() && models[1]["calibration"]["within_1sigma"].is_array());
+    let o = navband(&["predict", f, "--leave-one-out", "--json"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert_eq!(json(&o).as_array().unwrap().len(), 1);
+
+    std::fs::write(&file, "0\t1\t0\t0\n10\t1\t0.4\tnan\n").unwrap();
+    let o = navband(&["predict", f]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains(&format!("{f}:2: y `nan`")), "{err}");
+    let o = navband(&["predict", f, "--model", "lstm"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("cvm, kf-cv, kf-ca, acv"));
+}

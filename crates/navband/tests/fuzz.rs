@@ -336,6 +336,58 @@ fn param_files(n: u64) {
     });
 }
 
+fn recordings(n: u64) {
+    use navband::eval::prediction::{score, Protocol, Windows};
+    use navband::obstacle::recorded::Recording;
+    use navband::track::predict::Predictor;
+    let mut text = String::new();
+    for i in 0..24 {
+        text += &format!(
+            "{}\t1.0\t{:.2}\t3.10\n{}\t2.0\t5.00\t{:.2}\n",
+            10 * i,
+            0.4 * i as f64,
+            10 * i,
+            0.3 * i as f64
+        );
+    }
+    let (mut parsed, mut windows) = (0usize, 0usize);
+    run_cases("ETH/UCY recordings", n, |rng| {
+        // Half the cases byte-mutated, half with one field replaced by a hostile token.
+        let t = if rng.random_bool(0.5) {
+            String::from_utf8_lossy(&mutate_bytes(rng, text.as_bytes())).into_owned()
+        } else {
+            let mut lines: Vec<Vec<String>> = text
+                .lines()
+                .map(|l| l.split('\t').map(str::to_string).collect())
+                .collect();
+            let (l, f) = (rng.random_range(0..lines.len()), rng.random_range(0..4));
+            lines[l][f] = HOSTILE[rng.random_range(0..HOSTILE.len())].to_string();
+            lines.iter().map(|l| l.join("\t") + "\n").collect()
+        };
+        match Recording::parse(Path::new("fuzz.txt"), &t) {
+            Ok(r) => {
+                parsed += 1;
+                // Whatever parses is scored by every model under both rules: finite figures only.
+                for p in Protocol::ALL {
+                    let w = Windows::of(std::slice::from_ref(&r), p);
+                    windows += w.len();
+                    for m in Predictor::all() {
+                        let e = score(&m, &w);
+                        let finite = e.ade.is_finite() && e.fde.is_finite();
+                        if !w.is_empty() && !finite {
+                            return Err(format!("{} gave a non-finite error on {p:?}", m.name()));
+                        }
+                    }
+                }
+                Ok(())
+            }
+            Err(e) => said::<_>(Err(e)),
+        }
+    });
+    eprintln!("ETH/UCY recordings: {parsed} of {n} parsed, {windows} windows scored by every model");
+    assert!(parsed > 0 && windows > 0, "the harness reached the predictors");
+}
+
 /// A parser of one input kind: Ok, or the error's message.
 type Parser = dyn Fn(&Path, &str) -> Result<(), String>;
 
@@ -399,10 +451,16 @@ fn parameter_files_never_panic() {
 }
 
 #[test]
+fn recordings_never_panic() {
+    recordings(CASES);
+}
+
+#[test]
 #[ignore = "long: 10000 cases per input kind (cargo test --release --test fuzz -- --ignored)"]
 fn fuzz_long() {
     scenarios(LONG_CASES);
     ros_maps(LONG_CASES);
     movingai(LONG_CASES);
     param_files(LONG_CASES);
+    recordings(LONG_CASES);
 }

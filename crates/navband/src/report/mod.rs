@@ -1,10 +1,12 @@
 //! Figures and reports: SVG drawings of maps, potentials, bands and runs, time series of the
-//! filter experiments, the HTML index and replay, and the files of runs and of the paper's table.
+//! filter experiments, the HTML index and replay, the files of runs and of the paper's table, and
+//! the pedestrian prediction benchmark's.
 
 pub mod band_svg;
 pub mod filter_plot;
 pub mod index;
 pub mod paper_report;
+pub mod prediction_report;
 pub mod replay;
 pub mod run_report;
 pub mod run_svg;

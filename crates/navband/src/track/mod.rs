@@ -1,10 +1,11 @@
 //! Obstacle tracking: Kalman filters (the paper's constant-acceleration model, its augmented
 //! formulation, and constant velocity), the multi-object tracker, and costmap perception
-//! (extraction + tracking). The simulated sensors live in `sim`, the filter experiments in `eval`.
+//! (extraction + tracking), and predictors of people's motion from their observed track. The simulated sensors live in `sim`, the filter experiments in `eval`.
 
 mod assign;
 pub mod kalman;
 pub mod perception;
+pub mod predict;
 mod tracker;
 
 pub use assign::Assignment;
