@@ -35,6 +35,8 @@ fn _navband(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<nav::Command>()?;
     m.add_function(wrap_pyfunction!(local::load_teb_yaml, m)?)?;
     m.add_function(wrap_pyfunction!(local::teb_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(track::predict, m)?)?;
+    m.add_function(wrap_pyfunction!(track::predict_benchmark, m)?)?;
     m.add_function(wrap_pyfunction!(sim::run, m)?)?;
     m.add_function(wrap_pyfunction!(sim::batch, m)?)?;
     m.add_function(wrap_pyfunction!(sim::summarize, m)?)?;

@@ -170,3 +170,71 @@ impl Track {
         )
     }
 }
+
+/// Predicts `steps` positions after the last row of `history`, an (N, 2) array of positions (m)
+/// sampled every `period_s` (s), with `model` (cvm, kf-cv, kf-ca, acv). Returns (positions
+/// (steps, 2) in m, covariances (steps, 2, 2) in m², zero for cvm).
+#[pyfunction]
+#[pyo3(signature = (history, model = "acv", period_s = 0.4, steps = 12))]
+pub fn predict<'py>(
+    py: Python<'py>,
+    history: &Bound<'py, PyAny>,
+    model: &str,
+    period_s: f64,
+    steps: usize,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray3<f64>>)> {
+    use navband::track::predict::{Cov2, Predictor};
+    let p = Predictor::named(model).map_err(|e| bad_input(format!("model: {e}")))?;
+    if !(period_s > 0.0 && period_s.is_finite()) {
+        return Err(bad_input(format!(
+            "period_s: expected a finite time > 0 (s), found {period_s}"
+        )));
+    }
+    if steps > 10_000 {
+        return Err(bad_input(format!("steps: expected at most 10000, found {steps}")));
+    }
+    let (_, _, d) = conv::matrix(history, "history", &[2])?;
+    let h: Vec<Vec2> = d.chunks(2).map(|r| Vec2::new(r[0], r[1])).collect();
+    let (mut pos, mut cov) = (vec![Vec2::default(); steps], vec![Cov2::default(); steps]);
+    p.predict(&h, period_s, &mut pos, &mut cov);
+    let positions =
+        numpy::ndarray::Array2::from_shape_fn((steps, 2), |(i, j)| if j == 0 { pos[i].x } else { pos[i].y });
+    let covariances = Array3::from_shape_fn((steps, 2, 2), |(i, a, b)| match (a, b) {
+        (0, 0) => cov[i].xx,
+        (1, 1) => cov[i].yy,
+        _ => cov[i].xy,
+    });
+    Ok((positions.into_pyarray(py), covariances.into_pyarray(py)))
+}
+
+/// Scores predictors on ETH/UCY recordings (several files form one scene) under `protocol`
+/// (schoeller or sgan): the dict `navband predict --json` prints. `models`: names, all when None.
+#[pyfunction]
+#[pyo3(signature = (files, protocol = "schoeller", models = None))]
+pub fn predict_benchmark<'py>(
+    py: Python<'py>,
+    files: Vec<std::path::PathBuf>,
+    protocol: &str,
+    models: Option<Vec<String>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    use navband::eval::prediction::{evaluate, Protocol};
+    use navband::obstacle::recorded::Recording;
+    use navband::track::predict::Predictor;
+    let protocol: Protocol = protocol.parse().map_err(|e| bad_input(format!("protocol: {e}")))?;
+    let models = match models {
+        None => Predictor::all().to_vec(),
+        Some(m) => m
+            .iter()
+            .map(|n| Predictor::named(n).map_err(|e| bad_input(format!("models: {e}"))))
+            .collect::<PyResult<_>>()?,
+    };
+    if files.is_empty() {
+        return Err(bad_input("files: expected at least one recording"));
+    }
+    let recs = files
+        .iter()
+        .map(|f| Recording::load(f).map_err(bad_input))
+        .collect::<PyResult<Vec<_>>>()?;
+    let score = py.detach(|| evaluate(&recs, protocol, &models));
+    conv::to_py(py, &score)
+}

@@ -162,3 +162,27 @@ def test_teb_yaml_loads_as_cli(tmp_path):
         q = navband.TebPlanner(params_file=y, min_obstacle_dist=0.3)
     assert q.params["max_vel_x"] == 0.6 and q.params["min_obstacle_dist"] == 0.3
     assert set(navband.teb_defaults()) >= {"max_vel_x", "acc_lim_x", "dt_ref", "min_obstacle_dist", "weight_optimaltime"}
+
+
+@pytest.mark.parametrize("protocol", ["schoeller", "sgan"])
+def test_predict_benchmark_equals_cli_predict(cli, protocol):
+    path = shared("pedestrians", "biwi_hotel.txt")
+    r = run_cli(cli, "predict", str(path), "--protocol", protocol, "--json")
+    want = json.loads(r.stdout)
+    got = navband.predict_benchmark([path], protocol=protocol)
+    assert got["windows"] == want["windows"] and got["protocol"] == protocol
+    for g, w in zip(got["models"], want["models"], strict=True):
+        g.pop("us_per_prediction"), w.pop("us_per_prediction")  # wall time, machine-dependent
+        assert g == w
+
+
+def test_predict_one_track():
+    walk = np.array([[0.4 * i, 0.0] for i in range(8)])
+    pos, cov = navband.predict(walk, model="cvm")
+    assert pos.shape == (12, 2) and cov.shape == (12, 2, 2)
+    np.testing.assert_allclose(pos[:, 0], 2.8 + 0.4 * np.arange(1, 13))
+    assert not cov.any()
+    pos, cov = navband.predict(walk)  # acv: short of the line by its heading diffusion only
+    assert 0.0 < 7.6 - pos[-1, 0] < 0.2 and np.all(np.diff(cov[:, 0, 0]) > 0)
+    with pytest.raises(ValueError, match="cvm, kf-cv, kf-ca, acv"):
+        navband.predict(walk, model="lstm")
