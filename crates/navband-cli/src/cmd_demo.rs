@@ -222,6 +222,7 @@ pub fn run(a: Args) -> Outcome {
         });
     }
     let prediction_entries = prediction_section(&a.out)?;
+    let crowd_entries = crowd_section(&a.out)?;
     let rows = navband::report::paper_report::write_report(&a.out.join("paper"), 200, &mut |_| {})?;
     outln!();
     outln!("Table 2 (homotopy planner, 200 warm cycles from the fixed start; the paper's figures in brackets)");
@@ -245,6 +246,7 @@ pub fn run(a: Args) -> Outcome {
             "Pedestrian prediction (ETH/UCY, ../shared/data)".to_string(),
             prediction_entries,
         ),
+        ("A robot among recorded crowds (ETH/UCY)".to_string(), crowd_entries),
         (
             "Table 2 (open loop, warm-started)".to_string(),
             std::iter::once(Entry {
@@ -330,6 +332,87 @@ fn prediction_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
             summary: line,
             links: vec![("table".into(), "prediction-loo.json".into())],
         });
+    }
+    Ok(entries)
+}
+
+/// Pairs per shared scene in the main job's crowd runs.
+const CROWD_PAIRS: u64 = 3;
+
+/// A robot among the recorded people of each shared scene, every prediction variant on the same
+/// pairs (skipped with a note when the data is absent): a table printed and the index entries.
+fn crowd_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
+    use navband::report::crowd_report::{run_crowd, CrowdSpec};
+    use navband::report::prediction_report::shared_scenes;
+    use navband::sim::crowd::Variant;
+    outln!();
+    outln!("a robot among recorded crowds (seed 1, {CROWD_PAIRS} pairs per scene, each prediction on the same pairs; `navband crowd` for more)");
+    let Some(files) = shared_scenes(std::path::Path::new("../shared/data/pedestrians")) else {
+        outln!("skipped: ../shared/data/pedestrians not found");
+        return Ok(Vec::new());
+    };
+    let spec = CrowdSpec {
+        pairs: CROWD_PAIRS,
+        seed: 1,
+        variants: Variant::ALL.iter().map(|(_, v)| *v).collect(),
+        threads: 0,
+        deadline_ms: 1000.0,
+        replays: 1,
+    };
+    outln!(
+        "{:<14} {:<13} {:>5} {:>8} {:>10} {:>9} {:>14} {:>11}",
+        "scene",
+        "variant",
+        "runs",
+        "reached",
+        "robot_hits",
+        "standing",
+        "min_dist_med_m",
+        "personal_s"
+    );
+    let mut entries = Vec::new();
+    for f in &files {
+        let stem = f
+            .file_stem()
+            .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+        eprintln!("navband: crowd {stem}");
+        let dir = out.join(format!("crowd-{stem}"));
+        let r = run_crowd(f, &spec, &dir, &|| {})?;
+        for s in &r.variants {
+            let v = s.variant_name();
+            outln!(
+                "{:<14} {:<13} {:>5} {:>8} {:>10} {:>9} {:>14.2} {:>11.2}",
+                r.scene,
+                v,
+                s.runs,
+                s.reached_goal,
+                s.robot_collisions,
+                s.standing_contacts,
+                s.min_distance_m.median,
+                s.personal_space_intrusions_s
+            );
+            let first = format!("crowd-{stem}/{v}/runs/crowd-{stem}-0-{v}/replay.html");
+            let mut links = vec![("summary".to_string(), format!("crowd-{stem}/summary.json"))];
+            if dir.join(format!("{v}/runs/crowd-{stem}-0-{v}/replay.html")).exists() {
+                links.push(("replay of pair 0".into(), first));
+            }
+            entries.push(Entry {
+                title: format!("{} / {v}", r.scene),
+                summary: format!(
+                    "{} of {} reached, {} robot collisions, {} standing contacts; failed: {}",
+                    s.reached_goal,
+                    s.runs,
+                    s.robot_collisions,
+                    s.standing_contacts,
+                    if s.failed.is_empty() {
+                        "none".to_string()
+                    } else {
+                        s.failed.join(", ")
+                    }
+                ),
+                links,
+            });
+        }
     }
     Ok(entries)
 }

@@ -15,6 +15,7 @@ macro_rules! outln {
 mod cli_map;
 mod cmd_batch;
 mod cmd_costmap;
+mod cmd_crowd;
 mod cmd_demo;
 mod cmd_density;
 mod cmd_maps;
@@ -66,6 +67,8 @@ enum Command {
     Track(cmd_track::Args),
     /// Score pedestrian predictors on ETH/UCY recordings (observe 8 positions, predict 12).
     Predict(cmd_predict::Args),
+    /// Drive a robot among the people of an ETH/UCY recording, each prediction side by side.
+    Crowd(cmd_crowd::Args),
     /// Write the JSON Schema of scenario files.
     Schema(cmd_schema::Args),
     /// Write a built-in map as ROS map_server YAML + PGM.
@@ -93,6 +96,7 @@ fn main() -> ExitCode {
         Some(Command::Schema(a)) => cmd_schema::run(a),
         Some(Command::Track(a)) => cmd_track::run(a),
         Some(Command::Predict(a)) => cmd_predict::run(a),
+        Some(Command::Crowd(a)) => cmd_crowd::run(a),
         Some(Command::Demo(a)) => cmd_demo::run(a),
         None => cmd_demo::run(cmd_demo::Args::default()),
     };

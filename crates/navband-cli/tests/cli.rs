@@ -485,3 +485,57 @@ fn predict_prints_the_documented_json_and_names_a_bad_line() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("cvm, kf-cv, kf-ca, acv"));
 }
+
+#[test]
+fn crowd_prints_one_summary_per_variant_and_refuses_a_bad_variant() {
+    let Some(file) = shared("pedestrians/biwi_hotel.txt") else {
+        return;
+    };
+    let out = tmp("crowd");
+    let f = file.to_str().unwrap();
+    let o = navband(&[
+        "crowd",
+        f,
+        "--pairs",
+        "2",
+        "--variant",
+        "frozen",
+        "--variant",
+        "acv",
+        "--replays",
+        "0",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        matches!(o.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v = json(&o);
+    assert_eq!(v["scene"], "biwi_hotel");
+    assert_eq!(v["pairs"], 2);
+    let variants = v["variants"].as_array().unwrap();
+    assert_eq!(variants[0]["variant"], "frozen");
+    assert_eq!(variants[1]["variant"], "acv");
+    for s in variants {
+        for k in [
+            "runs",
+            "reached_goal",
+            "robot_collisions",
+            "standing_contacts",
+            "timeouts",
+        ] {
+            assert!(s[k].is_u64(), "{k}: {s}");
+        }
+        for k in ["personal_space_intrusions_s", "path_length_ratio", "cycle_ms_p99"] {
+            assert!(s[k].is_number(), "{k}: {s}");
+        }
+        assert!(s["min_distance_m"]["median"].is_number() && s["time_to_goal_s"]["median"].is_number());
+    }
+    assert!(out.join("summary.json").exists() && out.join("acv/runs.json").exists());
+    let o = navband(&["crowd", f, "--variant", "lstm"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("acv, acv-inflated, paper-ca, frozen"));
+}

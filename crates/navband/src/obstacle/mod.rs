@@ -8,6 +8,6 @@ mod predicted;
 pub mod recorded;
 pub mod shape;
 
-pub use motion::ObstacleMotion;
+pub use motion::{MotionPrediction, ObstacleMotion};
 pub use predicted::{PredictedObstacle, Spread};
 pub use shape::Shape;

@@ -28,6 +28,18 @@ pub enum ObstacleMotion {
         /// Acceleration (m/s²).
         acceleration: Vec2,
     },
+    /// The mean position of a walker at velocity `velocity` whose heading diffuses at
+    /// `diffusion` (rad²/s): it covers only E[cos θ(t)] = exp(−λt) of its speed, λ = diffusion/2,
+    /// so p(t) = p0 + v (1 − e^(−λt)) / λ (constant velocity when λ = 0). The prediction of
+    /// `track::predict`'s `acv` model.
+    DiffusingHeading {
+        /// Position at t = 0 (m).
+        position: Vec2,
+        /// Velocity at t = 0 (m/s).
+        velocity: Vec2,
+        /// Heading diffusion (rad²/s), >= 0.
+        diffusion: f64,
+    },
     /// Timed samples (t (s), position (m)) in increasing time, linearly interpolated and held
     /// at the ends.
     Samples {
@@ -47,6 +59,11 @@ impl ObstacleMotion {
                 velocity,
                 acceleration,
             } => *position + *velocity * t + *acceleration * (0.5 * t * t),
+            Self::DiffusingHeading {
+                position,
+                velocity,
+                diffusion,
+            } => *position + *velocity * reach(0.5 * diffusion, t),
             Self::Samples { samples } => {
                 let Some(first) = samples.first() else {
                     return Vec2::default();
@@ -74,6 +91,9 @@ impl ObstacleMotion {
             Self::ConstantAcceleration {
                 velocity, acceleration, ..
             } => *velocity + *acceleration * t,
+            Self::DiffusingHeading {
+                velocity, diffusion, ..
+            } => *velocity * (-0.5 * diffusion * t).exp(),
             Self::Samples { samples } => {
                 for w in samples.windows(2) {
                     let ((t0, p0), (t1, p1)) = (w[0], w[1]);
@@ -84,6 +104,50 @@ impl ObstacleMotion {
                 Vec2::default()
             }
         }
+    }
+}
+
+/// ∫₀ᵗ e^(−λs) ds (s): the time a walker slowing as e^(−λs) needs to cover what it covers by t.
+fn reach(lambda: f64, t: f64) -> f64 {
+    let x = lambda * t;
+    if x.abs() < 1e-6 {
+        t * (1.0 - 0.5 * x)
+    } else {
+        -(-x).exp_m1() / lambda
+    }
+}
+
+/// How the planners are told a tracked moving obstacle will move (the tracker's `prediction`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum MotionPrediction {
+    /// Constant velocity from the CA filter's velocity.
+    #[default]
+    ConstantVelocity,
+    /// Constant acceleration from the CA filter (the paper's model).
+    ConstantAcceleration,
+    /// Frozen where it is now (what teb_local_planner does with costmap obstacles).
+    Frozen,
+    /// navband's predictor for people (`track::predict`, docs/prediction.md) over the track's
+    /// sampled history ([`ObstacleMotion::DiffusingHeading`]); constant velocity until the
+    /// history has 3 positions.
+    Acv,
+}
+
+impl MotionPrediction {
+    /// Every kind with its name in files and on the command line.
+    pub const ALL: [(&'static str, MotionPrediction); 4] = [
+        ("constant_velocity", MotionPrediction::ConstantVelocity),
+        ("constant_acceleration", MotionPrediction::ConstantAcceleration),
+        ("frozen", MotionPrediction::Frozen),
+        ("acv", MotionPrediction::Acv),
+    ];
+}
+
+impl std::str::FromStr for MotionPrediction {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        crate::fsio::parse_named(&Self::ALL, s)
     }
 }
 
@@ -106,5 +170,21 @@ mod tests {
         assert_eq!(s.position_at(1.0), Vec2::new(1.0, 2.0));
         assert_eq!(s.position_at(5.0), Vec2::new(2.0, 4.0));
         assert_eq!(s.velocity_at(1.0), Vec2::new(1.0, 2.0));
+        let d = ObstacleMotion::DiffusingHeading {
+            position: Vec2::new(1.0, 0.0),
+            velocity: Vec2::new(1.0, 0.0),
+            diffusion: 0.2,
+        };
+        // The velocity is the derivative of the position; λ → 0 is constant velocity.
+        let h = 1e-5;
+        let fd = (d.position_at(3.0 + h) - d.position_at(3.0 - h)) * (0.5 / h);
+        assert!((fd - d.velocity_at(3.0)).norm() < 1e-8);
+        assert!((d.position_at(10.0).x - (1.0 + (1.0 - (-1.0f64).exp()) / 0.1)).abs() < 1e-12);
+        let cv = ObstacleMotion::DiffusingHeading {
+            position: Vec2::new(1.0, 0.0),
+            velocity: Vec2::new(1.0, 0.0),
+            diffusion: 0.0,
+        };
+        assert_eq!(cv.position_at(4.0), Vec2::new(5.0, 0.0));
     }
 }

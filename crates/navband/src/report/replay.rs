@@ -22,7 +22,14 @@ pub fn replay_html(log: &RunLog, walls: &[[f64; 4]], radius: f64, safety: f64) -
             "t": (c.t * 1000.0).round() / 1000.0,
             "pose": r.map(|r| [r.state.pose.x, r.state.pose.y, r.state.pose.theta]),
             "v": r.map(|r| r.state.v),
-            "obstacles": r.map(|r| r.obstacles.iter().map(|o| [o.x, o.y]).collect::<Vec<_>>()),
+            // An obstacle not in the scene (a recorded person outside their track) is null.
+            "obstacles": r.map(|r| {
+                r.obstacles
+                    .iter()
+                    .zip(&r.present)
+                    .map(|(o, &here)| if here { json!([o.x, o.y]) } else { serde_json::Value::Null })
+                    .collect::<Vec<_>>()
+            }),
             "band": c.band,
             "candidates": c.candidates,
             "predictions": c.predictions,
@@ -37,6 +44,7 @@ pub fn replay_html(log: &RunLog, walls: &[[f64; 4]], radius: f64, safety: f64) -
         "radius": radius,
         "safety": safety,
         "radii": radii,
+        "labels": log.labels,
         "path": log.steps.iter().step_by(5).map(|r| [r.state.pose.x, r.state.pose.y]).collect::<Vec<_>>(),
     });
     // `</` cannot appear inside the script element.
@@ -80,7 +88,7 @@ for (const [k, v] of Object.entries(D.metrics)) {
 let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
 const grow = (p) => { x0 = Math.min(x0, p[0]); x1 = Math.max(x1, p[0]); y0 = Math.min(y0, p[1]); y1 = Math.max(y1, p[1]); };
 D.path.forEach(grow);
-D.frames.forEach(f => { (f.obstacles || []).forEach(grow); f.band.forEach(grow); });
+D.frames.forEach(f => { (f.obstacles || []).forEach(o => o && grow(o)); f.band.forEach(grow); });
 if (!isFinite(x0)) { x0 = -1; x1 = 1; y0 = -1; y1 = 1; }
 const pad = D.safety + 0.6; x0 -= pad; y0 -= pad; x1 += pad; y1 += pad;
 cv.height = Math.max(200, Math.min(720, Math.round(cv.width * (y1 - y0) / (x1 - x0))));
@@ -108,8 +116,13 @@ function draw(i) {
   line(f.band.map(q => [q[0], q[1]]), "#d7191c", 2.2);
   f.predictions.forEach(p => line(p, "#2b83ba", 1.2, [2, 3]));
   (f.obstacles || []).forEach((o, j) => {
+    if (!o) return;
     circle(o[0], o[1], D.safety + (D.radii[j] || 0), "rgba(43,131,186,0.12)", "#2b83ba");
     circle(o[0], o[1], D.radii[j] || 0.05, "#2b83ba", null);
+    if (D.labels && D.labels[j]) {
+      g.fillStyle = "#1b4f72"; g.font = "11px sans-serif";
+      g.fillText(D.labels[j], X(o[0]) + (D.radii[j] || 0.05) * s + 3, Y(o[1]) - 3);
+    }
   });
   if (f.pose) {
     circle(f.pose[0], f.pose[1], Math.max(D.radius, 0.1), f.stop ? "#fdae61" : "#1a9641", "#0b5d1e");

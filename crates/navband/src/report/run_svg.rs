@@ -63,7 +63,13 @@ pub fn driven_band(log: &RunLog, every: usize) -> Band {
 pub fn true_obstacles(log: &RunLog) -> Vec<PredictedObstacle> {
     (0..log.shapes.len())
         .map(|j| {
-            let samples: Vec<(f64, Vec2)> = log.steps.iter().step_by(5).map(|r| (r.t, r.obstacles[j])).collect();
+            let samples: Vec<(f64, Vec2)> = log
+                .steps
+                .iter()
+                .step_by(5)
+                .filter(|r| r.present[j])
+                .map(|r| (r.t, r.obstacles[j]))
+                .collect();
             PredictedObstacle::moving(log.shapes[j].clone(), ObstacleMotion::Samples { samples })
         })
         .collect()
@@ -73,7 +79,7 @@ pub fn true_obstacles(log: &RunLog) -> Vec<PredictedObstacle> {
 pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize]) -> String {
     let m = &log.metrics;
     let mut pts: Vec<Vec2> = log.steps.iter().map(|r| r.state.pose.pos()).collect();
-    pts.extend(log.steps.iter().flat_map(|r| r.obstacles.iter().copied()));
+    pts.extend(log.steps.iter().flat_map(|r| r.present_obstacles()));
     for &k in moments {
         if let Some(c) = log.cycles.get(k) {
             pts.extend(c.band.iter().map(|b| Vec2::new(b[0], b[1])));
@@ -122,7 +128,13 @@ pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize])
         polyline(p.iter().map(|q| (tx(q.x), ty(q.y))), color, width, dash)
     };
     for j in 0..log.shapes.len() {
-        let p: Vec<Vec2> = log.steps.iter().step_by(5).map(|r| r.obstacles[j]).collect();
+        let p: Vec<Vec2> = log
+            .steps
+            .iter()
+            .step_by(5)
+            .filter(|r| r.present[j])
+            .map(|r| r.obstacles[j])
+            .collect();
         doc = doc.add(poly(&p, "#2b83ba", 1.5, "none"));
     }
     for &k in moments {
@@ -140,7 +152,7 @@ pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize])
             .position(|r| r.t >= c.t)
             .unwrap_or(log.steps.len().saturating_sub(1));
         if let Some(r) = log.steps.get(step) {
-            for o in &r.obstacles {
+            for o in r.present_obstacles() {
                 doc = doc.add(
                     Circle::new()
                         .set("cx", tx(o.x))

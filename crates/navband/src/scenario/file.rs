@@ -29,6 +29,9 @@ pub struct ObstacleSpec {
     /// (the planner still predicts from what it perceives).
     #[serde(default)]
     pub truth: Option<TruthMotion>,
+    /// A name shown beside it in the replay (e.g. the person's id in a recording).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub label: Option<String>,
 }
 
 /// Ground-truth motions the planner's models do not assume.
@@ -54,6 +57,13 @@ pub enum TruthMotion {
         max_speed: f64,
         /// Seed.
         seed: u64,
+    },
+    /// Replays recorded samples [t (s), x (m), y (m)] (increasing t), linearly interpolated;
+    /// the obstacle exists only from the first sample's time to the last's (a person of a
+    /// recording walking into and out of the scene). `position` is ignored.
+    Recorded {
+        /// The samples [t, x, y].
+        samples: Vec<[f64; 3]>,
     },
 }
 
@@ -109,6 +119,18 @@ pub struct SimSpec {
     pub seed: u64,
     /// Global re-planning rate (Hz) when the scenario has a map (0: once at the start).
     pub global_rate: f64,
+    /// How the tracker of the centroid perception predicts moving obstacles: constant_velocity,
+    /// constant_acceleration, frozen or acv (docs/prediction.md).
+    pub prediction: crate::obstacle::MotionPrediction,
+    /// The optimiser keeps this many standard deviations of a tracked obstacle's predicted
+    /// position as extra clearance (the tracker's prediction_margin_sigmas); 0: none.
+    pub prediction_margin_sigmas: f64,
+    /// A contact the vehicle is not at fault for is counted in `standing_contacts` and the run
+    /// goes on (people replayed from a recording walk through the robot); false: every contact
+    /// ends the run as a collision. At fault: it touches a wall, or an obstacle it closes on
+    /// faster than 0.05 m/s and at least as fast as the obstacle closes on it, which has been in
+    /// the scene longer than the vehicle needs to stop (v / acc_lim_x + 0.1 s).
+    pub count_contacts_not_at_fault: bool,
 }
 
 impl Default for SimSpec {
@@ -123,6 +145,9 @@ impl Default for SimSpec {
             dropout: 0.0,
             seed: 1,
             global_rate: 0.0,
+            prediction: crate::obstacle::MotionPrediction::ConstantVelocity,
+            prediction_margin_sigmas: 1.0,
+            count_contacts_not_at_fault: false,
         }
     }
 }

@@ -112,6 +112,21 @@ impl Scenario {
                         "period > 0 [s], sigma >= 0 and max_speed >= 0 [m/s]",
                     ));
                 }
+                Some(TruthMotion::Recorded { samples }) => {
+                    let field = format!("obstacles[{i}].truth.samples");
+                    if samples.is_empty() || samples.len() > MAX_RECORDED_SAMPLES {
+                        return Err(bad(&field, &format!("1 to {MAX_RECORDED_SAMPLES} samples [t, x, y]")));
+                    }
+                    if !samples.iter().all(|s| within(s, 1e6)) {
+                        return Err(bad(&field, "finite [t s, x m, y m] within ±1e6"));
+                    }
+                    if let Some(k) = samples.windows(2).position(|w| !(w[1][0] > w[0][0])) {
+                        return Err(bad(
+                            &format!("{field}[{}]", k + 1),
+                            "a time after the previous sample's (s)",
+                        ));
+                    }
+                }
                 _ => {}
             }
         }
@@ -119,6 +134,8 @@ impl Scenario {
     }
 }
 
+/// The most samples a recorded obstacle may have.
+pub const MAX_RECORDED_SAMPLES: usize = 100_000;
 /// The shortest simulation step (s).
 pub const MIN_STEP_S: f64 = 1e-4;
 /// The most simulation steps a run takes (`max_time_s / step_s`): the log holds one row each.
@@ -220,6 +237,12 @@ impl SimSpec {
                 sim.global_rate,
                 sim.global_rate >= 0.0 && sim.global_rate.is_finite(),
                 "a finite number >= 0 (Hz; 0 plans once)",
+            ),
+            (
+                "sim.prediction_margin_sigmas",
+                sim.prediction_margin_sigmas,
+                sim.prediction_margin_sigmas >= 0.0 && sim.prediction_margin_sigmas <= 10.0,
+                "a number from 0 to 10",
             ),
         ] {
             if !ok {

@@ -51,6 +51,13 @@ pub struct Metrics {
     pub oscillation_recoveries: usize,
     /// Times the shrink-horizon backup set a nearer goal.
     pub shrink_horizon_backups: usize,
+    /// Contacts the vehicle was not at fault for (it stood still or gave way), which did not
+    /// end the run (sim.count_contacts_not_at_fault).
+    #[serde(default)]
+    pub standing_contacts: usize,
+    /// Time with ground-truth clearance below 0.5 m, e.g. inside a person's personal space (s).
+    #[serde(default)]
+    pub close_s: f64,
 }
 
 impl Metrics {
@@ -82,10 +89,23 @@ pub struct StepRow {
     pub cmd: (f64, f64),
     /// True obstacle positions (m).
     pub obstacles: Vec<Vec2>,
+    /// Whether each obstacle is in the scene (a recorded person outside their track is not).
+    pub present: Vec<bool>,
     /// How the command in force was chosen.
     pub mode: Mode,
     /// Ground-truth clearance of the footprint (m).
     pub clearance: f64,
+}
+
+impl StepRow {
+    /// The positions of the obstacles in the scene (m).
+    pub fn present_obstacles(&self) -> impl Iterator<Item = Vec2> + '_ {
+        self.obstacles
+            .iter()
+            .zip(&self.present)
+            .filter(|(_, &here)| here)
+            .map(|(o, _)| *o)
+    }
 }
 
 /// What a planning cycle saw and chose, for figures and the replay.
@@ -114,11 +134,13 @@ pub struct RunLog {
     pub cycles: Vec<CycleSnap>,
     /// Shapes of the true obstacles (same order as in the steps).
     pub shapes: Vec<Shape>,
+    /// Their labels from the scenario (empty when none).
+    pub labels: Vec<String>,
 }
 
 impl RunLog {
     /// The log as CSV: one row per simulation step (time, vehicle state, command, each
-    /// obstacle's position, the followed candidate's id — empty when none — and the mode).
+    /// obstacle's position — empty while it is not in the scene —, the followed candidate's id — empty when none — and the mode).
     pub fn csv(&self) -> String {
         let n = self.shapes.len();
         let mut s = String::from("t,x,y,theta,v,omega,steer,cmd_v,cmd_omega,clearance");
@@ -141,8 +163,12 @@ impl RunLog {
                 r.cmd.1,
                 r.clearance.min(1e6)
             );
-            for o in &r.obstacles {
-                let _ = write!(s, ",{:.4},{:.4}", o.x, o.y);
+            for (o, &here) in r.obstacles.iter().zip(&r.present) {
+                if here {
+                    let _ = write!(s, ",{:.4},{:.4}", o.x, o.y);
+                } else {
+                    s += ",,";
+                }
             }
             let class = r.mode.class().map_or(String::new(), |c| c.to_string());
             let _ = writeln!(s, ",{class},{}", r.mode.name());

@@ -1,8 +1,9 @@
 //! The closed-loop simulator: the plant loop around the navigator (true obstacles, simulated
 //! perception, the vehicle model with the plant's limits, collision checks), its logs and
-//! outcomes, and seeded random scenarios for batch runs.
+//! outcomes, seeded random scenarios for batch runs, and robots among recorded crowds.
 
 pub mod batch;
+pub mod crowd;
 mod log;
 mod outcome;
 pub mod patterns;

@@ -68,6 +68,7 @@ fn walker(position: [f64; 2], velocity: [f64; 2], radius: f64, truth: Option<Tru
         velocity: Some(velocity),
         acceleration: None,
         truth,
+        label: None,
     }
 }
 
@@ -172,6 +173,7 @@ fn draw(seed: u64, index: u64) -> (Scenario, Pattern) {
                 velocity: None,
                 acceleration: None,
                 truth: None,
+                label: None,
             });
         }
     }

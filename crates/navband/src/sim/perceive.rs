@@ -1,7 +1,8 @@
 //! What the simulated vehicle perceives each control cycle (`sim.perception`): the true obstacles
 //! predicted at their declared constant velocity / acceleration, noisy centroids through the
-//! Kalman tracker, or a noisy costmap scan through cluster extraction and the tracker — always as
-//! the optimiser's obstacles with their predicted motion from now.
+//! Kalman tracker (predicted as `sim.prediction` says), or a noisy costmap scan through cluster
+//! extraction and the tracker — always as the optimiser's obstacles with their predicted motion
+//! from now. Obstacles not in the scene (a recorded person outside their track) are not seen.
 
 use super::outcome::SimError;
 use super::world::TrueObstacle;
@@ -42,6 +43,8 @@ impl Perceiver {
                 CentroidSensor::new(sim.noise_std_m, sim.dropout, sim.seed),
                 Box::new(Tracker::new(TrackerParams {
                     measurement_std: sim.noise_std_m.max(1e-3),
+                    prediction: sim.prediction,
+                    prediction_margin_sigmas: sim.prediction_margin_sigmas,
                     ..TrackerParams::default()
                 })),
             ),
@@ -85,16 +88,24 @@ impl Perceiver {
     /// The obstacles as perceived now, `dt` (s) after the previous call.
     pub fn perceive(&mut self, truth: &[TrueObstacle], dt: f64) -> Vec<PredictedObstacle> {
         match self {
-            Self::Truth => truth.iter().map(true_obstacle).collect(),
+            Self::Truth => truth.iter().filter(|o| o.present).map(true_obstacle).collect(),
             Self::Centroids(sensor, tracker) => {
-                let circles: Vec<(Vec2, f64)> = truth.iter().map(|o| (o.position, o.radius())).collect();
+                let circles: Vec<(Vec2, f64)> = truth
+                    .iter()
+                    .filter(|o| o.present)
+                    .map(|o| (o.position, o.radius()))
+                    .collect();
                 let scan = sensor.scan(&circles);
                 tracker.update(dt, &scan);
                 tracker.predicted_obstacles().collect()
             }
             Self::Costmap(base, sensor, perception) => {
                 // A point obstacle still covers a few cells of the scan.
-                let circles: Vec<(Vec2, f64)> = truth.iter().map(|o| (o.position, o.radius().max(0.1))).collect();
+                let circles: Vec<(Vec2, f64)> = truth
+                    .iter()
+                    .filter(|o| o.present)
+                    .map(|o| (o.position, o.radius().max(0.1)))
+                    .collect();
                 let scan = sensor.scan(base, &circles);
                 perception
                     .update(dt, &scan)

@@ -15,7 +15,7 @@ use crate::vehicle::{Footprint, Kinematics};
 /// Ground-truth clearance of the footprint at `pose` from the obstacles and walls (m).
 fn clearance(fp: &Footprint, pose: crate::geom::Pose2, obs: &[TrueObstacle], field: Option<&DistanceField>) -> f64 {
     let mut c = f64::INFINITY;
-    for o in obs {
+    for o in obs.iter().filter(|o| o.present) {
         c = c.min(fp.clearance(pose, &o.shape, o.position).0);
     }
     if let Some(f) = field {
@@ -41,7 +41,13 @@ pub(crate) struct Plant<'a> {
     pub(crate) min_clear: f64,
     pub(crate) path_len: f64,
     pub(crate) violation: f64,
+    /// Time with ground-truth clearance below [`CLOSE_M`] (s).
+    pub(crate) close_s: f64,
 }
+
+/// Clearance below which the vehicle is too close to an obstacle for comfort, e.g. inside a
+/// person's personal space (m).
+pub const CLOSE_M: f64 = 0.5;
 
 impl<'a> Plant<'a> {
     /// The world of `sc` at its start, with the walls of `costmap`; refused when the footprint
@@ -68,6 +74,7 @@ impl<'a> Plant<'a> {
             min_clear: f64::INFINITY,
             path_len: 0.0,
             violation: 0.0,
+            close_s: 0.0,
         };
         plant.min_clear = clearance(plant.footprint, start, &plant.truth, plant.field.as_ref());
         if plant.min_clear <= 0.0 {
@@ -101,11 +108,45 @@ impl<'a> Plant<'a> {
             state: self.state,
             cmd,
             obstacles: self.truth.iter().map(|o| o.position).collect(),
+            present: self.truth.iter().map(|o| o.present).collect(),
             mode,
             clearance: c,
         });
         self.min_clear = self.min_clear.min(c);
+        if c < CLOSE_M {
+            self.close_s += self.dt;
+        }
         c
+    }
+
+    /// Whether a contact now is the vehicle's doing: it touches a wall, or an obstacle that it
+    /// closes on faster than 0.05 m/s and at least as fast as the obstacle closes on it, and
+    /// that has been in the scene for longer than the vehicle needs to stop (v / acc_lim_x +
+    /// 0.1 s). A vehicle that stands still, gives way, is run into, or meets a person appearing
+    /// next to it is not at fault.
+    pub(crate) fn at_fault(&self) -> bool {
+        let pose = self.state.pose;
+        if let Some(f) = &self.field {
+            if self.footprint.field_clearance(pose, f).0 <= 0.0 {
+                return true;
+            }
+        }
+        let now = self.i as f64 * self.dt;
+        let stop_s = self.state.v.abs() / self.limits.acc_lim_x.max(1e-9) + 0.1;
+        let heading = crate::geom::Vec2::new(pose.theta.cos(), pose.theta.sin());
+        let mine = heading * self.state.v;
+        self.truth
+            .iter()
+            .filter(|o| o.present && self.footprint.clearance(pose, &o.shape, o.position).0 <= 0.0)
+            .any(|o| {
+                let to = o.position - pose.pos();
+                let n = to.norm();
+                if !(n > 0.0) || now - o.appeared_s < stop_s {
+                    return false;
+                }
+                let (closing, theirs) = (mine.dot(to) / n, -o.velocity.dot(to) / n);
+                closing > 0.05 && closing >= theirs
+            })
     }
 
     pub(crate) fn odometry(&self) -> Odometry {

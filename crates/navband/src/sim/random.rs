@@ -74,6 +74,7 @@ pub fn scenario(seed: u64, index: u64) -> Scenario {
                 velocity: None,
                 acceleration: None,
                 truth: None,
+                label: None,
             });
         }
     }
@@ -118,6 +119,7 @@ pub fn scenario(seed: u64, index: u64) -> Scenario {
                 velocity: Some(v),
                 acceleration,
                 truth,
+                label: None,
             });
         }
     }

@@ -81,6 +81,7 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
     let (mut snaps, mut ms) = (Vec::new(), Vec::new());
     let mut cmd = (0.0, 0.0);
     let mut mode = Mode::SafeStop(StopReason::NoGoal);
+    let (mut in_contact, mut standing_contacts) = (false, 0usize);
     let end = loop {
         let t = plant.i as f64 * plant.dt;
         if plant.i % per_cycle == 0 {
@@ -111,16 +112,29 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
         }
         let c = plant.step(cmd, mode);
         if c <= 0.0 {
-            break End::Collision(plant.i as f64 * plant.dt, c);
+            if !sim.count_contacts_not_at_fault || plant.at_fault() {
+                break End::Collision(plant.i as f64 * plant.dt, c);
+            }
+            // A new contact the vehicle is not at fault for is counted once; the run goes on.
+            if !in_contact {
+                standing_contacts += 1;
+            }
         }
+        in_contact = c <= 0.0;
     };
     let shapes = plant.truth.iter().map(|o| o.shape.clone()).collect();
-    let metrics = finish(sc, &mut plant, end, mode, *nav.stats(), &ms);
+    let mut metrics = finish(sc, &mut plant, end, mode, *nav.stats(), &ms);
+    metrics.standing_contacts = standing_contacts;
     Ok(RunLog {
         metrics,
         steps: plant.steps,
         cycles: snaps,
         shapes,
+        labels: sc
+            .obstacles
+            .iter()
+            .map(|o| o.label.clone().unwrap_or_default())
+            .collect(),
     })
 }
 
@@ -173,5 +187,7 @@ fn finish(sc: &Scenario, plant: &mut Plant, end: End, mode: Mode, mut stats: Nav
         safe_stops: stats.safe_stops,
         oscillation_recoveries: stats.oscillation_recoveries,
         shrink_horizon_backups: stats.shrink_horizon_backups,
+        standing_contacts: 0,
+        close_s: plant.close_s,
     }
 }

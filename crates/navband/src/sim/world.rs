@@ -1,6 +1,7 @@
 //! The ground truth: obstacles moving by their scenario motion (velocity, acceleration) or by a
-//! motion the planner does not assume (bouncing in a box, seeded random velocity changes),
-//! integrated at the simulation step.
+//! motion the planner does not assume (bouncing in a box, seeded random velocity changes, a
+//! recorded track replayed), integrated at the simulation step. A recorded obstacle is present
+//! only between its first and last sample.
 
 use crate::geom::Vec2;
 use crate::obstacle::Shape;
@@ -19,6 +20,10 @@ pub struct TrueObstacle {
     pub velocity: Vec2,
     /// Acceleration (m/s²).
     pub acceleration: Vec2,
+    /// Whether it is in the scene now (a recorded person before or after their track is not).
+    pub present: bool,
+    /// When it last came into the scene (s; 0 for one present from the start).
+    pub appeared_s: f64,
     truth: Option<TruthMotion>,
     rng: Option<rand_chacha::ChaCha8Rng>,
     next_change: f64,
@@ -33,6 +38,25 @@ impl TrueObstacle {
     /// Whether it moves now.
     pub fn moving(&self) -> bool {
         self.velocity.norm() > 1e-9 || self.acceleration.norm() > 1e-9 || self.truth.is_some()
+    }
+
+    /// A recorded obstacle's position, velocity and presence at `t` (s).
+    fn replay(samples: &[[f64; 3]], t: f64) -> (Vec2, Vec2, bool) {
+        let at = |k: usize| Vec2::new(samples[k][1], samples[k][2]);
+        let n = samples.len();
+        if n == 0 {
+            return (Vec2::default(), Vec2::default(), false);
+        }
+        let k = samples.partition_point(|s| s[0] <= t);
+        if k == 0 {
+            return (at(0), Vec2::default(), false);
+        }
+        if k == n {
+            return (at(n - 1), Vec2::default(), t <= samples[n - 1][0]);
+        }
+        let (t0, t1) = (samples[k - 1][0], samples[k][0]);
+        let v = (at(k) - at(k - 1)) * (1.0 / (t1 - t0));
+        (at(k - 1) + v * (t - t0), v, true)
     }
 }
 
@@ -51,15 +75,22 @@ pub fn obstacles(sc: &Scenario) -> Vec<TrueObstacle> {
                 Some(TruthMotion::RandomVelocity { period, .. }) => *period,
                 _ => f64::INFINITY,
             };
-            TrueObstacle {
+            let mut ob = TrueObstacle {
                 shape: o.shape.clone(),
                 position: Vec2::new(o.position[0], o.position[1]),
                 velocity: v,
                 acceleration: a,
+                present: true,
+                appeared_s: 0.0,
                 truth: o.truth.clone(),
                 rng,
                 next_change,
+            };
+            if let Some(TruthMotion::Recorded { samples }) = &o.truth {
+                (ob.position, ob.velocity, ob.present) = TrueObstacle::replay(samples, 0.0);
+                ob.acceleration = Vec2::default();
             }
+            ob
         })
         .collect()
 }
@@ -67,6 +98,14 @@ pub fn obstacles(sc: &Scenario) -> Vec<TrueObstacle> {
 /// Advances every obstacle from time `t` (s) by `dt` (s).
 pub fn step(obs: &mut [TrueObstacle], t: f64, dt: f64) {
     for o in obs {
+        if let Some(TruthMotion::Recorded { samples }) = &o.truth {
+            let was = o.present;
+            (o.position, o.velocity, o.present) = TrueObstacle::replay(samples, t + dt);
+            if o.present && !was {
+                o.appeared_s = t + dt;
+            }
+            continue;
+        }
         o.position = o.position + o.velocity * dt + o.acceleration * (0.5 * dt * dt);
         o.velocity = o.velocity + o.acceleration * dt;
         match &o.truth {
@@ -99,5 +138,22 @@ pub fn step(obs: &mut [TrueObstacle], t: f64, dt: f64) {
             }
             _ => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_recorded_obstacle_is_interpolated_and_present_only_along_its_track() {
+        let samples = [[1.0, 0.0, 0.0], [1.4, 0.4, 0.0], [1.8, 0.4, 0.8]];
+        let (p, v, present) = TrueObstacle::replay(&samples, 0.5);
+        assert!(!present && p == Vec2::new(0.0, 0.0) && v == Vec2::default());
+        let (p, v, present) = TrueObstacle::replay(&samples, 1.2);
+        assert!(present && (p - Vec2::new(0.2, 0.0)).norm() < 1e-12 && (v - Vec2::new(1.0, 0.0)).norm() < 1e-12);
+        let (p, _, present) = TrueObstacle::replay(&samples, 1.8);
+        assert!(present && p == Vec2::new(0.4, 0.8));
+        assert!(!TrueObstacle::replay(&samples, 1.81).2);
     }
 }

@@ -10,4 +10,4 @@ mod tracker;
 
 pub use assign::Assignment;
 pub use kalman::{AxisFilter, CaFilter, CvFilter, Formulation, Rejection};
-pub use tracker::{Detection, Track, Tracker, TrackerParams};
+pub use tracker::{Detection, Track, Tracker, TrackerParams, HISTORY};

@@ -21,9 +21,10 @@
 //!      variance of the observed heading changes per step (over displacements faster than
 //!      `min_speed`), capped.
 //!
-//!   Its covariance is isotropic: the position noise r̂ = (c₀ − 2c₁)/14 per axis (c₀, c₁:
-//!   second-difference autocovariances) carried by the estimated velocity, r̂ (1 + 2h²) after h
-//!   steps, plus a velocity error σ_v = `velocity_std` + `velocity_std_per_speed` × speed
+//!   The prediction is [`crate::obstacle::ObstacleMotion::DiffusingHeading`], the motion the
+//!   planner is given. Its covariance is isotropic: the position noise r̂ = (c₀ − 2c₁)/14 per
+//!   axis (c₀, c₁: second-difference autocovariances) carried by the estimated velocity,
+//!   r̂ (1 + 2h²) after h steps, plus a velocity error σ_v = `velocity_std` + `velocity_std_per_speed` × speed
 //!   (σ_v² t²): prediction errors of people grow about linearly with the horizon, and faster for
 //!   faster walkers.
 //!
@@ -245,15 +246,43 @@ fn kalman<const N: usize>(k: &KfParams, history: &[Vec2], dt: f64, positions: &m
     }
 }
 
-/// The adaptive constant-velocity prediction (module doc).
-fn acv(a: &AcvParams, history: &[Vec2], dt: f64, positions: &mut [Vec2], cov: &mut [Cov2]) {
+/// What `acv` estimates from a history: the motion it predicts and the spread about it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AcvEstimate {
+    /// The last position (m).
+    pub position: Vec2,
+    /// Velocity (m/s).
+    pub velocity: Vec2,
+    /// Heading diffusion (rad²/s).
+    pub diffusion: f64,
+    /// Position noise per axis r̂ (m²).
+    pub position_var: f64,
+    /// Velocity variance per axis of the covariance, 2 r̂ / T² + σ_v² (m²/s²).
+    pub velocity_var: f64,
+}
+
+impl AcvEstimate {
+    /// The predicted motion from the last position.
+    pub fn motion(&self) -> crate::obstacle::ObstacleMotion {
+        crate::obstacle::ObstacleMotion::DiffusingHeading {
+            position: self.position,
+            velocity: self.velocity,
+            diffusion: self.diffusion,
+        }
+    }
+}
+
+/// The `acv` estimate from at least two positions sampled every `dt` (s) (module doc); `None`
+/// for a shorter history.
+pub fn acv_estimate(a: &AcvParams, history: &[Vec2], dt: f64) -> Option<AcvEstimate> {
     let n = history.len();
-    let last = history[n - 1];
+    if n < 2 {
+        return None;
+    }
     let disp = |i: usize| history[i + 1] - history[i];
-    let d_last = disp(n - 2);
     // Second-difference autocovariances over both axes (c0 per vector, c1 per lag-1 pair).
     let (mut c0, mut c1, mut prev) = (0.0, 0.0, None::<Vec2>);
-    for i in 0..n.saturating_sub(2) {
+    for i in 0..n - 2 {
         let e = disp(i + 1) - disp(i);
         c0 += e.dot(e);
         if let Some(p) = prev {
@@ -261,7 +290,7 @@ fn acv(a: &AcvParams, history: &[Vec2], dt: f64, positions: &mut [Vec2], cov: &m
         }
         prev = Some(e);
     }
-    let m = n.saturating_sub(2);
+    let m = n - 2;
     let (nu, r) = if m >= 2 && c0 > 1e-18 {
         let (c0, c1) = (c0 / m as f64, c1 / (m - 1) as f64);
         let nu = (-1.5 * c1 / c0).clamp(0.0, 1.0);
@@ -275,7 +304,7 @@ fn acv(a: &AcvParams, history: &[Vec2], dt: f64, positions: &mut [Vec2], cov: &m
     for i in n - 1 - k..n - 1 {
         mean = mean + disp(i);
     }
-    let v = d_last * (1.0 - nu) + mean * (nu / k as f64);
+    let step = disp(n - 2) * (1.0 - nu) + mean * (nu / k as f64);
     // Heading changes between consecutive displacements faster than min_speed.
     let (mut sum, mut count, mut heading) = (0.0, 0usize, None::<f64>);
     for i in 0..n - 1 {
@@ -293,17 +322,26 @@ fn acv(a: &AcvParams, history: &[Vec2], dt: f64, positions: &mut [Vec2], cov: &m
     }
     let var = if count >= 2 { sum / count as f64 } else { 0.0 };
     let diffusion = (a.heading_change_gain * var / dt + a.heading_diffusion).min(a.max_heading_diffusion);
-    let g = (-0.5 * diffusion * dt).exp();
-    let sv = a.velocity_std + a.velocity_std_per_speed * v.norm() / dt;
-    let (mut reach, mut gk) = (0.0, 1.0);
+    let velocity = step * (1.0 / dt);
+    let sv = a.velocity_std + a.velocity_std_per_speed * velocity.norm();
+    Some(AcvEstimate {
+        position: history[n - 1],
+        velocity,
+        diffusion,
+        position_var: r,
+        velocity_var: 2.0 * r / (dt * dt) + sv * sv,
+    })
+}
+
+/// The adaptive constant-velocity prediction (module doc).
+fn acv(a: &AcvParams, history: &[Vec2], dt: f64, positions: &mut [Vec2], cov: &mut [Cov2]) {
+    let Some(e) = acv_estimate(a, history, dt) else { return };
+    let motion = e.motion();
     for (h, p) in positions.iter_mut().enumerate() {
-        gk *= g;
-        reach += gk;
-        *p = last + v * reach;
+        let t = (h + 1) as f64 * dt;
+        *p = motion.position_at(t);
         if let Some(c) = cov.get_mut(h) {
-            let steps = (h + 1) as f64;
-            let t = steps * dt;
-            let var = r * (1.0 + 2.0 * steps * steps) + sv * sv * t * t;
+            let var = e.position_var + e.velocity_var * t * t;
             *c = Cov2 {
                 xx: var,
                 xy: 0.0,
@@ -344,9 +382,9 @@ mod tests {
         let acv = Predictor::Acv(AcvParams::default());
         let (smooth, cov) = run(&acv, &line(8, v, 0.0));
         // Straight at constant speed: only the base heading diffusion shortens the reach.
-        let g = (-0.5 * 0.025f64 * 0.4).exp();
-        let reach: f64 = (1..=12).map(|j| g.powi(j)).sum();
-        assert!((smooth[11].x - (3.5 + 0.5 * reach)).abs() < 1e-12, "{:?}", smooth[11]);
+        let lambda = 0.5 * 0.025;
+        let reach = (1.0 - (-lambda * 4.8f64).exp()) / lambda;
+        assert!((smooth[11].x - (3.5 + 1.25 * reach)).abs() < 1e-12, "{:?}", smooth[11]);
         assert!(smooth[11].y.abs() < 1e-12);
         assert!(cov.windows(2).all(|w| w[1].xx > w[0].xx && w[1].yy > w[0].yy));
         // Alternating jitter of ±5 cm: the baseline heads off at an angle, acv stays on course.

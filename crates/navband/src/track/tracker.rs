@@ -11,11 +11,16 @@
 //! track is moving when the velocity of a smoother constant-velocity filter run beside the CA
 //! state is significant (vᵀ P_v⁻¹ v above `moving_significance`) and faster than
 //! `min_moving_speed`: the CA velocity alone is too noisy to tell a still obstacle from a slow one.
+//!
+//! Each track also keeps its last [`HISTORY`] positions sampled every `history_period_s` (the
+//! detection when hit, else the estimate): the history the `acv` predictor of people
+//! ([`MotionPrediction::Acv`], `track::predict`) works on.
 
 use super::assign::Assignment;
 use super::kalman::{CaFilter, CvFilter, Formulation};
+use super::predict::{acv_estimate, AcvParams};
 use crate::geom::Vec2;
-use crate::obstacle::{ObstacleMotion, PredictedObstacle, Shape, Spread};
+use crate::obstacle::{MotionPrediction, ObstacleMotion, PredictedObstacle, Shape, Spread};
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -27,6 +32,9 @@ pub struct Detection {
     /// Radius of the detected extent (m), 0 when unknown.
     pub radius: f64,
 }
+
+/// Positions a track keeps for the `acv` predictor (3.2 s at 0.4 s, as the ETH/UCY benchmark).
+pub const HISTORY: usize = 8;
 
 /// Tracker parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -60,6 +68,12 @@ pub struct TrackerParams {
     pub prediction_margin_sigmas: f64,
     /// Largest such margin (m).
     pub prediction_margin_max_m: f64,
+    /// How a moving track's motion is predicted for the planners.
+    pub prediction: MotionPrediction,
+    /// Settings of the `acv` prediction.
+    pub acv: AcvParams,
+    /// Time between two samples of a track's history (s).
+    pub history_period_s: f64,
 }
 
 impl Default for TrackerParams {
@@ -78,6 +92,9 @@ impl Default for TrackerParams {
             initial_acceleration_std: 1.0,
             prediction_margin_sigmas: 1.0,
             prediction_margin_max_m: 0.5,
+            prediction: MotionPrediction::ConstantVelocity,
+            acv: AcvParams::default(),
+            history_period_s: 0.4,
         }
     }
 }
@@ -104,6 +121,13 @@ pub struct Track {
     pub radius: f64,
     /// Whether the velocity estimate is significant (see the module doc).
     pub moving: bool,
+    /// The sampled history, oldest first (`history[..history_len]`).
+    history: [Vec2; HISTORY],
+    history_len: usize,
+    /// Time since the last history sample (s).
+    since_sample: f64,
+    /// This update's detection, if the track was hit.
+    detected: Option<Vec2>,
 }
 
 impl Track {
@@ -154,6 +178,58 @@ impl Track {
             PredictedObstacle::fixed(shape, self.position())
         }
     }
+    /// The sampled history of positions (m), oldest first, every `history_period_s`.
+    pub fn history(&self) -> &[Vec2] {
+        &self.history[..self.history_len]
+    }
+
+    /// The track as the planners are given it under `p.prediction`: a circle of its radius,
+    /// fixed when not moving (or frozen), else predicted by the chosen model; with the
+    /// uncertainty of its predicted position when `p.prediction_margin_sigmas` > 0.
+    pub fn prediction(&self, p: &TrackerParams) -> PredictedObstacle {
+        let shape = Shape::Circle { radius: self.radius };
+        if !self.moving || p.prediction == MotionPrediction::Frozen {
+            return PredictedObstacle::fixed(shape, self.position());
+        }
+        let (px, py) = self.covariance();
+        let axis = |m: &Matrix3<f64>| (m[(0, 0)], m[(0, 1)], m[(1, 1)]);
+        let mut axes = [axis(&px), axis(&py)];
+        let motion = match p.prediction {
+            MotionPrediction::ConstantAcceleration => self.motion(),
+            MotionPrediction::Acv if self.history_len >= 3 && p.history_period_s > 0.0 => {
+                match acv_estimate(&p.acv, self.history(), p.history_period_s) {
+                    Some(e) => {
+                        axes = [(e.position_var, 0.0, e.velocity_var); 2];
+                        ObstacleMotion::DiffusingHeading {
+                            position: self.position(),
+                            velocity: e.velocity,
+                            diffusion: e.diffusion,
+                        }
+                    }
+                    None => self.cv_motion(),
+                }
+            }
+            _ => self.cv_motion(),
+        };
+        let o = PredictedObstacle::moving(shape, motion);
+        if p.prediction_margin_sigmas > 0.0 {
+            o.with_spread(Spread {
+                axes,
+                sigmas: p.prediction_margin_sigmas,
+                max_m: p.prediction_margin_max_m,
+            })
+        } else {
+            o
+        }
+    }
+
+    fn cv_motion(&self) -> ObstacleMotion {
+        ObstacleMotion::ConstantVelocity {
+            position: self.position(),
+            velocity: self.velocity(),
+        }
+    }
+
     /// Predicted position `t` (s) from now (m).
     pub fn position_at(&self, t: f64) -> Vec2 {
         self.motion().position_at(t)
@@ -198,24 +274,10 @@ impl Tracker {
         self.tracks.iter().filter(|t| t.confirmed)
     }
 
-    /// The confirmed tracks as the planners are given them ([`Track::predicted_obstacle`]),
-    /// moving ones with the uncertainty of their predicted position
-    /// (prediction_margin_sigmas, prediction_margin_max_m).
+    /// The confirmed tracks as the planners are given them ([`Track::prediction`] under the
+    /// tracker's parameters).
     pub fn predicted_obstacles(&self) -> impl Iterator<Item = PredictedObstacle> + '_ {
-        let p = &self.params;
-        self.confirmed().map(move |t| {
-            let o = t.predicted_obstacle();
-            if !(o.is_dynamic() && p.prediction_margin_sigmas > 0.0) {
-                return o;
-            }
-            let (px, py) = t.covariance();
-            let axis = |m: &Matrix3<f64>| (m[(0, 0)], m[(0, 1)], m[(1, 1)]);
-            o.with_spread(Spread {
-                axes: [axis(&px), axis(&py)],
-                sigmas: p.prediction_margin_sigmas,
-                max_m: p.prediction_margin_max_m,
-            })
-        })
+        self.confirmed().map(move |t| t.prediction(&self.params))
     }
 
     fn find(parent: &mut [u32], mut i: u32) -> u32 {
@@ -235,6 +297,7 @@ impl Tracker {
         self.gate(detections);
         let assigned = self.associate(detections.len());
         let hit = self.correct(detections, &assigned);
+        self.record(dt);
         self.maintain(&hit);
         self.birth(detections);
     }
@@ -247,6 +310,28 @@ impl Tracker {
             t.cy.predict(dt);
             t.age += 1;
             t.hits <<= 1;
+            t.detected = None;
+        }
+    }
+
+    /// Samples each track's history every `history_period_s`: the detection when hit, else the
+    /// estimate.
+    fn record(&mut self, dt: f64) {
+        let period = self.params.history_period_s;
+        for t in &mut self.tracks {
+            t.since_sample += dt;
+            if t.since_sample < period - 1e-6 {
+                continue;
+            }
+            t.since_sample = 0.0;
+            let z = t.detected.unwrap_or_else(|| t.position());
+            if t.history_len == HISTORY {
+                t.history.copy_within(1.., 0);
+                t.history[HISTORY - 1] = z;
+            } else {
+                t.history[t.history_len] = z;
+                t.history_len += 1;
+            }
         }
     }
 
@@ -371,6 +456,7 @@ impl Tracker {
             let _ = t.cx.update(d.position.x);
             let _ = t.cy.update(d.position.y);
             t.radius = d.radius;
+            t.detected = Some(d.position);
             t.hits |= 1;
             t.misses = 0;
             hit[i as usize] = true;
@@ -440,6 +526,10 @@ impl Tracker {
                 age: 0,
                 radius: d.radius,
                 moving: false,
+                history: [d.position; HISTORY],
+                history_len: 1,
+                since_sample: 0.0,
+                detected: Some(d.position),
             });
             self.next_id += 1;
         }

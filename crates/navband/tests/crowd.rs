@@ -1,0 +1,114 @@
+//! Robots among recorded people: recorded obstacles replayed with their presence, contacts at
+//! rest counted apart from the robot's collisions, a crowd run on a shared recording.
+
+mod common;
+
+use navband::obstacle::recorded::Recording;
+use navband::obstacle::Shape;
+use navband::report::crowd_report::{run_crowd, CrowdSpec};
+use navband::scenario::file::{ObstacleSpec, Scenario, TruthMotion};
+use navband::sim::crowd::Variant;
+use navband::sim::{run, Outcome};
+use std::path::Path;
+
+/// A robot that barely moves (0.04 m/s: at rest by the contact rule) and a person walking through it from t = 2 s to 6 s.
+fn walked_through(count_at_rest: bool) -> Scenario {
+    let text = r#"
+name = "walked-through"
+start = [0.0, 0.0, 0.0]
+goal = [8.0, 0.0, 0.0]
+[vehicle]
+footprint = { type = "circular", radius = 0.3 }
+[planner]
+max_vel_x = 0.04
+penalty_epsilon = 0.01
+[sim]
+max_time_s = 8.0
+"#;
+    let mut sc = Scenario::parse(Path::new("walked.toml"), text).unwrap();
+    sc.obstacles.push(ObstacleSpec {
+        shape: Shape::Circle { radius: 0.25 },
+        position: [0.0, 0.0],
+        velocity: None,
+        acceleration: None,
+        truth: Some(TruthMotion::Recorded {
+            samples: vec![[2.0, 0.0, -3.0], [6.0, 0.0, 3.0]],
+        }),
+        label: Some("person 7".into()),
+    });
+    sc.sim.count_contacts_not_at_fault = count_at_rest;
+    sc
+}
+
+#[test]
+fn a_person_walking_into_a_standing_robot_is_a_standing_contact_not_a_collision() {
+    let counted = run(&walked_through(true), None).unwrap();
+    let m = &counted.metrics;
+    assert_eq!(m.standing_contacts, 1, "{m:?}");
+    assert!(!m.collision && m.outcome == Outcome::SafeStop, "{m:?}");
+    assert!(m.min_clearance_m < 0.0 && m.close_s > 0.5);
+    // Not present before 2 s: the start is clear although the person's first sample is at the robot.
+    let first = &counted.steps[0];
+    assert!(!first.present[0] && first.clearance > 1e6);
+    assert!(counted.steps.iter().any(|r| r.present[0]));
+    let strict = run(&walked_through(false), None).unwrap();
+    assert!(strict.metrics.collision && strict.metrics.standing_contacts == 0);
+    // The log leaves an absent person's columns empty.
+    assert!(counted.csv().lines().nth(1).unwrap().contains(",,"));
+}
+
+#[test]
+fn a_crowd_run_on_a_recording_is_deterministic_and_writes_its_replays() {
+    let Some(file) = common::shared_data("pedestrians/biwi_hotel.txt") else {
+        return;
+    };
+    let out = common::temp_dir("crowd");
+    let spec = CrowdSpec {
+        pairs: 2,
+        seed: 3,
+        variants: vec![Variant::Acv, Variant::Frozen],
+        threads: 2,
+        deadline_ms: 1e7,
+        replays: 1,
+    };
+    let a = run_crowd(&file, &spec, &out.join("a"), &|| {}).unwrap();
+    let b = run_crowd(&file, &spec, &out.join("b"), &|| {}).unwrap();
+    assert_eq!(a.pairs.len(), 2);
+    assert_eq!(a.variants.len(), 2);
+    for (x, y) in a.variants.iter().zip(&b.variants) {
+        assert_eq!(x.runs, 2);
+        assert_eq!(
+            (
+                x.reached_goal,
+                x.robot_collisions,
+                x.standing_contacts,
+                x.min_distance_m
+            ),
+            (
+                y.reached_goal,
+                y.robot_collisions,
+                y.standing_contacts,
+                y.min_distance_m
+            )
+        );
+    }
+    // The same runs but for the measured wall time.
+    let runs = |d: &str| {
+        let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join(d)).unwrap()).unwrap();
+        v.as_array_mut().unwrap().iter_mut().for_each(|m| {
+            m.as_object_mut().unwrap().remove("cycle_ms");
+        });
+        v
+    };
+    assert_eq!(runs("a/acv/runs.json"), runs("b/acv/runs.json"));
+    let replay = out.join("a/acv/runs/crowd-biwi_hotel-0-acv/replay.html");
+    assert!(replay.exists(), "{}", replay.display());
+    // Failures are written as scenario files that load again.
+    for v in ["acv", "frozen"] {
+        for f in std::fs::read_dir(out.join(format!("a/{v}/failed"))).unwrap() {
+            Scenario::load(&f.unwrap().path()).unwrap();
+        }
+    }
+    let rec = Recording::load(&file).unwrap();
+    assert!(rec.tracks.len() > 300);
+}
