@@ -39,6 +39,7 @@ fn _navband(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(track::predict_benchmark, m)?)?;
     m.add_function(wrap_pyfunction!(sim::run, m)?)?;
     m.add_function(wrap_pyfunction!(sim::batch, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::crowd, m)?)?;
     m.add_function(wrap_pyfunction!(sim::summarize, m)?)?;
     m.add_function(wrap_pyfunction!(sim::random_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(sim::scenario_files, m)?)?;

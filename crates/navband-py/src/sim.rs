@@ -232,3 +232,42 @@ pub fn bench_teb_cycles(py: Python<'_>, scenario: PathBuf, cycles: usize, planne
             .collect()
     }))
 }
+
+/// A robot among the people of an ETH/UCY recording (as `navband crowd`): `pairs` seeded
+/// start-goal pairs, each of `variants` ("acv", "acv-inflated", "paper-ca", "frozen"; all when
+/// None) on the same pairs, into `out`. Returns the dict of `out/summary.json`.
+#[pyfunction]
+#[pyo3(signature = (file, *, pairs = 20, seed = 1, variants = None, jobs = 0, deadline_ms = 1000.0, replays = 2, out = PathBuf::from("navband-out/crowd")))]
+#[allow(clippy::too_many_arguments)]
+pub fn crowd<'py>(
+    py: Python<'py>,
+    file: PathBuf,
+    pairs: u64,
+    seed: u64,
+    variants: Option<Vec<String>>,
+    jobs: usize,
+    deadline_ms: f64,
+    replays: usize,
+    out: PathBuf,
+) -> PyResult<Bound<'py, PyAny>> {
+    use navband::report::crowd_report::{run_crowd, CrowdSpec};
+    use navband::sim::crowd::Variant;
+    runs::check_threads(jobs).map_err(|e| bad_input(format!("jobs: {e}")))?;
+    let variants = match variants {
+        None => Variant::ALL.iter().map(|(_, v)| *v).collect(),
+        Some(v) => v
+            .iter()
+            .map(|n| n.parse::<Variant>().map_err(|e| bad_input(format!("variants: {e}"))))
+            .collect::<PyResult<_>>()?,
+    };
+    let spec = CrowdSpec {
+        pairs,
+        seed,
+        variants,
+        threads: jobs,
+        deadline_ms,
+        replays,
+    };
+    let report = py.detach(|| run_crowd(&file, &spec, &out, &|| {})).map_err(bad_input)?;
+    conv::to_py(py, &report)
+}

@@ -186,3 +186,16 @@ def test_predict_one_track():
     assert 0.0 < 7.6 - pos[-1, 0] < 0.2 and np.all(np.diff(cov[:, 0, 0]) > 0)
     with pytest.raises(ValueError, match="cvm, kf-cv, kf-ca, acv"):
         navband.predict(walk, model="lstm")
+
+
+def test_crowd_equals_cli_crowd(cli, tmp_path):
+    path = shared("pedestrians", "crowds_zara01.txt")
+    args = ["--pairs", "2", "--seed", "4", "--variant", "acv-inflated", "--replays", "0"]
+    r = run_cli(cli, "crowd", str(path), *args, "--out", str(tmp_path / "cli"), ok=(0, 1))
+    want = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    got = navband.crowd(path, pairs=2, seed=4, variants=["acv-inflated"], replays=0, out=tmp_path / "py")
+    for d in (want, got):
+        for v in d["variants"]:
+            v.pop("cycle_ms_p99")  # wall time
+    assert got == want
+    assert "acv-inflated" in r.stdout

@@ -208,3 +208,45 @@ fn a_plant_that_cannot_follow_its_feasible_band_is_stopped_for_no_progress() {
         .to_string();
     assert!(e.contains("vehicle.plant_limits"), "{e}");
 }
+
+#[test]
+fn the_braking_guard_slows_a_robot_that_could_not_stop_short_of_a_person_ahead() {
+    // A person 0.25 m ahead of a robot at 0.4 m/s, predicted to walk off at 1.5 m/s: the band
+    // drives on, but if the prediction is wrong the robot cannot stop in time even braking now
+    // (0.16 m from 0.4 m/s at acc_lim_x 0.5 m/s², against 0.15 m to the 0.1 m margin). The
+    // guard stops it; without the guard it drives on.
+    let person = PredictedObstacle::moving(
+        Shape::Circle { radius: 0.25 },
+        ObstacleMotion::ConstantVelocity {
+            position: navband::geom::Vec2::new(0.7, 0.0),
+            velocity: navband::geom::Vec2::new(1.5, 0.0),
+        },
+    );
+    let odom = Odometry {
+        pose: Pose2::new(0.0, 0.0, 0.0),
+        v: 0.4,
+        omega: 0.0,
+    };
+    let cycle = |guard: bool| {
+        let mut tp = TebParams::default();
+        tp.obstacles.min_obstacle_dist = 0.1;
+        let np = NavParams {
+            braking_guard: guard,
+            ..NavParams::default()
+        };
+        let fp = Footprint::Circular { radius: 0.2 };
+        let mut nav = Navigator::new(tp, np, Kinematics::DiffDrive, fp, None).unwrap();
+        nav.set_goal(Pose2::new(6.0, 0.0, 0.0)).unwrap();
+        let c = nav.update(0.0, &odom, std::slice::from_ref(&person));
+        (c, nav.stats().braking_guard_cycles)
+    };
+    let (free, n_free) = cycle(false);
+    let (guarded, n_guarded) = cycle(true);
+    assert!(matches!(free.mode, Mode::Follow { .. }), "{free:?}");
+    assert_eq!(free.mode, guarded.mode, "the guard changes the speed, not the choice");
+    assert!(free.v > 0.0 && n_free == 0, "{free:?}");
+    assert!(
+        guarded.v == 0.0 && guarded.omega == 0.0 && n_guarded == 1,
+        "{guarded:?}"
+    );
+}

@@ -274,6 +274,17 @@ def batch(
 ) -> List[Dict[str, Any]]: ...
 def summarize(runs: Sequence[Dict[str, Any]]) -> Dict[str, Any]: ...
 def random_scenario(seed: int, index: int, generator: str = "mixed") -> str: ...
+def crowd(
+    file: PathArg,
+    *,
+    pairs: int = 20,
+    seed: int = 1,
+    variants: Optional[Sequence[str]] = None,
+    jobs: int = 0,
+    deadline_ms: float = 1000.0,
+    replays: int = 2,
+    out: PathArg = "navband-out/crowd",
+) -> Dict[str, Any]: ...
 def predict(
     history: Points, model: str = "acv", period_s: float = 0.4, steps: int = 12
 ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...

@@ -21,6 +21,10 @@ use std::time::{Duration, Instant};
 const OPTIMISATION_SHARE: f64 = 0.8;
 /// The robot counts as at rest below this speed (m/s).
 const AT_REST_MPS: f64 = 1e-3;
+/// Control period the braking guard assumes before the second update (s).
+const DEFAULT_GUARD_PERIOD_S: f64 = 0.1;
+/// Longest control period the braking guard allows for (s).
+const MAX_GUARD_PERIOD_S: f64 = 1.0;
 
 /// The navigation controller (module docs: [`crate::nav`]).
 pub struct Navigator {
@@ -44,6 +48,8 @@ pub struct Navigator {
     progress: Progress,
     stats: NavStats,
     last: Option<Cycle>,
+    /// Time of the previous update (s): the control period the braking guard allows for.
+    last_update_s: Option<f64>,
 }
 
 impl std::fmt::Debug for Navigator {
@@ -97,6 +103,7 @@ impl Navigator {
             progress: Progress::default(),
             stats: NavStats::default(),
             last: None,
+            last_update_s: None,
         })
     }
 
@@ -240,7 +247,33 @@ impl Navigator {
         if cmd.is_final() {
             return cmd;
         }
+        let cmd = self.guarded(now_s, odom, cmd, obstacles);
         self.watch_progress(now_s, odom, goal, obstacles).unwrap_or(cmd)
+    }
+
+    /// `cmd` through the braking guard (slowed, speed and turn rate together, until the robot
+    /// can stop short of every perceived obstacle where it is now).
+    fn guarded(&mut self, now_s: f64, odom: &Odometry, cmd: Command, obstacles: &[PredictedObstacle]) -> Command {
+        let period = match self.last_update_s.replace(now_s) {
+            Some(t) if now_s > t => (now_s - t).min(MAX_GUARD_PERIOD_S),
+            _ => DEFAULT_GUARD_PERIOD_S,
+        };
+        if !self.params.braking_guard {
+            return cmd;
+        }
+        let guard = super::guard::Guard {
+            footprint: &self.footprint,
+            obstacles,
+            margin_m: self.params.braking_guard_margin_m,
+            decel: self.limits.acc_lim_x,
+            period_s: period,
+        };
+        let ((v, omega), scale) = guard.limit(odom.pose, odom.v, (cmd.v, cmd.omega));
+        if scale >= 1.0 {
+            return cmd;
+        }
+        self.stats.braking_guard_cycles += 1;
+        Command { v, omega, ..cmd }
     }
 
     fn state_of(&self, odom: &Odometry) -> VehicleState {

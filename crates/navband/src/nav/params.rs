@@ -49,6 +49,11 @@ pub struct NavParams {
     /// clearance); 0 disables the hold. (An escape command, held or not, gives way to another
     /// only when that keeps 0.25 m more clearance.)
     pub escape_hold_s: f64,
+    /// The braking guard on every moving command: the robot must be able to stop, braking at
+    /// acc_lim_x, short of every perceived obstacle where it is now (module docs of `nav`).
+    pub braking_guard: bool,
+    /// Clearance from an obstacle's outline the braking guard stops short of (m).
+    pub braking_guard_margin_m: f64,
 }
 
 impl Default for NavParams {
@@ -67,6 +72,8 @@ impl Default for NavParams {
             no_progress_dynamic_range_m: 3.0,
             no_progress_lookahead_m: 3.0,
             escape_hold_s: 1.0,
+            braking_guard: true,
+            braking_guard_margin_m: 0.1,
         }
     }
 }
@@ -114,6 +121,11 @@ impl NavParams {
                 self.no_progress_lookahead_m >= 0.0,
             ),
             ("escape_hold_s", self.escape_hold_s, self.escape_hold_s >= 0.0),
+            (
+                "braking_guard_margin_m",
+                self.braking_guard_margin_m,
+                self.braking_guard_margin_m >= 0.0,
+            ),
         ];
         for (name, v, ok) in checks {
             if !(ok && v.is_finite()) {

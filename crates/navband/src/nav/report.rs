@@ -64,6 +64,8 @@ pub struct NavStats {
     pub oscillation_recoveries: usize,
     /// Times the shrink-horizon backup set a nearer goal.
     pub shrink_horizon_backups: usize,
+    /// Cycles in which the braking guard slowed or stopped the command.
+    pub braking_guard_cycles: usize,
 }
 
 /// What the last cycle planned and chose.

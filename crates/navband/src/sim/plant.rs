@@ -43,6 +43,10 @@ pub(crate) struct Plant<'a> {
     pub(crate) violation: f64,
     /// Time with ground-truth clearance below [`CLOSE_M`] (s).
     pub(crate) close_s: f64,
+    /// Which obstacles the footprint touches after the last step (empty: none).
+    touching: Vec<bool>,
+    /// ... and after the step before.
+    touching_before: Vec<bool>,
 }
 
 /// Clearance below which the vehicle is too close to an obstacle for comfort, e.g. inside a
@@ -75,6 +79,8 @@ impl<'a> Plant<'a> {
             path_len: 0.0,
             violation: 0.0,
             close_s: 0.0,
+            touching: Vec::new(),
+            touching_before: Vec::new(),
         };
         plant.min_clear = clearance(plant.footprint, start, &plant.truth, plant.field.as_ref());
         if plant.min_clear <= 0.0 {
@@ -103,6 +109,17 @@ impl<'a> Plant<'a> {
         world::step(&mut self.truth, t, self.dt);
         self.i += 1;
         let c = clearance(self.footprint, self.state.pose, &self.truth, self.field.as_ref());
+        let now = if c <= 0.0 {
+            let pose = self.state.pose;
+            let fp = self.footprint;
+            self.truth
+                .iter()
+                .map(|o| o.present && fp.clearance(pose, &o.shape, o.position).0 <= 0.0)
+                .collect()
+        } else {
+            Vec::new()
+        };
+        self.touching_before = std::mem::replace(&mut self.touching, now);
         self.steps.push(StepRow {
             t: self.i as f64 * self.dt,
             state: self.state,
@@ -122,8 +139,10 @@ impl<'a> Plant<'a> {
     /// Whether a contact now is the vehicle's doing: it touches a wall, or an obstacle that it
     /// closes on faster than 0.05 m/s and at least as fast as the obstacle closes on it, and
     /// that has been in the scene for longer than the vehicle needs to stop (v / acc_lim_x +
-    /// 0.1 s). A vehicle that stands still, gives way, is run into, or meets a person appearing
-    /// next to it is not at fault.
+    /// 0.1 s). A contact is judged when it begins: a replayed person who walked into the
+    /// vehicle walks on through it, and the geometry of that overlap says nothing of fault. A
+    /// vehicle that stands still, gives way, is run into, or meets a person appearing next to it
+    /// is not at fault.
     pub(crate) fn at_fault(&self) -> bool {
         let pose = self.state.pose;
         if let Some(f) = &self.field {
@@ -137,8 +156,12 @@ impl<'a> Plant<'a> {
         let mine = heading * self.state.v;
         self.truth
             .iter()
-            .filter(|o| o.present && self.footprint.clearance(pose, &o.shape, o.position).0 <= 0.0)
-            .any(|o| {
+            .enumerate()
+            .filter(|(k, _)| {
+                self.touching.get(*k).copied().unwrap_or(false)
+                    && !self.touching_before.get(*k).copied().unwrap_or(false)
+            })
+            .any(|(_, o)| {
                 let to = o.position - pose.pos();
                 let n = to.norm();
                 if !(n > 0.0) || now - o.appeared_s < stop_s {
@@ -157,12 +180,13 @@ impl<'a> Plant<'a> {
         }
     }
 
-    /// Brings the vehicle to rest within its limits; the time of a collision meanwhile (s).
-    pub(crate) fn stop(&mut self, mode: Mode) -> Option<f64> {
+    /// Brings the vehicle to rest within its limits; the time of a collision meanwhile (s)
+    /// (with `only_at_fault`, a contact it is not at fault for is no collision).
+    pub(crate) fn stop(&mut self, mode: Mode, only_at_fault: bool) -> Option<f64> {
         let mut n = 0;
         while (self.state.v.abs() > 1e-6 || self.state.omega.abs() > 1e-6) && n < 10_000 {
             n += 1;
-            if self.step((0.0, 0.0), mode) <= 0.0 {
+            if self.step((0.0, 0.0), mode) <= 0.0 && (!only_at_fault || self.at_fault()) {
                 return Some(self.i as f64 * self.dt);
             }
         }

@@ -155,7 +155,7 @@ fn finish(sc: &Scenario, plant: &mut Plant, end: End, mode: Mode, mut stats: Nav
                 RunStop::Navigator { reason, .. } => reason,
                 RunStop::TimeLimit { .. } => StopReason::Cancelled,
             });
-            match plant.stop(resting) {
+            match plant.stop(resting, sc.sim.count_contacts_not_at_fault) {
                 Some(t) => (
                     Outcome::Collision,
                     format!("collision while stopping at {t:.2} s"),
