@@ -23,11 +23,24 @@ pub(crate) struct Scene<'a> {
     pub(crate) field: Option<&'a DistanceField>,
     /// The footprint.
     pub(crate) footprint: &'a crate::vehicle::Footprint,
+    /// Where the robot is going (m): of escapes nearly as clear as the clearest, the one that
+    /// ends nearest to it.
+    pub(crate) goal: crate::geom::Vec2,
 }
+
+/// Escape commands within this much of the clearest one's clearance count as as good (m); of
+/// those, the one ending nearest to the goal is taken, so that an escape does not carry the
+/// robot off further than it must.
+const AS_CLEAR_M: f64 = 0.1;
 
 /// The predicted clearance (m) of holding the constant command (v (m/s), ω (rad/s)) from
 /// `state` for `horizon` (s), rolled out through the vehicle model.
 pub(crate) fn rollout_clearance(state: &VehicleState, command: (f64, f64), horizon: f64, scene: &Scene) -> f64 {
+    rollout(state, command, horizon, scene).0
+}
+
+/// [`rollout_clearance`], and where the roll-out ends.
+fn rollout(state: &VehicleState, command: (f64, f64), horizon: f64, scene: &Scene) -> (f64, crate::geom::Pose2) {
     let steps = ((horizon / DT).ceil() as usize).clamp(2, 200);
     let mut s = *state;
     let mut poses = Vec::with_capacity(steps + 1);
@@ -40,25 +53,76 @@ pub(crate) fn rollout_clearance(state: &VehicleState, command: (f64, f64), horiz
         poses,
         dts: vec![DT; steps],
     };
-    dense_predicted_clearance(&band, scene.obstacles, scene.field, scene.footprint, DT)
+    let c = dense_predicted_clearance(&band, scene.obstacles, scene.field, scene.footprint, DT);
+    (c, s.pose)
 }
 
 /// The constant command (v (m/s), ω (rad/s)) out of backing at max_vel_x_backwards, half and
 /// full speed ahead, each straight or turning at ±max_vel_theta, whose roll-out over `horizon`
-/// (s) keeps the largest predicted clearance (m) from the perceived obstacles, with that
-/// clearance.
+/// (s) keeps the largest predicted clearance (m) from the perceived obstacles — or, of those
+/// within 0.1 m of it, ends nearest to the goal — with its clearance.
 pub(crate) fn escape_command(state: &VehicleState, horizon: f64, scene: &Scene) -> ((f64, f64), f64) {
     let lim = scene.limits;
     let speeds = [-lim.max_vel_x_backwards, 0.5 * lim.max_vel_x, lim.max_vel_x];
     let turns = [-lim.max_vel_theta, 0.0, lim.max_vel_theta];
-    let mut best = ((0.0, 0.0), f64::NEG_INFINITY);
-    for &v in &speeds {
-        for &w in &turns {
-            let c = rollout_clearance(state, (v, w), horizon, scene);
-            if c > best.1 {
-                best = ((v, w), c);
-            }
+    let mut outs = [((0.0, 0.0), f64::NEG_INFINITY, f64::INFINITY); 9];
+    for (i, &v) in speeds.iter().enumerate() {
+        for (j, &w) in turns.iter().enumerate() {
+            let (c, end) = rollout(state, (v, w), horizon, scene);
+            outs[3 * i + j] = ((v, w), c, end.pos().dist(scene.goal));
         }
     }
-    best
+    let clearest = outs.iter().map(|o| o.1).fold(f64::NEG_INFINITY, f64::max);
+    let mut best = outs[0];
+    let mut found = false;
+    for o in outs.iter().filter(|o| o.1 >= clearest - AS_CLEAR_M) {
+        if !found || o.2 < best.2 {
+            best = *o;
+            found = true;
+        }
+    }
+    (best.0, best.1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::{Pose2, Vec2};
+    use crate::obstacle::Shape;
+    use crate::vehicle::{Footprint, Kinematics};
+
+    #[test]
+    fn of_escapes_as_clear_as_the_clearest_the_one_toward_the_goal_is_taken() {
+        let limits = crate::teb::TebParams::default().limits(Kinematics::DiffDrive);
+        let fp = Footprint::Circular { radius: 0.2 };
+        let state = VehicleState {
+            pose: Pose2::new(0.0, 0.0, 0.0),
+            ..VehicleState::default()
+        };
+        let scene = |obstacles: &'static [PredictedObstacle], goal: Vec2| Scene {
+            kinematics: Kinematics::DiffDrive,
+            limits: &limits,
+            obstacles,
+            field: None,
+            footprint: &fp,
+            goal,
+        };
+        let lim = &limits;
+        // Nothing near: every escape is as clear; ahead or behind, the goal decides.
+        let ahead = escape_command(&state, 3.0, &scene(&[], Vec2::new(5.0, 0.0))).0;
+        assert_eq!(ahead, (lim.max_vel_x, 0.0));
+        let behind = escape_command(&state, 3.0, &scene(&[], Vec2::new(-2.0, 0.0))).0;
+        assert_eq!(behind, (-lim.max_vel_x_backwards, 0.0));
+        // A person walking at the robot from ahead: the clearest escape wins over the goal ahead.
+        let person: &'static [PredictedObstacle] = Box::leak(Box::new([PredictedObstacle::moving(
+            Shape::Circle { radius: 0.25 },
+            crate::obstacle::ObstacleMotion::ConstantVelocity {
+                position: Vec2::new(1.5, 0.0),
+                velocity: Vec2::new(-0.3, 0.0),
+            },
+        )]));
+        let (cmd, c) = escape_command(&state, 3.0, &scene(person, Vec2::new(5.0, 0.0)));
+        assert!(cmd != (lim.max_vel_x, 0.0), "{cmd:?}");
+        assert!(c > 0.0, "{c}");
+    }
 }

@@ -4,8 +4,11 @@
 //! within braking_guard_margin_m of an obstacle's current outline (or, already that close, before
 //! it closes in on it). The command is scaled down, speed and turn rate together so that the arc
 //! stays the same, until the distance driven over one control period plus the braking distance
-//! at acc_lim_x fits in the free length. What is there now is all the guard assumes: a person who
-//! walks into a robot that stopped is their doing; a robot that drives into someone is not.
+//! at acc_lim_x fits in the free length. Moving obstacles are checked a second time along their
+//! predicted motion: over the command and the braking that follows it, the robot must not come
+//! within the margin of where a person is predicted to be, closer than it would be standing still
+//! where it is. A person who walks into a robot that stopped is their doing; a robot that drives
+//! into someone is not.
 
 use crate::geom::Pose2;
 use crate::obstacle::PredictedObstacle;
@@ -20,7 +23,9 @@ const INSIDE_SLOPE: f64 = 0.1;
 /// ... or where it comes this close (m).
 const INSIDE_FLOOR_M: f64 = 0.01;
 /// Bisection steps on the speed scale.
-const BISECTION_STEPS: usize = 24;
+const BISECTION_STEPS: usize = 16;
+/// Time step of the check against predicted motion (s).
+const PREDICTED_DT: f64 = 0.05;
 
 /// What the guard checks a command against.
 pub(crate) struct Guard<'a> {
@@ -61,6 +66,24 @@ fn stopping_distance(u0: f64, u: f64, a: f64, period: f64) -> f64 {
     during + u_end * u_end / (2.0 * a)
 }
 
+/// Arc length (m) covered after `t` (s) from speed `u0` (m/s) told `u` (m/s) for `period` (s) and
+/// then braking at `a` (m/s²) to rest, and the time at which it rests (s).
+fn travelled(u0: f64, u: f64, a: f64, period: f64, t: f64) -> f64 {
+    let t1 = ((u - u0).abs() / a).min(period);
+    let s = if u >= u0 { 1.0 } else { -1.0 };
+    let u_end = u0 + s * a * t1;
+    if t <= t1 {
+        return u0 * t + s * 0.5 * a * t * t;
+    }
+    let ramp = u0 * t1 + s * 0.5 * a * t1 * t1;
+    if t <= period {
+        return ramp + u_end * (t - t1);
+    }
+    let held = ramp + u_end * (period - t1);
+    let tb = (t - period).min(u_end / a);
+    held + u_end * tb - 0.5 * a * tb * tb
+}
+
 impl Guard<'_> {
     /// The smallest clearance (m) of the footprint at `pose` from the obstacles where they are.
     fn clearance(&self, pose: Pose2) -> f64 {
@@ -92,6 +115,32 @@ impl Guard<'_> {
         f64::INFINITY
     }
 
+    /// Whether told speed `u` (m/s, along the arc of `command`) from `u0` (m/s) and braking after
+    /// one period, the robot keeps the margin from every moving obstacle's predicted position, or
+    /// at least keeps what standing still at `pose` would keep.
+    fn clear_of_predicted(&self, pose: Pose2, (v, w): (f64, f64), u0: f64, u: f64) -> bool {
+        if !self.obstacles.iter().any(PredictedObstacle::is_dynamic) {
+            return true;
+        }
+        let (dir, curv) = (v.signum(), w / v.abs());
+        let u_end = (u0 + (u - u0).clamp(-self.decel * self.period_s, self.decel * self.period_s)).max(0.0);
+        let end = self.period_s + u_end / self.decel;
+        let steps = (end / PREDICTED_DT).ceil() as usize;
+        for k in 1..=steps {
+            let t = (k as f64 * PREDICTED_DT).min(end);
+            let s = travelled(u0, u, self.decel, self.period_s, t);
+            let at = arc(pose, dir, curv, s);
+            for o in self.obstacles.iter().filter(|o| o.is_dynamic()) {
+                let p = o.at(t);
+                let c = self.footprint.clearance(at, &o.shape, p).0;
+                if c < self.margin_m && c < self.footprint.clearance(pose, &o.shape, p).0 - 1e-3 {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
     /// The command (v (m/s), ω (rad/s)) for the robot at `pose` moving at `v0` (m/s), scaled so
     /// that it can stop within the free length of its arc, and the scale (1: unchanged).
     pub(crate) fn limit(&self, pose: Pose2, v0: f64, command: (f64, f64)) -> ((f64, f64), f64) {
@@ -104,16 +153,17 @@ impl Guard<'_> {
         let needed = |u: f64| stopping_distance(u0, u, self.decel, self.period_s);
         let reach = needed(v.abs()) + SWEEP_DS;
         let free = self.free_length(pose, command, reach);
-        if needed(v.abs()) <= free {
+        let ok = |u: f64| needed(u) <= free && self.clear_of_predicted(pose, command, u0, u);
+        if ok(v.abs()) {
             return (command, 1.0);
         }
-        if needed(0.0) >= free {
+        if needed(0.0) >= free || !ok(0.0) {
             return ((0.0, 0.0), 0.0);
         }
         let (mut lo, mut hi) = (0.0, 1.0);
         for _ in 0..BISECTION_STEPS {
             let mid = 0.5 * (lo + hi);
-            if needed(mid * v.abs()) <= free {
+            if ok(mid * v.abs()) {
                 lo = mid;
             } else {
                 hi = mid;
@@ -141,6 +191,41 @@ mod tests {
             decel: 1.0,
             period_s: 0.1,
         }
+    }
+
+    #[test]
+    fn travelled_ends_at_the_stopping_distance() {
+        for (u0, u) in [(1.0, 1.0), (1.0, 0.0), (0.2, 1.0), (0.0, 0.0), (0.5, 0.45)] {
+            let total = stopping_distance(u0, u, 1.0, 0.1);
+            assert!((travelled(u0, u, 1.0, 0.1, 10.0) - total).abs() < 1e-12, "{u0} {u}");
+            assert!(travelled(u0, u, 1.0, 0.1, 0.05) <= total);
+        }
+    }
+
+    #[test]
+    fn a_person_coming_head_on_stops_the_robot_but_not_one_walking_away_behind() {
+        let fp = Footprint::Circular { radius: 0.3 };
+        let at = Pose2::new(0.0, 0.0, 0.0);
+        let walker = |x: f64, vx: f64| {
+            PredictedObstacle::moving(
+                Shape::Circle { radius: 0.25 },
+                crate::obstacle::ObstacleMotion::ConstantVelocity {
+                    position: Vec2::new(x, 0.0),
+                    velocity: Vec2::new(vx, 0.0),
+                },
+            )
+        };
+        // 1.5 m ahead (0.95 m to the outline), coming at 1.2 m/s: where it is now the robot at
+        // 1 m/s could stop (0.6 m), but not before the two meet while it still moves.
+        let head_on = [walker(1.5, -1.2)];
+        let (_, scale) = guard(&fp, &head_on).limit(at, 1.0, (1.0, 0.0));
+        assert_eq!(scale, 0.0);
+        // Walking away ahead at 1.2 m/s: unchanged.
+        let leaving = [walker(1.5, 1.2)];
+        assert_eq!(guard(&fp, &leaving).limit(at, 1.0, (1.0, 0.0)).1, 1.0);
+        // Closing from behind on a robot that drives away: unchanged (standing still is worse).
+        let behind = [walker(-1.0, 1.5)];
+        assert_eq!(guard(&fp, &behind).limit(at, 0.5, (1.0, 0.0)).1, 1.0);
     }
 
     #[test]

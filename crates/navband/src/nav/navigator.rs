@@ -221,6 +221,7 @@ impl Navigator {
                 field: self.field(),
                 held: self.escape_hold.map(|h| h.0),
                 last_escape: self.last_escape,
+                goal: plan_goal.pos(),
             };
             choose(&out.plan, &s)
         };

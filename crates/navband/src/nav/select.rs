@@ -59,6 +59,8 @@ pub(crate) struct Situation<'a> {
     pub(crate) held: Option<(f64, f64)>,
     /// The previous cycle's escape command, if it escaped.
     pub(crate) last_escape: Option<(f64, f64)>,
+    /// The goal the cycle plans to (m).
+    pub(crate) goal: crate::geom::Vec2,
 }
 
 impl Situation<'_> {
@@ -134,6 +136,7 @@ pub(crate) fn choose(out: &LocalPlan, s: &Situation) -> Choice {
         obstacles: s.obstacles,
         field: s.field,
         footprint: s.footprint,
+        goal: s.goal,
     };
     let long = horizon.max(ESCAPE_HORIZON_S);
     let escape = (threat || s.held.is_some()).then(|| {
