@@ -185,6 +185,20 @@ pub fn is_failure(m: &Metrics) -> bool {
     !m.reached_goal || m.collision
 }
 
+/// The names of the failed runs, in run order.
+pub(crate) fn failed_names(metrics: &[Metrics]) -> Vec<String> {
+    metrics
+        .iter()
+        .filter(|m| is_failure(m))
+        .map(|m| m.scenario.clone())
+        .collect()
+}
+
+/// The largest per-run 99th-percentile planning time (ms).
+pub(crate) fn worst_cycle_p99_ms(metrics: &[Metrics]) -> f64 {
+    metrics.iter().map(|m| m.cycle_ms.p99).fold(0.0, f64::max)
+}
+
 /// Writes a batch's files into `out`: `summary.json`, `runs.json`, each failing scenario as
 /// `failed/NAME.toml` (replayable with `navband run`, its outcome in the first line) and, with
 /// `keep_all`, every scenario as `scenarios/NAME.toml`. Each file is written whole or not at all.
@@ -275,15 +289,11 @@ pub fn summarize(metrics: &[Metrics]) -> Summary {
         reached_goal: metrics.iter().filter(|m| m.reached_goal).count(),
         collisions: metrics.iter().filter(|m| m.collision).count(),
         safe_stops: metrics.iter().filter(|m| m.outcome == Outcome::SafeStop).count(),
-        cycle_ms_p99: metrics.iter().map(|m| m.cycle_ms.p99).fold(0.0, f64::max),
+        cycle_ms_p99: worst_cycle_p99_ms(metrics),
         deadline_misses: metrics.iter().map(|m| m.deadline_misses).sum(),
         deadline_stops: metrics.iter().map(|m| m.deadline_stops).sum(),
         runs_cut_by_deadline: metrics.iter().filter(|m| m.deadline_stops > 0).count(),
-        failed_seeds: metrics
-            .iter()
-            .filter(|m| is_failure(m))
-            .map(|m| m.scenario.clone())
-            .collect(),
+        failed_seeds: failed_names(metrics),
     }
 }
 

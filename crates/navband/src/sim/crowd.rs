@@ -11,7 +11,7 @@
 //! run goes on (the person walks through); a contact while it moves into the person ends the run
 //! as the robot's collision.
 
-use super::batch::{is_failure, Job};
+use super::batch::{failed_names, worst_cycle_p99_ms, Job};
 use super::log::Metrics;
 use super::outcome::{Outcome, RunStop};
 use crate::obstacle::recorded::{Recording, SAMPLE_PERIOD_S};
@@ -338,12 +338,8 @@ pub fn summarize(variant: Variant, pairs: &[Pair], metrics: &[Metrics]) -> Crowd
             median: median(&mut times),
         },
         path_length_ratio: median(&mut ratios),
-        cycle_ms_p99: metrics.iter().map(|m| m.cycle_ms.p99).fold(0.0, f64::max),
-        failed: metrics
-            .iter()
-            .filter(|m| is_failure(m))
-            .map(|m| m.scenario.clone())
-            .collect(),
+        cycle_ms_p99: worst_cycle_p99_ms(metrics),
+        failed: failed_names(metrics),
     }
 }
 
