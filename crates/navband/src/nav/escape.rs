@@ -73,14 +73,12 @@ pub(crate) fn escape_command(state: &VehicleState, horizon: f64, scene: &Scene) 
         }
     }
     let clearest = outs.iter().map(|o| o.1).fold(f64::NEG_INFINITY, f64::max);
-    let mut best = outs[0];
-    let mut found = false;
-    for o in outs.iter().filter(|o| o.1 >= clearest - AS_CLEAR_M) {
-        if !found || o.2 < best.2 {
-            best = *o;
-            found = true;
-        }
-    }
+    let best = outs
+        .iter()
+        .filter(|o| o.1 >= clearest - AS_CLEAR_M)
+        .min_by(|a, b| a.2.total_cmp(&b.2))
+        .copied()
+        .unwrap_or(outs[0]);
     (best.0, best.1)
 }
 

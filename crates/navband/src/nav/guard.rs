@@ -56,32 +56,58 @@ fn arc(p: Pose2, v: f64, w: f64, t: f64) -> Pose2 {
     }
 }
 
+/// The speed profile of a command: from `u0` (m/s) told `u` (m/s) for `period` (s), reached at
+/// `a` (m/s²), then braking at `a` to rest.
+#[derive(Debug, Clone, Copy)]
+struct Profile {
+    u0: f64,
+    a: f64,
+    period: f64,
+    /// +1 speeding up, -1 slowing down.
+    sign: f64,
+    /// End of the ramp toward `u` (s).
+    t1: f64,
+    /// Speed held from `t1` to `period` (m/s).
+    held: f64,
+}
+
+impl Profile {
+    fn new(u0: f64, u: f64, a: f64, period: f64) -> Self {
+        let t1 = ((u - u0).abs() / a).min(period);
+        let sign = if u >= u0 { 1.0 } else { -1.0 };
+        let held = u0 + sign * a * t1;
+        Self {
+            u0,
+            a,
+            period,
+            sign,
+            t1,
+            held,
+        }
+    }
+
+    /// When the robot is at rest (s).
+    fn rest_s(&self) -> f64 {
+        self.period + self.held / self.a
+    }
+
+    /// Arc length covered after `t` (s) (m).
+    fn travelled(&self, t: f64) -> f64 {
+        let ramp = |t: f64| self.u0 * t + self.sign * 0.5 * self.a * t * t;
+        if t <= self.t1 {
+            return ramp(t);
+        }
+        let held = ramp(self.t1) + self.held * (t.min(self.period) - self.t1);
+        let tb = (t - self.period).clamp(0.0, self.held / self.a);
+        held + self.held * tb - 0.5 * self.a * tb * tb
+    }
+}
+
 /// Distance (m) the robot covers, in the command's direction, from speed `u0` (m/s) when told
 /// `u` (m/s) for `period` (s) and then to stop, braking at `a` (m/s²).
 fn stopping_distance(u0: f64, u: f64, a: f64, period: f64) -> f64 {
-    let t1 = ((u - u0).abs() / a).min(period);
-    let s = if u >= u0 { 1.0 } else { -1.0 };
-    let u_end = u0 + s * a * t1;
-    let during = u0 * t1 + s * 0.5 * a * t1 * t1 + u_end * (period - t1);
-    during + u_end * u_end / (2.0 * a)
-}
-
-/// Arc length (m) covered after `t` (s) from speed `u0` (m/s) told `u` (m/s) for `period` (s) and
-/// then braking at `a` (m/s²) to rest, and the time at which it rests (s).
-fn travelled(u0: f64, u: f64, a: f64, period: f64, t: f64) -> f64 {
-    let t1 = ((u - u0).abs() / a).min(period);
-    let s = if u >= u0 { 1.0 } else { -1.0 };
-    let u_end = u0 + s * a * t1;
-    if t <= t1 {
-        return u0 * t + s * 0.5 * a * t * t;
-    }
-    let ramp = u0 * t1 + s * 0.5 * a * t1 * t1;
-    if t <= period {
-        return ramp + u_end * (t - t1);
-    }
-    let held = ramp + u_end * (period - t1);
-    let tb = (t - period).min(u_end / a);
-    held + u_end * tb - 0.5 * a * tb * tb
+    let p = Profile::new(u0, u, a, period);
+    p.travelled(p.rest_s())
 }
 
 impl Guard<'_> {
@@ -123,12 +149,12 @@ impl Guard<'_> {
             return true;
         }
         let (dir, curv) = (v.signum(), w / v.abs());
-        let u_end = (u0 + (u - u0).clamp(-self.decel * self.period_s, self.decel * self.period_s)).max(0.0);
-        let end = self.period_s + u_end / self.decel;
+        let profile = Profile::new(u0, u, self.decel, self.period_s);
+        let end = profile.rest_s();
         let steps = (end / PREDICTED_DT).ceil() as usize;
         for k in 1..=steps {
             let t = (k as f64 * PREDICTED_DT).min(end);
-            let s = travelled(u0, u, self.decel, self.period_s, t);
+            let s = profile.travelled(t);
             let at = arc(pose, dir, curv, s);
             for o in self.obstacles.iter().filter(|o| o.is_dynamic()) {
                 let p = o.at(t);
@@ -194,11 +220,22 @@ mod tests {
     }
 
     #[test]
-    fn travelled_ends_at_the_stopping_distance() {
+    fn the_speed_profile_integrates_to_the_distance_travelled() {
+        // Against a fine Euler integration of the commanded speed, then braking.
         for (u0, u) in [(1.0, 1.0), (1.0, 0.0), (0.2, 1.0), (0.0, 0.0), (0.5, 0.45)] {
-            let total = stopping_distance(u0, u, 1.0, 0.1);
-            assert!((travelled(u0, u, 1.0, 0.1, 10.0) - total).abs() < 1e-12, "{u0} {u}");
-            assert!(travelled(u0, u, 1.0, 0.1, 0.05) <= total);
+            let p = Profile::new(u0, u, 1.0, 0.1);
+            let (dt, mut speed, mut s) = (1e-5, u0, 0.0);
+            for n in 1..=300_000 {
+                let t = f64::from(n) * dt;
+                let target = if t <= 0.1 { u } else { 0.0 };
+                speed += (target - speed).clamp(-dt, dt);
+                s += speed * dt;
+                if n == 5_000 || n == 30_000 {
+                    assert!((p.travelled(t) - s).abs() < 1e-4, "{u0} {u} at {t}");
+                }
+            }
+            assert!((p.travelled(10.0) - s).abs() < 1e-4, "{u0} {u}");
+            assert!((stopping_distance(u0, u, 1.0, 0.1) - s).abs() < 1e-4, "{u0} {u}");
         }
     }
 
