@@ -223,6 +223,7 @@ pub fn run(a: Args) -> Outcome {
     }
     let prediction_entries = prediction_section(&a.out)?;
     let crowd_entries = crowd_section(&a.out)?;
+    let commonroad_entries = commonroad_section(&a.out)?;
     let rows = navband::report::paper_report::write_report(&a.out.join("paper"), 200, &mut |_| {})?;
     outln!();
     outln!("Table 2 (homotopy planner, 200 warm cycles from the fixed start; the paper's figures in brackets)");
@@ -247,6 +248,10 @@ pub fn run(a: Args) -> Outcome {
             prediction_entries,
         ),
         ("A robot among recorded crowds (ETH/UCY)".to_string(), crowd_entries),
+        (
+            "CommonRoad traffic (../shared/data/commonroad)".to_string(),
+            commonroad_entries,
+        ),
         (
             "Table 2 (open loop, warm-started)".to_string(),
             std::iter::once(Entry {
@@ -333,6 +338,61 @@ fn prediction_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
             links: vec![("table".into(), "prediction-loo.json".into())],
         });
     }
+    Ok(entries)
+}
+
+/// Every shared CommonRoad scenario with both predictions (skipped with a note when the data is
+/// absent): a table printed and the index entries.
+fn commonroad_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
+    use navband::report::commonroad_report::{scenario_files, write_report};
+    outln!();
+    outln!("CommonRoad traffic, vehicle 2 (BMW_320i), KS model; solutions written only where every planning problem was solved (the official checker judges them in the tests; `navband commonroad` for one file)");
+    let Some(files) = scenario_files(std::path::Path::new("../shared/data/commonroad")) else {
+        outln!("skipped: ../shared/data/commonroad not found");
+        return Ok(Vec::new());
+    };
+    eprintln!("navband: commonroad ({} scenarios)", files.len());
+    let rows = write_report(&out.join("commonroad"), &files)?;
+    outln!(
+        "{:<24} {:>10} {:>18} {:>11} {:>16}",
+        "scenario",
+        "prediction",
+        "status",
+        "clearance",
+        "cycle med/p99"
+    );
+    let mut entries = Vec::new();
+    for r in &rows {
+        let pred = if r.prediction == navband::sim::commonroad::CrPrediction::Recorded {
+            "recorded"
+        } else {
+            "cv"
+        };
+        let clear = r
+            .summary
+            .min_clearance_m
+            .map_or("-".to_string(), |m| format!("{m:.2} m"));
+        let cycle = format!("{:.1}/{:.1} ms", r.summary.plan_ms.median, r.summary.plan_ms.p99);
+        outln!(
+            "{:<24} {:>10} {:>18} {:>11} {:>16}",
+            r.scenario,
+            pred,
+            r.summary.status,
+            clear,
+            cycle
+        );
+        let mut links = vec![("summary".to_string(), "commonroad/summary.json".to_string())];
+        if let Some(sol) = &r.solution {
+            links.push(("solution".into(), format!("commonroad/{sol}")));
+        }
+        entries.push(Entry {
+            title: format!("{} ({pred})", r.scenario),
+            summary: format!("{}, min clearance {clear}, cycle median/p99 {cycle}", r.summary.status),
+            links,
+        });
+    }
+    let solved = rows.iter().filter(|r| r.solution.is_some()).count();
+    outln!("{solved} of {} scenario-predictions solved", rows.len());
     Ok(entries)
 }
 

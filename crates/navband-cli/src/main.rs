@@ -14,6 +14,7 @@ macro_rules! outln {
 
 mod cli_map;
 mod cmd_batch;
+mod cmd_commonroad;
 mod cmd_costmap;
 mod cmd_crowd;
 mod cmd_demo;
@@ -65,6 +66,8 @@ enum Command {
     Costmap(cmd_costmap::Args),
     /// Run one of the paper's Kalman filter experiments (scenarios/kf-*.toml).
     Track(cmd_track::Args),
+    /// Drive a CommonRoad scenario's planning problems (KS vehicle) and write the solution XML.
+    Commonroad(cmd_commonroad::Args),
     /// Score pedestrian predictors on ETH/UCY recordings (observe 8 positions, predict 12).
     Predict(cmd_predict::Args),
     /// Drive a robot among the people of an ETH/UCY recording, each prediction side by side.
@@ -95,6 +98,7 @@ fn main() -> ExitCode {
         Some(Command::Maps(a)) => cmd_maps::run(a),
         Some(Command::Schema(a)) => cmd_schema::run(a),
         Some(Command::Track(a)) => cmd_track::run(a),
+        Some(Command::Commonroad(a)) => cmd_commonroad::run(a),
         Some(Command::Predict(a)) => cmd_predict::run(a),
         Some(Command::Crowd(a)) => cmd_crowd::run(a),
         Some(Command::Demo(a)) => cmd_demo::run(a),

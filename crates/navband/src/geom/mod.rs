@@ -100,6 +100,23 @@ pub fn normalize_angle(a: f64) -> f64 {
     r
 }
 
+/// Whether `p` lies inside the polygon of `n` vertices `v(i)` (even-odd rule); no allocation.
+pub fn point_in_polygon(p: Vec2, n: usize, v: &impl Fn(usize) -> Vec2) -> bool {
+    if n == 0 {
+        return false;
+    }
+    let mut inside = false;
+    let mut j = n - 1;
+    for i in 0..n {
+        let (a, b) = (v(i), v(j));
+        if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

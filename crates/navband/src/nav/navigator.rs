@@ -155,6 +155,14 @@ impl Navigator {
         Ok(())
     }
 
+    /// Replaces the global route by `path` (m, start to goal), e.g. a lane's centre line: it
+    /// seeds the local band from now on; with global_rate 0 it holds until the next goal, else
+    /// the map's planner replaces it when the next re-plan is due (at `now_s` + 1 / global_rate).
+    pub fn set_route(&mut self, path: Vec<Vec2>, now_s: f64) {
+        self.route.path = Some(path);
+        self.route.planned_s = now_s;
+    }
+
     /// The global route's points (m), when planned.
     pub fn route(&self) -> Option<&[Vec2]> {
         self.route.path.as_deref()

@@ -54,7 +54,7 @@ pub fn polygon_distance(p: Vec2, n: usize, v: impl Fn(usize) -> Vec2) -> (f64, V
     if n == 0 {
         return segment(p, Vec2::default(), Vec2::default());
     }
-    if n >= 3 && inside_polygon(p, n, &v) {
+    if n >= 3 && crate::geom::point_in_polygon(p, n, &v) {
         return (0.0, Vec2::default());
     }
     let mut best = (f64::INFINITY, Vec2::default());
@@ -65,19 +65,6 @@ pub fn polygon_distance(p: Vec2, n: usize, v: impl Fn(usize) -> Vec2) -> (f64, V
         }
     }
     best
-}
-
-fn inside_polygon(p: Vec2, n: usize, v: &impl Fn(usize) -> Vec2) -> bool {
-    let mut inside = false;
-    let mut j = n - 1;
-    for i in 0..n {
-        let (a, b) = (v(i), v(j));
-        if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
-            inside = !inside;
-        }
-        j = i;
-    }
-    inside
 }
 
 impl Shape {

@@ -3,6 +3,7 @@
 //! the pedestrian prediction benchmark's.
 
 pub mod band_svg;
+pub mod commonroad_report;
 pub mod crowd_report;
 pub mod filter_plot;
 pub mod index;

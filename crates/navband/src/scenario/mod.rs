@@ -1,5 +1,6 @@
 //! Scenario files and the built-in maps.
 
+pub mod commonroad;
 pub mod file;
 pub mod parking;
 mod validate;

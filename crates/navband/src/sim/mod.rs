@@ -3,6 +3,7 @@
 //! outcomes, seeded random scenarios for batch runs, and robots among recorded crowds.
 
 pub mod batch;
+pub mod commonroad;
 pub mod crowd;
 mod log;
 mod outcome;

@@ -103,6 +103,11 @@ pub fn sample(
                 }
             }
             if let Some(fl) = field {
+                // The outline's samples only where a cheap lower bound could lower `fixed`
+                // (and so `all`, which is never above it): the figures are exactly the same.
+                if !footprint.is_round() && footprint.field_clearance_lower_bound(pose, fl) >= fixed {
+                    continue;
+                }
                 let d = footprint.field_clearance(pose, fl).0;
                 fixed = fixed.min(d);
                 all = all.min(d);

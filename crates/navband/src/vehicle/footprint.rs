@@ -5,7 +5,7 @@
 //! footprint is exact against point and circle obstacles (the obstacle centre is taken into the
 //! robot frame and measured against the outline); against a segment or polygon obstacle the
 //! obstacle is replaced by its point nearest to the pose, and against the walls the outline is
-//! sampled every 5 cm.
+//! sampled every 5 cm (half a field cell where the cells are coarser than 10 cm).
 
 use super::Footprint;
 use crate::geom::{Pose2, Vec2};
@@ -107,22 +107,30 @@ impl Footprint {
     pub fn field_clearance(&self, pose: Pose2, field: &DistanceField) -> (f64, [f64; 3]) {
         let p = pose.pos();
         let mut best = (f64::INFINITY, [0.0; 3]);
+        // One sin/cos per pose, not per sample; the same values rot and drot compute.
+        let (s, c) = pose.theta.sin_cos();
         let mut consider = |o: Vec2, r: f64| {
-            let (d, g) = field.query(p + rot(pose.theta, o));
+            let (d, g) = field.query(p + Vec2::new(c * o.x - s * o.y, s * o.x + c * o.y));
             if d - r < best.0 {
-                best = (d - r, [g.x, g.y, g.dot(drot(pose.theta, o))]);
+                best = (
+                    d - r,
+                    [g.x, g.y, g.dot(Vec2::new(-s * o.x - c * o.y, c * o.x - s * o.y))],
+                );
             }
         };
+        // Samples finer than half a cell add nothing to the bilinear field but work.
+        let spacing = (0.5 * field.info.resolution).max(0.05);
         match self {
             Self::Line { line_start, line_end } => sample_edge(
                 Vec2::new(line_start[0], line_start[1]),
                 Vec2::new(line_end[0], line_end[1]),
+                spacing,
                 &mut consider,
             ),
             Self::Polygon { vertices } => {
                 for i in 0..vertices.len() {
                     let (a, b) = (vertices[i], vertices[(i + 1) % vertices.len()]);
-                    sample_edge(Vec2::new(a[0], a[1]), Vec2::new(b[0], b[1]), &mut consider);
+                    sample_edge(Vec2::new(a[0], a[1]), Vec2::new(b[0], b[1]), spacing, &mut consider);
                 }
             }
             _ => {
@@ -133,6 +141,45 @@ impl Footprint {
             }
         }
         best
+    }
+
+    /// A lower bound (m) on [`Self::field_clearance`] at `pose` from a few field queries: the
+    /// outline's bounding box (robot frame) split along its long side into near-square cells,
+    /// each covered by its circumcircle, so every outline point lies within some circle and the
+    /// 1-Lipschitz field there is at least the circle centre's value less its radius. Exact for
+    /// circle footprints.
+    pub fn field_clearance_lower_bound(&self, pose: Pose2, field: &DistanceField) -> f64 {
+        let pts: &[[f64; 2]] = match self {
+            Self::Line { line_start, line_end } => &[*line_start, *line_end],
+            Self::Polygon { vertices } => vertices,
+            _ => return self.field_clearance(pose, field).0,
+        };
+        let (lo, hi) = pts
+            .iter()
+            .fold(([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]), |(lo, hi), v| {
+                ([lo[0].min(v[0]), lo[1].min(v[1])], [hi[0].max(v[0]), hi[1].max(v[1])])
+            });
+        let (w, h) = (hi[0] - lo[0], hi[1] - lo[1]);
+        let long_x = w >= h;
+        let (long, short) = if long_x { (w, h) } else { (h, w) };
+        let k = ((long / short.max(1e-9)).ceil() as usize).clamp(1, 16);
+        let cell = long / k as f64;
+        let r = 0.5 * cell.hypot(short);
+        let (s, c) = pose.theta.sin_cos();
+        (0..k)
+            .map(|i| {
+                let along = (i as f64 + 0.5) * cell;
+                let o = if long_x {
+                    Vec2::new(lo[0] + along, 0.5 * (lo[1] + hi[1]))
+                } else {
+                    Vec2::new(0.5 * (lo[0] + hi[0]), lo[1] + along)
+                };
+                field
+                    .query(pose.pos() + Vec2::new(c * o.x - s * o.y, s * o.x + c * o.y))
+                    .0
+                    - r
+            })
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Whether the clearance is independent of the heading (a point or a circle about the pose).
@@ -159,8 +206,9 @@ impl Footprint {
     }
 }
 
-fn sample_edge(a: Vec2, b: Vec2, f: &mut impl FnMut(Vec2, f64)) {
-    let m = ((a.dist(b) / 0.05).ceil() as usize).max(1);
+/// Calls `f` at points along [a, b] at most `spacing` (m) apart, both ends included.
+fn sample_edge(a: Vec2, b: Vec2, spacing: f64, f: &mut impl FnMut(Vec2, f64)) {
+    let m = ((a.dist(b) / spacing).ceil() as usize).max(1);
     for i in 0..=m {
         f(a + (b - a) * (i as f64 / m as f64), 0.0);
     }

@@ -31,20 +31,29 @@ pub fn temp_dir(name: &str) -> PathBuf {
 /// where a missing venv is a failure.
 #[allow(dead_code)]
 pub fn python() -> Option<PathBuf> {
+    python_in(".venv", "NAVBAND_PYTHON")
+}
+
+/// The Python with the official CommonRoad checker: `$NAVBAND_COMMONROAD_PYTHON`, else
+/// `.venv-commonroad/bin/python` (its own venv: commonroad-io pins a protobuf ray cannot share);
+/// as [`python`] when absent.
+#[allow(dead_code)]
+pub fn commonroad_python() -> Option<PathBuf> {
+    python_in(".venv-commonroad", "NAVBAND_COMMONROAD_PYTHON")
+}
+
+fn python_in(venv: &str, var: &str) -> Option<PathBuf> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let p = std::env::var_os("NAVBAND_PYTHON")
+    let p = std::env::var_os(var)
         .map(PathBuf::from)
-        .unwrap_or_else(|| root.join(".venv/bin/python"));
+        .unwrap_or_else(|| root.join(venv).join("bin/python"));
     if p.exists() {
         return Some(p);
     }
     if std::env::var("CI").is_ok_and(|v| v == "true") {
         panic!("CI must provide the Python venv at {}", p.display());
     }
-    eprintln!(
-        "skipped: no Python venv at {} (run .ci/run or set NAVBAND_PYTHON)",
-        p.display()
-    );
+    eprintln!("skipped: no Python venv at {} (run .ci/run or set {var})", p.display());
     None
 }
 

@@ -17,6 +17,16 @@ pub fn add(
     idx: [usize; 3],
     spec: &ClearanceSpec,
 ) {
+    // Far from every wall both residuals are zero: a cheap lower bound shows it without
+    // sampling the outline, and the zeros added are the same.
+    let need = (spec.min_dist + spec.eps).max(spec.inflation);
+    if !footprint.is_round() {
+        let lb = footprint.field_clearance_lower_bound(pose, field);
+        if lb >= need {
+            add_clearance(sink, lb, [0.0; 3], idx, spec);
+            return;
+        }
+    }
     let (c, g) = footprint.field_clearance(pose, field);
     add_clearance(sink, c, g, idx, spec);
 }

@@ -1,0 +1,92 @@
+//! `navband commonroad`: drive a CommonRoad scenario's planning problems and write the solution.
+
+use crate::Outcome;
+use navband::nav::LocalPlannerKind;
+use navband::scenario::commonroad::{self, vehicle};
+use navband::sim::commonroad::{solve, CrOptions, CrPrediction};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `navband commonroad`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The scenario (CommonRoad XML, format 2018b or 2020a).
+    scenario: PathBuf,
+    /// CommonRoad vehicle type: 1 FORD_ESCORT, 2 BMW_320i, 3 VW_VANAGON.
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..=3))]
+    vehicle: u8,
+    /// How the others are predicted: recorded (their recorded future) or cv (constant velocity
+    /// from their present state).
+    #[arg(long, default_value = "recorded", value_parser = ["recorded", "cv"])]
+    prediction: String,
+    /// Write the solution here (only when every planning problem reached its goal).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// The navigator's compute deadline per cycle (ms).
+    #[arg(long, default_value_t = 50.0)]
+    deadline_ms: f64,
+    /// Local planner: teb (one band) or homotopy (several classes, the cheapest followed).
+    #[arg(long, default_value = "homotopy", value_parser = ["teb", "homotopy"])]
+    planner: String,
+    /// Print JSON: {"status", "benchmark_id", "goal_reached_step", "min_clearance_m", "plan_ms", "solution", ...}.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs the subcommand.
+pub fn run(a: Args) -> Outcome {
+    let sc = commonroad::read(&a.scenario)?;
+    if !(a.deadline_ms.is_finite() && a.deadline_ms > 0.0 && a.deadline_ms <= 1e6) {
+        anyhow::bail!("--deadline-ms: expected a number in (0, 1e6] ms, got {}", a.deadline_ms);
+    }
+    let opts = CrOptions {
+        vehicle: vehicle::vehicle(a.vehicle).ok_or_else(|| anyhow::anyhow!("--vehicle: 1, 2 or 3"))?,
+        prediction: if a.prediction == "cv" {
+            CrPrediction::ConstantVelocity
+        } else {
+            CrPrediction::Recorded
+        },
+        resolution: 0.2,
+        deadline_ms: a.deadline_ms,
+        planner: if a.planner == "teb" {
+            LocalPlannerKind::Teb
+        } else {
+            LocalPlannerKind::Homotopy
+        },
+    };
+    let (summary, xml) = solve(&sc, &opts);
+    let written = match (&a.out, &xml) {
+        (Some(p), Some(x)) => {
+            navband::fsio::write_file(p, x.as_bytes())?;
+            Some(p.display().to_string())
+        }
+        _ => None,
+    };
+    if a.json {
+        let mut v = serde_json::to_value(&summary)?;
+        v["solution"] = serde_json::json!(written);
+        outln!("{}", serde_json::to_string(&v)?);
+    } else {
+        outln!(
+            "{}: {} ({} planning problem(s)), goal steps {:?}, min clearance {}, cycle median {:.2} ms p99 {:.2} ms",
+            sc.benchmark_id,
+            summary.status,
+            summary.problems.len(),
+            summary.goal_reached_step,
+            summary.min_clearance_m.map_or("-".into(), |m| format!("{m:.2} m")),
+            summary.plan_ms.median,
+            summary.plan_ms.p99
+        );
+        for (name, n) in &summary.ignored {
+            outln!("  not used: {n} x <{name}>");
+        }
+        if let Some(p) = written {
+            outln!("solution: {p}");
+        }
+    }
+    Ok(if summary.status == "solved" {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

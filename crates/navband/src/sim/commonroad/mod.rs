@@ -1,0 +1,391 @@
+//! A CommonRoad planning problem driven closed-loop: every scenario step (dt) the other road
+//! users where they are recorded now -> their predicted motion (the recorded future, or constant
+//! velocity from the present state alone) -> the [`Navigator`] on the road raster, with the
+//! car-like kinematics and the vehicle's rectangle -> its command as KS inputs (steering rate,
+//! acceleration within the bounds and the friction circle) -> the KS model. Each step is checked
+//! (our own check; the official checker judges the written solution): the rectangle against every
+//! other road user's rectangle, and inside the road raster.
+//!
+//! The goal's time window: the TEB is time-optimal and would arrive early, so the speed is
+//! capped at the speed that arrives at the window's middle along the remaining route (the arrival
+//! governor). A goal without a position (survive until a time step) is driven along the lane to
+//! the end of its window.
+
+use crate::geom::{Pose2, Vec2};
+use crate::map::Costmap;
+use crate::nav::{LocalPlannerKind, NavParams, Navigator, Odometry};
+use crate::scenario::commonroad::road::{centre_line, lane_ahead, lane_route, road_costmap};
+use crate::scenario::commonroad::solution::KsSolutionState;
+use crate::scenario::commonroad::vehicle::{CrVehicle, KsState};
+use crate::scenario::commonroad::{CrScenario, EgoState, GoalPosition, PlanningProblem};
+use crate::teb::TebParams;
+use crate::vehicle::{Footprint, Kinematics};
+use serde::Serialize;
+
+mod check;
+mod perceive;
+
+use check::{on_road, polygon_gap, rect};
+use perceive::{outline_at, perceive};
+use std::time::Instant;
+
+/// How the other road users' motion is predicted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum CrPrediction {
+    /// Their recorded future (what the benchmark's recorded traffic will do).
+    #[default]
+    Recorded,
+    /// Constant velocity from their present position, heading and speed only.
+    ConstantVelocity,
+}
+
+/// Settings of a CommonRoad run.
+#[derive(Debug, Clone)]
+pub struct CrOptions {
+    /// The vehicle.
+    pub vehicle: CrVehicle,
+    /// How the others are predicted.
+    pub prediction: CrPrediction,
+    /// Road raster cell (m).
+    pub resolution: f64,
+    /// The navigator's compute deadline per cycle (ms).
+    pub deadline_ms: f64,
+    /// The local planner: the single band or the homotopy classes.
+    pub planner: LocalPlannerKind,
+}
+
+/// How a planning problem ended.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum CrStatus {
+    /// A state met the goal.
+    Reached {
+        /// The time step.
+        step: i64,
+    },
+    /// The rectangle touched another road user (our check).
+    Collision {
+        /// The time step.
+        step: i64,
+        /// The other's id.
+        obstacle: i64,
+    },
+    /// The rectangle left the road raster (our check).
+    OffRoad {
+        /// The time step.
+        step: i64,
+    },
+    /// The goal's time window passed.
+    GoalMissed {
+        /// The last step driven.
+        step: i64,
+    },
+    /// No road around the start, or the start outside it.
+    InfeasibleStart,
+}
+
+/// The drive of one planning problem.
+#[derive(Debug, Clone, Serialize)]
+pub struct ProblemRun {
+    /// The planning problem's id.
+    pub problem_id: i64,
+    /// How it ended.
+    pub status: CrStatus,
+    /// Smallest distance between the ego's rectangle and another road user's (m); None when
+    /// there was none.
+    pub min_clearance_m: Option<f64>,
+    /// Compute time of each cycle (ms).
+    pub plan_ms: Vec<f64>,
+    /// The trajectory, from the initial state.
+    #[serde(skip)]
+    pub states: Vec<KsSolutionState>,
+}
+
+/// Rear-axle frame rectangle of the vehicle (the navigator's footprint).
+fn footprint(v: &CrVehicle) -> Footprint {
+    let (f, r, h) = (v.b + 0.5 * v.length, v.b - 0.5 * v.length, 0.5 * v.width);
+    Footprint::Polygon {
+        vertices: vec![[f, h], [r, h], [r, -h], [f, -h]],
+    }
+}
+
+/// The route the navigator follows (lane centre lines from the start's rear axle) and its goal
+/// pose (rear axle; m, rad), the goal's last time step, and whether the goal has a position.
+fn route_of(sc: &CrScenario, pp: &PlanningProblem, v: &CrVehicle) -> Option<(Vec<Vec2>, Pose2, Option<i64>, bool)> {
+    let g = pp.goals.first()?;
+    let init = pp.initial;
+    let last = pp.goals.iter().filter_map(|g| g.time_step.map(|t| t.end)).max();
+    let rear = init.position - Vec2::new(init.orientation.cos(), init.orientation.sin()) * v.b;
+    let change_m = (1.5 * init.velocity).max(20.0);
+    let mut route = match &g.position {
+        Some(GoalPosition::Shapes(s)) => {
+            let c = s.iter().fold(Vec2::default(), |a, x| a + x.center()) * (1.0 / s.len().max(1) as f64);
+            lane_route(sc, rear, init.orientation, c, change_m)?
+        }
+        Some(GoalPosition::Lanelets(ids)) => {
+            let line = centre_line(sc.lanelet(*ids.first()?)?);
+            lane_route(sc, rear, init.orientation, line[line.len() / 2], change_m)?
+        }
+        None => {
+            // Survive until the window ends: the lane beyond what the car can reach by then.
+            let steps = (last.unwrap_or(0) - init.time_step).max(1) as f64;
+            let ahead = init.velocity.max(5.0) * steps * sc.dt + 40.0;
+            lane_ahead(sc, rear, init.orientation, ahead)?
+        }
+    };
+    let n = route.len();
+    let (a, b) = (route[n - 2], route[n - 1]);
+    let heading = g.orientation.map_or((b - a).angle(), |o| o.mid());
+    // The band ends where the centre of gravity meets the goal: b short of the route's end.
+    let end = b - Vec2::new(heading.cos(), heading.sin()) * v.b;
+    route[n - 1] = end;
+    Some((route, Pose2::new(end.x, end.y, heading), last, g.position.is_some()))
+}
+
+/// The teb parameters for a car of `v` on a road: speed and acceleration within the vehicle's
+/// limits, a band sampled every 0.5 s, 0.3 m clearance from other road users and the road edge.
+pub fn car_params(v: &CrVehicle, max_speed: f64) -> TebParams {
+    let mut p = TebParams::default();
+    p.robot.max_vel_x = max_speed.clamp(1.0, v.v_max);
+    p.robot.max_vel_x_backwards = 0.5;
+    p.robot.max_vel_theta = 1.0;
+    p.robot.acc_lim_x = 4.0;
+    p.robot.acc_lim_theta = 2.0;
+    p.robot.wheelbase = v.wheelbase();
+    p.robot.min_turning_radius = v.wheelbase() / v.steer_max.tan();
+    p.trajectory.dt_ref = 0.5;
+    p.trajectory.max_samples = 200;
+    p.obstacles.min_obstacle_dist = 0.3;
+    p.obstacles.inflation_dist = 0.6;
+    p.obstacles.dynamic_obstacle_inflation_dist = 0.6;
+    p.goal_tolerance.xy_goal_tolerance = 0.3;
+    p.goal_tolerance.yaw_goal_tolerance = 0.2;
+    p.goal_tolerance.free_goal_vel = true;
+    p
+}
+
+/// The navigator for `pp` on the road raster around its start (wide enough for `route`), and
+/// the raster; None when there is no road there.
+fn navigator_for(sc: &CrScenario, pp: &PlanningProblem, o: &CrOptions, route: &[Vec2]) -> Option<(Navigator, Costmap)> {
+    let (v, init) = (o.vehicle, pp.initial);
+    let start_c = init.position;
+    let reach = route.iter().map(|p| p.dist(start_c)).fold(0.0, f64::max) + 40.0;
+    let cm = road_costmap(sc, start_c, reach.min(1500.0), o.resolution).ok()?;
+    let kin = Kinematics::CarLike {
+        min_turning_radius: v.wheelbase() / v.steer_max.tan(),
+        wheelbase: v.wheelbase(),
+    };
+    let top = init.velocity.max(v.v_max.min(40.0));
+    let params = NavParams {
+        deadline_ms: o.deadline_ms,
+        global_rate: 0.0,
+        no_progress_window_s: 0.0,
+        local_planner: o.planner,
+        braking_guard: false,
+        ..NavParams::default()
+    };
+    let nav = Navigator::new(car_params(&v, top), params, kin, footprint(&v), Some(cm.clone())).ok()?;
+    Some((nav, cm))
+}
+
+/// Drives planning problem `pp` of `sc` (module docs).
+pub fn drive(sc: &CrScenario, pp: &PlanningProblem, o: &CrOptions) -> ProblemRun {
+    let v = o.vehicle;
+    let init = pp.initial;
+    let mut run = ProblemRun {
+        problem_id: pp.id,
+        status: CrStatus::InfeasibleStart,
+        min_clearance_m: None,
+        plan_ms: vec![],
+        states: vec![],
+    };
+    let Some((route, goal, last_step, positional)) = route_of(sc, pp, &v) else {
+        return run;
+    };
+    let Some((mut nav, cm)) = navigator_for(sc, pp, o, &route) else {
+        return run;
+    };
+    if nav.set_goal(goal).is_err() {
+        return run;
+    }
+    nav.set_route(route, init.time_step as f64 * sc.dt);
+    let steer0 = if init.velocity.abs() > 0.1 {
+        (v.wheelbase() * init.yaw_rate / init.velocity)
+            .atan()
+            .clamp(-v.steer_max, v.steer_max)
+    } else {
+        0.0
+    };
+    let mut ks = v.from_center(init.position, init.orientation, init.velocity, steer0);
+    let record = |ks: &KsState, step: i64| {
+        let c = v.center(ks);
+        KsSolutionState {
+            time_step: step,
+            x: c.x,
+            y: c.y,
+            steering_angle: ks.steer,
+            velocity: ks.v,
+            orientation: ks.psi,
+        }
+    };
+    run.states.push(record(&ks, init.time_step));
+    let end_step = last_step.unwrap_or(init.time_step + (60.0 / sc.dt) as i64);
+    let mut step = init.time_step;
+    loop {
+        let obstacles = perceive(sc, step, o.prediction);
+        let omega = ks.v * ks.steer.tan() / v.wheelbase();
+        let odom = Odometry {
+            pose: Pose2::new(ks.x, ks.y, ks.psi),
+            v: ks.v,
+            omega,
+        };
+        let t = step as f64 * sc.dt;
+        let t0 = Instant::now();
+        let cmd = nav.update(t, &odom, &obstacles);
+        run.plan_ms.push(t0.elapsed().as_secs_f64() * 1e3);
+        let mut v_cmd = cmd.v;
+        if positional {
+            if let Some(w) = pp.goals.first().and_then(|g| g.time_step) {
+                let left_s = ((w.start + w.end) as f64 * 0.5 - step as f64) * sc.dt;
+                let left_m = route_left(nav.route(), odom.pose.pos(), goal.pos());
+                if left_s > sc.dt {
+                    v_cmd = v_cmd.min(left_m / left_s);
+                }
+            }
+        }
+        let steer = cmd.steering.unwrap_or_else(|| {
+            if cmd.v.abs() > 1e-3 {
+                (v.wheelbase() * cmd.omega / cmd.v).atan()
+            } else {
+                ks.steer
+            }
+        });
+        let u = v.inputs_toward(&ks, steer, v_cmd.max(0.0), sc.dt);
+        ks = v.step(&ks, u, sc.dt);
+        step += 1;
+        let s = record(&ks, step);
+        run.states.push(s);
+        if let Some(status) = collided(sc, &cm, &v, &s, &mut run.min_clearance_m) {
+            run.status = status;
+            return run;
+        }
+        let e = EgoState {
+            time_step: step,
+            position: Vec2::new(s.x, s.y),
+            orientation: s.orientation,
+            velocity: s.velocity,
+        };
+        let reached = pp.reached(&e, sc);
+        if reached && (positional || step >= end_step) {
+            run.status = CrStatus::Reached { step };
+            return run;
+        }
+        if step >= end_step {
+            run.status = CrStatus::GoalMissed { step };
+            return run;
+        }
+    }
+}
+
+/// Our check of the state `s`: the rectangle against every other road user at its step
+/// (lowering `min_clearance`) and inside the road; the failure, if any.
+fn collided(
+    sc: &CrScenario,
+    cm: &Costmap,
+    v: &CrVehicle,
+    s: &KsSolutionState,
+    min_clearance: &mut Option<f64>,
+) -> Option<CrStatus> {
+    let step = s.time_step;
+    let ego = rect(Vec2::new(s.x, s.y), s.orientation, v.length, v.width);
+    for ob in sc.obstacles.iter().filter(|x| x.kind != "roadBoundary") {
+        let Some(st) = ob.state_at(step) else { continue };
+        let d = polygon_gap(&ego, &outline_at(ob, st.position, st.orientation, 0.0));
+        *min_clearance = Some(min_clearance.map_or(d, |m: f64| m.min(d)));
+        if d <= 0.0 {
+            return Some(CrStatus::Collision { step, obstacle: ob.id });
+        }
+    }
+    if !on_road(cm, &ego) {
+        return Some(CrStatus::OffRoad { step });
+    }
+    None
+}
+
+/// Length (m) of the route from `at` to `goal` (the straight line without a route).
+fn route_left(route: Option<&[Vec2]>, at: Vec2, goal: Vec2) -> f64 {
+    let Some(r) = route.filter(|r| r.len() >= 2) else {
+        return at.dist(goal);
+    };
+    let k = (0..r.len())
+        .min_by(|&a, &b| r[a].dist(at).total_cmp(&r[b].dist(at)))
+        .unwrap_or(0);
+    at.dist(r[k]) + r[k..].windows(2).map(|w| w[0].dist(w[1])).sum::<f64>()
+}
+
+/// The result of a whole scenario: every planning problem driven, and the solution when all
+/// reached their goals.
+#[derive(Debug, Clone, Serialize)]
+pub struct CrSummary {
+    /// `solved` when every problem reached its goal, else the first failure's kind.
+    pub status: String,
+    /// The solution's benchmark id (`KS2:WX1:<scenario>:2020a`).
+    pub benchmark_id: String,
+    /// The step each problem reached its goal at (None where it did not).
+    pub goal_reached_step: Vec<Option<i64>>,
+    /// Smallest clearance to another road user over all problems (m).
+    pub min_clearance_m: Option<f64>,
+    /// Cycle compute times over all problems (ms).
+    pub plan_ms: crate::stats::Summary,
+    /// Elements of the file the planner did not use, with their counts.
+    pub ignored: Vec<(String, usize)>,
+    /// Each problem's run.
+    pub problems: Vec<ProblemRun>,
+}
+
+/// Drives every planning problem of `sc` (in parallel) and writes the solution XML when all
+/// reached their goals. The egos do not see each other (several problems share a road).
+pub fn solve(sc: &CrScenario, o: &CrOptions) -> (CrSummary, Option<String>) {
+    use rayon::prelude::*;
+    let runs: Vec<ProblemRun> = sc.problems.par_iter().map(|pp| drive(sc, pp, o)).collect();
+    let steps: Vec<Option<i64>> = runs
+        .iter()
+        .map(|r| match r.status {
+            CrStatus::Reached { step } => Some(step),
+            _ => None,
+        })
+        .collect();
+    let status = runs
+        .iter()
+        .find(|r| !matches!(r.status, CrStatus::Reached { .. }))
+        .map_or("solved".to_string(), |r| {
+            serde_json::to_value(r.status)
+                .ok()
+                .and_then(|v| v.get("kind").and_then(|k| k.as_str()).map(str::to_string))
+                .unwrap_or_default()
+        });
+    let id = crate::scenario::commonroad::solution::benchmark_id(&sc.benchmark_id, o.vehicle.id, "WX1", runs.len());
+    let xml = (status == "solved").then(|| {
+        let sols: Vec<_> = runs
+            .iter()
+            .map(|r| crate::scenario::commonroad::solution::ProblemSolution {
+                problem_id: r.problem_id,
+                states: r.states.clone(),
+            })
+            .collect();
+        crate::scenario::commonroad::solution::to_xml(&id, &sols)
+    });
+    let mut ms: Vec<f64> = runs.iter().flat_map(|r| r.plan_ms.iter().copied()).collect();
+    ms.sort_by(f64::total_cmp);
+    let summary = CrSummary {
+        status,
+        benchmark_id: id,
+        goal_reached_step: steps,
+        min_clearance_m: runs.iter().filter_map(|r| r.min_clearance_m).reduce(f64::min),
+        plan_ms: crate::stats::Summary::of(&ms),
+        ignored: sc.ignored.clone(),
+        problems: runs,
+    };
+    (summary, xml)
+}

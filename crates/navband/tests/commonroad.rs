@@ -1,0 +1,106 @@
+//! CommonRoad: the reader on every shared scenario (what commonroad-io 2024.3 reads from the same
+//! files), the solution writer and the KS model judged by the official checker
+//! (commonroad-drivability-checker 2025.4.0 in the CI venv `.venv-commonroad`): the reference solutions accepted
+//! (the harness can say yes), navband's closed-loop solutions of the four scenarios it solves
+//! accepted, and one of them with a state moved rejected (the harness can say no).
+
+use navband::scenario::commonroad::{self, vehicle, Role};
+use navband::sim::commonroad::{solve, CrOptions, CrPrediction};
+use std::path::Path;
+
+mod common;
+
+fn check(py: &Path, scenario: &Path, solution: &Path) -> serde_json::Value {
+    let req = serde_json::json!({"scenario": scenario, "solution": solution});
+    common::run_reference(py, "commonroad_check.py", &req.to_string())
+}
+
+#[test]
+fn every_shared_scenario_reads_as_commonroad_io_reads_it() {
+    let Some(dir) = common::shared_data("commonroad") else {
+        return;
+    };
+    // (file, dynamic, static, planning problems, lanelets), as commonroad-io 2024.3 counts them.
+    for (f, dynamic, fixed, problems, lanelets) in [
+        ("DEU_A9-3_1_T-1", 9, 0, 1, 32),
+        ("DEU_Test-1_1_T-1", 1, 1, 1, 4),
+        ("FRA_Anglet-1_1_T-1", 8, 0, 1, 20),
+        ("USA_US101-3_3_T-1", 12, 0, 1, 12),
+        ("ZAM_Loading_Bay-1_1_T", 0, 67, 12, 3),
+        ("ZAM_Over-1_1", 0, 1, 1, 2),
+        ("ZAM_Tjunction-1_18_T-1", 5, 0, 1, 12),
+        ("ZAM_Tutorial-1_2_T-1", 2, 1, 1, 3),
+    ] {
+        let sc = commonroad::read(&dir.join(format!("{f}.xml"))).unwrap();
+        let n = |r| sc.obstacles.iter().filter(|o| o.role == r).count();
+        assert_eq!(
+            (n(Role::Dynamic), n(Role::Static), sc.problems.len(), sc.lanelets.len()),
+            (dynamic, fixed, problems, lanelets),
+            "{f}"
+        );
+    }
+    let a9 = commonroad::read(&dir.join("DEU_A9-3_1_T-1.xml")).unwrap();
+    assert_eq!(a9.dt, 0.2);
+    // Uncertain positions (2018b rectangles) are read as their centre and half their extent.
+    assert!(a9.obstacles[0].states[1].position_spread > 0.0);
+}
+
+#[test]
+fn the_official_checker_accepts_references_navbands_solutions_and_rejects_a_moved_state() {
+    let Some(dir) = common::shared_data("commonroad") else {
+        return;
+    };
+    let Some(py) = common::commonroad_python() else { return };
+    let tmp = common::temp_dir("commonroad");
+    for (sc, sol) in [
+        ("USA_US101-3_3_T-1", "sol_ref_KS3_WX1_USA_US101-3_3_T-1"),
+        ("ZAM_Tutorial-1_2_T-1", "sol_ref_KS3_WX1_ZAM_Tutorial-1_2_T-1"),
+    ] {
+        let v = check(&py, &dir.join(format!("{sc}.xml")), &dir.join(format!("{sol}.xml")));
+        assert_eq!(v["valid"], true, "{sc}: {v}");
+    }
+    // Every scenario navband solves today, each judged by the checker.
+    let mut us101 = None;
+    for (name, prediction) in [
+        ("USA_US101-3_3_T-1", CrPrediction::Recorded),
+        ("FRA_Anglet-1_1_T-1", CrPrediction::Recorded),
+        ("ZAM_Tutorial-1_2_T-1", CrPrediction::Recorded),
+        ("DEU_A9-3_1_T-1", CrPrediction::ConstantVelocity),
+    ] {
+        let path = dir.join(format!("{name}.xml"));
+        let sc = commonroad::read(&path).unwrap();
+        let opts = CrOptions {
+            vehicle: vehicle::vehicle(2).unwrap(),
+            prediction,
+            resolution: 0.2,
+            // A deadline that cannot bind: the same run on any machine.
+            deadline_ms: 1e5,
+            planner: navband::nav::LocalPlannerKind::Homotopy,
+        };
+        let (summary, xml) = solve(&sc, &opts);
+        assert_eq!(summary.status, "solved", "{name}: {:?}", summary.problems[0].status);
+        let out = tmp.join(format!("{name}.xml"));
+        std::fs::write(&out, xml.unwrap()).unwrap();
+        let v = check(&py, &path, &out);
+        assert_eq!(v["valid"], true, "{name}: {v}");
+        if us101.is_none() {
+            us101 = Some((path, summary));
+        }
+    }
+    let (path, summary) = us101.unwrap();
+    // One state 0.5 m off the KS motion: the checker must say no.
+    let run = &summary.problems[0];
+    let mut states = run.states.clone();
+    states[10].y += 0.5;
+    let bad = commonroad::solution::to_xml(
+        &summary.benchmark_id,
+        &[commonroad::solution::ProblemSolution {
+            problem_id: run.problem_id,
+            states,
+        }],
+    );
+    let out = tmp.join("moved.xml");
+    std::fs::write(&out, bad).unwrap();
+    let v = check(&py, &path, &out);
+    assert_eq!(v["valid"], false, "{v}");
+}
