@@ -22,8 +22,9 @@ pub struct Args {
     /// Write the solution here (only when every planning problem reached its goal).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// The navigator's compute deadline per cycle (ms).
-    #[arg(long, default_value_t = 50.0)]
+    /// The navigator's compute deadline per cycle (ms). The default cannot bind, so the output is
+    /// the same on any machine; the scenario step (100) emulates real time.
+    #[arg(long, default_value_t = 1e5)]
     deadline_ms: f64,
     /// Local planner: teb (one band) or homotopy (several classes, the cheapest followed).
     #[arg(long, default_value = "homotopy", value_parser = ["teb", "homotopy"])]

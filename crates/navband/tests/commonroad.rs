@@ -1,7 +1,7 @@
 //! CommonRoad: the reader on every shared scenario (what commonroad-io 2024.3 reads from the same
 //! files), the solution writer and the KS model judged by the official checker
 //! (commonroad-drivability-checker 2025.4.0 in the CI venv `.venv-commonroad`): the reference solutions accepted
-//! (the harness can say yes), navband's closed-loop solutions of the four scenarios it solves
+//! (the harness can say yes), navband's closed-loop solutions of the five scenarios it solves
 //! accepted, and one of them with a state moved rejected (the harness can say no).
 
 use navband::scenario::commonroad::{self, vehicle, Role};
@@ -65,6 +65,7 @@ fn the_official_checker_accepts_references_navbands_solutions_and_rejects_a_move
         ("USA_US101-3_3_T-1", CrPrediction::Recorded),
         ("FRA_Anglet-1_1_T-1", CrPrediction::Recorded),
         ("ZAM_Tutorial-1_2_T-1", CrPrediction::Recorded),
+        ("DEU_Test-1_1_T-1", CrPrediction::Recorded),
         ("DEU_A9-3_1_T-1", CrPrediction::ConstantVelocity),
     ] {
         let path = dir.join(format!("{name}.xml"));

@@ -13,6 +13,9 @@ use crate::map::DistanceField;
 use crate::obstacle::shape::{polygon_distance, segment};
 use crate::obstacle::Shape;
 
+/// Longest outline piece of [`Footprint::field_clearance_lower_bound`] (m).
+const LOWER_BOUND_PIECE_M: f64 = 0.5;
+
 fn rot(t: f64, v: Vec2) -> Vec2 {
     let (s, c) = t.sin_cos();
     Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
@@ -144,42 +147,33 @@ impl Footprint {
     }
 
     /// A lower bound (m) on [`Self::field_clearance`] at `pose` from a few field queries: the
-    /// outline's bounding box (robot frame) split along its long side into near-square cells,
-    /// each covered by its circumcircle, so every outline point lies within some circle and the
-    /// 1-Lipschitz field there is at least the circle centre's value less its radius. Exact for
-    /// circle footprints.
+    /// field at the midpoints of the outline's pieces of at most 0.5 m, less √2 × half a piece.
+    /// Every outline point lies within half a piece of a midpoint, and the bilinear field is
+    /// √2-Lipschitz (each axis's slope is at most 1, the distance's own), so no outline point is
+    /// nearer a wall than the bound. For circle footprints, the exact clearance.
     pub fn field_clearance_lower_bound(&self, pose: Pose2, field: &DistanceField) -> f64 {
         let pts: &[[f64; 2]] = match self {
             Self::Line { line_start, line_end } => &[*line_start, *line_end],
             Self::Polygon { vertices } => vertices,
             _ => return self.field_clearance(pose, field).0,
         };
-        let (lo, hi) = pts
-            .iter()
-            .fold(([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]), |(lo, hi), v| {
-                ([lo[0].min(v[0]), lo[1].min(v[1])], [hi[0].max(v[0]), hi[1].max(v[1])])
-            });
-        let (w, h) = (hi[0] - lo[0], hi[1] - lo[1]);
-        let long_x = w >= h;
-        let (long, short) = if long_x { (w, h) } else { (h, w) };
-        let k = ((long / short.max(1e-9)).ceil() as usize).clamp(1, 16);
-        let cell = long / k as f64;
-        let r = 0.5 * cell.hypot(short);
         let (s, c) = pose.theta.sin_cos();
-        (0..k)
-            .map(|i| {
-                let along = (i as f64 + 0.5) * cell;
-                let o = if long_x {
-                    Vec2::new(lo[0] + along, 0.5 * (lo[1] + hi[1]))
-                } else {
-                    Vec2::new(0.5 * (lo[0] + hi[0]), lo[1] + along)
-                };
-                field
+        let n = if pts.len() == 2 { 1 } else { pts.len() };
+        let mut best = f64::INFINITY;
+        for i in 0..n {
+            let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
+            let (a, b) = (Vec2::new(a[0], a[1]), Vec2::new(b[0], b[1]));
+            let m = ((a.dist(b) / LOWER_BOUND_PIECE_M).ceil() as usize).max(1);
+            let half = 0.5 * a.dist(b) / m as f64;
+            for k in 0..m {
+                let o = a + (b - a) * ((k as f64 + 0.5) / m as f64);
+                let d = field
                     .query(pose.pos() + Vec2::new(c * o.x - s * o.y, s * o.x + c * o.y))
-                    .0
-                    - r
-            })
-            .fold(f64::INFINITY, f64::min)
+                    .0;
+                best = best.min(d - std::f64::consts::SQRT_2 * half);
+            }
+        }
+        best
     }
 
     /// Whether the clearance is independent of the heading (a point or a circle about the pose).
@@ -267,5 +261,42 @@ mod tests {
         let box_ = &feet[3];
         let (c, _) = box_.clearance(Pose2::new(0.0, 0.0, 0.0), &Shape::Point, Vec2::new(1.0, 0.0));
         assert!((c - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_wall_lower_bound_never_exceeds_the_clearance_and_is_close_to_it() {
+        use crate::map::GridInfo;
+        // Walls: a point-like pillar and an edge, on a coarse (0.2 m) and a fine (0.05 m) grid.
+        for res in [0.2, 0.05] {
+            let n = (12.0 / res) as usize;
+            let info = GridInfo {
+                width: n,
+                height: n,
+                resolution: res,
+                origin: Vec2::new(-6.0, -6.0),
+                origin_yaw: 0.0,
+            };
+            let mask: Vec<bool> = (0..n * n)
+                .map(|i| {
+                    let p = info.cell_center(i % n, i / n);
+                    p.y < -4.0 || p.dist(Vec2::new(1.0, 1.0)) < 0.3
+                })
+                .collect();
+            let field = DistanceField::from_mask(info, &mask);
+            let car = Footprint::Polygon {
+                vertices: vec![[3.7, 0.8], [-0.8, 0.8], [-0.8, -0.8], [3.7, -0.8]],
+            };
+            let mut worst_gap: f64 = 0.0;
+            for k in 0..400 {
+                let f = k as f64;
+                let pose = Pose2::new(-3.0 + (f * 0.37) % 5.0, -2.5 + (f * 0.23) % 5.0, f * 0.61);
+                let lb = car.field_clearance_lower_bound(pose, &field);
+                let c = car.field_clearance(pose, &field).0;
+                assert!(lb <= c + 1e-9, "res {res} {pose:?}: bound {lb} above clearance {c}");
+                worst_gap = worst_gap.max(c - lb);
+            }
+            // No looser than √2 × a quarter metre plus the sampling of the outline.
+            assert!(worst_gap < 0.6, "res {res}: bound {worst_gap} m below");
+        }
     }
 }

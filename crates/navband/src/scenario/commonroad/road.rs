@@ -123,17 +123,30 @@ pub fn road_costmap(sc: &CrScenario, center: Vec2, half_extent: f64, resolution:
         .filter(|o| o.role == Role::Static && o.kind == "roadBoundary")
     {
         if let Some(s) = o.states.first() {
-            let (sn, cs) = s.orientation.sin_cos();
-            let poly: Vec<Vec2> = o
-                .shape
-                .outline()
-                .iter()
-                .map(|v| s.position + Vec2::new(cs * v.x - sn * v.y, sn * v.x + cs * v.y))
-                .collect();
-            fill(&mut cm, &poly, cost::LETHAL);
+            fill(&mut cm, &placed(&o.shape, s.position, s.orientation), cost::LETHAL);
         }
     }
     Ok(cm)
+}
+
+/// The outline of `shape` (obstacle frame) placed at `at` heading `theta` (m, rad).
+fn placed(shape: &super::CrShape, at: Vec2, theta: f64) -> Vec<Vec2> {
+    let (sn, cs) = theta.sin_cos();
+    shape
+        .outline()
+        .iter()
+        .map(|v| at + Vec2::new(cs * v.x - sn * v.y, sn * v.x + cs * v.y))
+        .collect()
+}
+
+/// Marks the outlines of the static obstacles of `sc` (road boundaries and parked vehicles
+/// alike) lethal in `cm`.
+pub fn block_static_obstacles(cm: &mut Costmap, sc: &CrScenario) {
+    for o in sc.obstacles.iter().filter(|o| o.role == Role::Static) {
+        if let Some(s) = o.states.first() {
+            fill(cm, &placed(&o.shape, s.position, s.orientation), cost::LETHAL);
+        }
+    }
 }
 
 /// The centre line of a lanelet (m): the mean of its bounds, resampled to the longer one's count.
@@ -203,6 +216,9 @@ pub fn lane_ahead(sc: &CrScenario, p: Vec2, heading: f64, ahead: f64) -> Option<
 
 /// Cost of a lane change in the route search (m of driving it is worth).
 const LANE_CHANGE_COST_M: f64 = 30.0;
+/// Cost of driving along a lanelet past a static obstacle on it (m): a route takes it only when
+/// there is no other way.
+const BLOCKED_COST_M: f64 = 1e4;
 
 fn length(line: &[Vec2]) -> f64 {
     line.windows(2).map(|w| w[0].dist(w[1])).sum()
@@ -265,11 +281,19 @@ enum Via {
 }
 
 /// The route along the lanelet graph from `start` (heading `heading` (rad)) to `goal` (m): the
-/// fewest metres of lane (a lane change counted as 30 m) along successors and same-direction
-/// neighbours, as the centre lines (a lane change over `change_m` (m) of the lane it leaves);
-/// ending at the goal's point on its lane. None when no lanelet holds the start or the goal, or
-/// none leads there.
-pub fn lane_route(sc: &CrScenario, start: Vec2, heading: f64, goal: Vec2, change_m: f64) -> Option<Vec<Vec2>> {
+/// fewest metres of lane (a lane change counted as 30 m, driving on past one of the `blocks` —
+/// static obstacles' positions (m) — as 10 km) along successors and same-direction neighbours, as
+/// the centre lines (a lane change over `change_m` (m) of the lane it leaves); ending at the
+/// goal's point on its lane. None when no lanelet holds the start or the goal, or none leads
+/// there.
+pub fn lane_route(
+    sc: &CrScenario,
+    start: Vec2,
+    heading: f64,
+    goal: Vec2,
+    change_m: f64,
+    blocks: &[Vec2],
+) -> Option<(Vec<Vec2>, bool)> {
     let first = lanelet_at(sc, start, heading)?;
     let goal_ids: Vec<i64> = sc
         .lanelets
@@ -287,6 +311,16 @@ pub fn lane_route(sc: &CrScenario, start: Vec2, heading: f64, goal: Vec2, change
     let n = sc.lanelets.len();
     let index = |id: i64| sc.lanelets.iter().position(|l| l.id == id);
     let lens: Vec<f64> = sc.lanelets.iter().map(|l| length(&centre_line(l))).collect();
+    // Whether driving on along lanelet i from where the route enters it (the start on the first,
+    // else its beginning) passes a block.
+    let blocked = |i: usize, from: f64| {
+        let l = &sc.lanelets[i];
+        let poly = l.polygon();
+        let line = centre_line(l);
+        blocks
+            .iter()
+            .any(|&b| crate::geom::point_in_polygon(b, poly.len(), &|k| poly[k]) && project(&line, b) > from)
+    };
     let mut dist = vec![f64::INFINITY; n];
     let mut prev: Vec<Option<(usize, Via)>> = vec![None; n];
     let mut done = vec![false; n];
@@ -304,7 +338,9 @@ pub fn lane_route(sc: &CrScenario, start: Vec2, heading: f64, goal: Vec2, change
         }
         done[u] = true;
         let l = &sc.lanelets[u];
-        let mut edges: Vec<(i64, f64, Via)> = l.successors.iter().map(|&s| (s, lens[u], Via::Successor)).collect();
+        let from = if u == s0 { project(&centre_line(l), start) } else { 0.0 };
+        let along = lens[u] + if blocked(u, from) { BLOCKED_COST_M } else { 0.0 };
+        let mut edges: Vec<(i64, f64, Via)> = l.successors.iter().map(|&s| (s, along, Via::Successor)).collect();
         for (id, same) in [l.adjacent_left, l.adjacent_right].into_iter().flatten() {
             if same {
                 edges.push((id, LANE_CHANGE_COST_M, Via::LaneChange));
@@ -349,5 +385,10 @@ pub fn lane_route(sc: &CrScenario, start: Vec2, heading: f64, goal: Vec2, change
     let end = project(&line, goal);
     path.extend(between(&line, s, end.max(s)).into_iter().skip(1));
     path.dedup_by(|a, b| a.dist(*b) < 1e-6);
-    (path.len() >= 2).then_some(path)
+    // The last lanelet is driven only up to the goal: blocked when a block lies on that stretch.
+    let poly = sc.lanelets[target].polygon();
+    let last_blocked = blocks
+        .iter()
+        .any(|&b| crate::geom::point_in_polygon(b, poly.len(), &|k| poly[k]) && (s..=end).contains(&project(&line, b)));
+    (path.len() >= 2).then_some((path, last_blocked || dist[target] >= BLOCKED_COST_M))
 }

@@ -217,16 +217,9 @@ impl<'i> Reader<'_, 'i> {
                 radius: self.positive(n, "radius")?,
                 center: center(self)?,
             }),
-            "polygon" => {
-                let vertices = self
-                    .elements(n, "point")
-                    .map(|p| self.point(p))
-                    .collect::<R<Vec<_>>>()?;
-                if vertices.len() < 3 {
-                    return Err(self.err(n, "a polygon of at least three <point>s"));
-                }
-                Ok(CrShape::Polygon { vertices })
-            }
+            "polygon" => Ok(CrShape::Polygon {
+                vertices: self.points(n, 3, "a polygon of at least three <point>s")?,
+            }),
             other => Err(self.err(n, format!("a rectangle, circle or polygon, not <{other}>"))),
         }
     }
@@ -235,13 +228,14 @@ impl<'i> Reader<'_, 'i> {
         n.children().filter(|c| c.is_element()).map(|c| self.shape(c)).collect()
     }
 
-    fn bound(&self, n: Node) -> R<Vec<Vec2>> {
+    /// The `<point>` children of `n`, at least `min` of them.
+    fn points(&self, n: Node, min: usize, expected: &str) -> R<Vec<Vec2>> {
         let pts = self
             .elements(n, "point")
             .map(|p| self.point(p))
             .collect::<R<Vec<_>>>()?;
-        if pts.len() < 2 {
-            return Err(self.err(n, "a bound of at least two <point>s"));
+        if pts.len() < min {
+            return Err(self.err(n, expected));
         }
         Ok(pts)
     }
@@ -272,8 +266,8 @@ impl<'i> Reader<'_, 'i> {
         }
         Ok(Lanelet {
             id: self.id(n, "id")?,
-            left: self.bound(self.need(n, "leftBound")?)?,
-            right: self.bound(self.need(n, "rightBound")?)?,
+            left: self.points(self.need(n, "leftBound")?, 2, "a bound of at least two <point>s")?,
+            right: self.points(self.need(n, "rightBound")?, 2, "a bound of at least two <point>s")?,
             successors: refs("successor")?,
             predecessors: refs("predecessor")?,
             adjacent_left: self.adjacent(n, "adjacentLeft")?,

@@ -12,9 +12,9 @@
 //! the end of its window.
 
 use crate::geom::{Pose2, Vec2};
-use crate::map::Costmap;
+use crate::map::{Costmap, CostmapParams};
 use crate::nav::{LocalPlannerKind, NavParams, Navigator, Odometry};
-use crate::scenario::commonroad::road::{centre_line, lane_ahead, lane_route, road_costmap};
+use crate::scenario::commonroad::road::{block_static_obstacles, centre_line, lane_ahead, lane_route, road_costmap};
 use crate::scenario::commonroad::solution::KsSolutionState;
 use crate::scenario::commonroad::vehicle::{CrVehicle, KsState};
 use crate::scenario::commonroad::{CrScenario, EgoState, GoalPosition, PlanningProblem};
@@ -81,7 +81,10 @@ pub enum CrStatus {
         /// The last step driven.
         step: i64,
     },
-    /// No road around the start, or the start outside it.
+    /// No lane holds the start or the goal, or none leads from one to the other.
+    NoRoute,
+    /// No road around the start, or the navigator refused the goal (off the road raster or in
+    /// a wall).
     InfeasibleStart,
 }
 
@@ -110,28 +113,48 @@ fn footprint(v: &CrVehicle) -> Footprint {
     }
 }
 
-/// The route the navigator follows (lane centre lines from the start's rear axle) and its goal
-/// pose (rear axle; m, rad), the goal's last time step, and whether the goal has a position.
-fn route_of(sc: &CrScenario, pp: &PlanningProblem, v: &CrVehicle) -> Option<(Vec<Vec2>, Pose2, Option<i64>, bool)> {
+/// What the navigator is told to drive: the route, its goal, and what the goal asks.
+struct Drive {
+    /// Lane centre lines from the start's rear axle (m).
+    route: Vec<Vec2>,
+    /// Every lane route passes a static obstacle: the road surface is planned around it instead.
+    blocked: bool,
+    /// The goal pose of the rear axle (m, rad).
+    goal: Pose2,
+    /// The goal's last time step.
+    last_step: Option<i64>,
+    /// Whether the goal has a position.
+    positional: bool,
+}
+
+/// The drive of `pp`: the lane route to its goal (or along the lane for a goal without a
+/// position); None when no lane leads there.
+fn drive_of(sc: &CrScenario, pp: &PlanningProblem, v: &CrVehicle) -> Option<Drive> {
     let g = pp.goals.first()?;
     let init = pp.initial;
-    let last = pp.goals.iter().filter_map(|g| g.time_step.map(|t| t.end)).max();
+    let last_step = pp.goals.iter().filter_map(|g| g.time_step.map(|t| t.end)).max();
     let rear = init.position - Vec2::new(init.orientation.cos(), init.orientation.sin()) * v.b;
     let change_m = (1.5 * init.velocity).max(20.0);
-    let mut route = match &g.position {
+    let blocks: Vec<Vec2> = sc
+        .obstacles
+        .iter()
+        .filter(|o| o.role == crate::scenario::commonroad::Role::Static && o.kind != "roadBoundary")
+        .filter_map(|o| o.states.first().map(|s| s.position))
+        .collect();
+    let (mut route, blocked) = match &g.position {
         Some(GoalPosition::Shapes(s)) => {
             let c = s.iter().fold(Vec2::default(), |a, x| a + x.center()) * (1.0 / s.len().max(1) as f64);
-            lane_route(sc, rear, init.orientation, c, change_m)?
+            lane_route(sc, rear, init.orientation, c, change_m, &blocks)?
         }
         Some(GoalPosition::Lanelets(ids)) => {
             let line = centre_line(sc.lanelet(*ids.first()?)?);
-            lane_route(sc, rear, init.orientation, line[line.len() / 2], change_m)?
+            lane_route(sc, rear, init.orientation, line[line.len() / 2], change_m, &blocks)?
         }
         None => {
             // Survive until the window ends: the lane beyond what the car can reach by then.
-            let steps = (last.unwrap_or(0) - init.time_step).max(1) as f64;
+            let steps = (last_step.unwrap_or(0) - init.time_step).max(1) as f64;
             let ahead = init.velocity.max(5.0) * steps * sc.dt + 40.0;
-            lane_ahead(sc, rear, init.orientation, ahead)?
+            (lane_ahead(sc, rear, init.orientation, ahead)?, false)
         }
     };
     let n = route.len();
@@ -140,7 +163,13 @@ fn route_of(sc: &CrScenario, pp: &PlanningProblem, v: &CrVehicle) -> Option<(Vec
     // The band ends where the centre of gravity meets the goal: b short of the route's end.
     let end = b - Vec2::new(heading.cos(), heading.sin()) * v.b;
     route[n - 1] = end;
-    Some((route, Pose2::new(end.x, end.y, heading), last, g.position.is_some()))
+    Some(Drive {
+        route,
+        blocked,
+        goal: Pose2::new(end.x, end.y, heading),
+        last_step,
+        positional: g.position.is_some(),
+    })
 }
 
 /// The teb parameters for a car of `v` on a road: speed and acceleration within the vehicle's
@@ -165,13 +194,24 @@ pub fn car_params(v: &CrVehicle, max_speed: f64) -> TebParams {
     p
 }
 
-/// The navigator for `pp` on the road raster around its start (wide enough for `route`), and
+/// The navigator for `pp` on the road raster around its start (wide enough for the route), and
 /// the raster; None when there is no road there.
-fn navigator_for(sc: &CrScenario, pp: &PlanningProblem, o: &CrOptions, route: &[Vec2]) -> Option<(Navigator, Costmap)> {
+fn navigator_for(sc: &CrScenario, pp: &PlanningProblem, o: &CrOptions, d: &Drive) -> Option<(Navigator, Costmap)> {
     let (v, init) = (o.vehicle, pp.initial);
     let start_c = init.position;
-    let reach = route.iter().map(|p| p.dist(start_c)).fold(0.0, f64::max) + 40.0;
-    let cm = road_costmap(sc, start_c, reach.min(1500.0), o.resolution).ok()?;
+    let reach = d.route.iter().map(|p| p.dist(start_c)).fold(0.0, f64::max) + 40.0;
+    let mut cm = road_costmap(sc, start_c, reach.min(1500.0), o.resolution).ok()?;
+    if d.blocked {
+        // The map's planner finds the way around (through the oncoming lane if need be): the
+        // static obstacles are walls for it, and the inflation keeps it off the road's edges.
+        block_static_obstacles(&mut cm, sc);
+        cm.inflate(&CostmapParams {
+            robot_radius: 0.5 * v.width,
+            inflation_radius: 3.0,
+            cost_scaling_factor: 1.0,
+            ..CostmapParams::default()
+        });
+    }
     let kin = Kinematics::CarLike {
         min_turning_radius: v.wheelbase() / v.steer_max.tan(),
         wheelbase: v.wheelbase(),
@@ -200,16 +240,20 @@ pub fn drive(sc: &CrScenario, pp: &PlanningProblem, o: &CrOptions) -> ProblemRun
         plan_ms: vec![],
         states: vec![],
     };
-    let Some((route, goal, last_step, positional)) = route_of(sc, pp, &v) else {
+    let Some(d) = drive_of(sc, pp, &v) else {
+        run.status = CrStatus::NoRoute;
         return run;
     };
-    let Some((mut nav, cm)) = navigator_for(sc, pp, o, &route) else {
+    let Some((mut nav, cm)) = navigator_for(sc, pp, o, &d) else {
         return run;
     };
-    if nav.set_goal(goal).is_err() {
+    if nav.set_goal(d.goal).is_err() {
         return run;
     }
-    nav.set_route(route, init.time_step as f64 * sc.dt);
+    if !d.blocked {
+        nav.set_route(d.route.clone(), init.time_step as f64 * sc.dt);
+    }
+    let (goal, last_step, positional) = (d.goal, d.last_step, d.positional);
     let steer0 = if init.velocity.abs() > 0.1 {
         (v.wheelbase() * init.yaw_rate / init.velocity)
             .atan()
