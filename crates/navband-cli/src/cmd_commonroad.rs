@@ -1,5 +1,6 @@
 //! `navband commonroad`: drive a CommonRoad scenario's planning problems and write the solution.
 
+use crate::cmd_optimize::PlannerKind;
 use crate::Outcome;
 use navband::nav::LocalPlannerKind;
 use navband::scenario::commonroad::{self, vehicle};
@@ -17,8 +18,8 @@ pub struct Args {
     vehicle: u8,
     /// How the others are predicted: recorded (their recorded future) or cv (constant velocity
     /// from their present state).
-    #[arg(long, default_value = "recorded", value_parser = ["recorded", "cv"])]
-    prediction: String,
+    #[arg(long, default_value = "recorded", value_parser = CrPrediction::named)]
+    prediction: CrPrediction,
     /// Write the solution here (only when every planning problem reached its goal).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -27,8 +28,8 @@ pub struct Args {
     #[arg(long, default_value_t = 1e5)]
     deadline_ms: f64,
     /// Local planner: teb (one band) or homotopy (several classes, the cheapest followed).
-    #[arg(long, default_value = "homotopy", value_parser = ["teb", "homotopy"])]
-    planner: String,
+    #[arg(long, value_enum, default_value = "homotopy")]
+    planner: PlannerKind,
     /// Print JSON: {"status", "benchmark_id", "goal_reached_step", "min_clearance_m", "plan_ms", "solution", ...}.
     #[arg(long)]
     json: bool,
@@ -42,17 +43,12 @@ pub fn run(a: Args) -> Outcome {
     }
     let opts = CrOptions {
         vehicle: vehicle::vehicle(a.vehicle).ok_or_else(|| anyhow::anyhow!("--vehicle: 1, 2 or 3"))?,
-        prediction: if a.prediction == "cv" {
-            CrPrediction::ConstantVelocity
-        } else {
-            CrPrediction::Recorded
-        },
+        prediction: a.prediction,
         resolution: 0.2,
         deadline_ms: a.deadline_ms,
-        planner: if a.planner == "teb" {
-            LocalPlannerKind::Teb
-        } else {
-            LocalPlannerKind::Homotopy
+        planner: match a.planner {
+            PlannerKind::Teb => LocalPlannerKind::Teb,
+            PlannerKind::Homotopy => LocalPlannerKind::Homotopy,
         },
     };
     let (summary, xml) = solve(&sc, &opts);
@@ -85,7 +81,7 @@ pub fn run(a: Args) -> Outcome {
             outln!("solution: {p}");
         }
     }
-    Ok(if summary.status == "solved" {
+    Ok(if summary.solved {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)

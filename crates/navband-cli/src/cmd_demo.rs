@@ -363,11 +363,7 @@ fn commonroad_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
     );
     let mut entries = Vec::new();
     for r in &rows {
-        let pred = if r.prediction == navband::sim::commonroad::CrPrediction::Recorded {
-            "recorded"
-        } else {
-            "cv"
-        };
+        let pred = r.prediction.name();
         let clear = r
             .summary
             .min_clearance_m

@@ -539,3 +539,54 @@ fn crowd_prints_one_summary_per_variant_and_refuses_a_bad_variant() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("acv, acv-inflated, paper-ca, frozen"));
 }
+
+#[test]
+fn commonroad_prints_the_documented_json_writes_the_solution_and_names_a_bad_element() {
+    let d = tmp("commonroad");
+    if let Some(data) = shared("commonroad") {
+        let sc = data.join("USA_US101-3_3_T-1.xml");
+        let out = d.join("sol.xml");
+        let o = navband(&[
+            "commonroad",
+            sc.to_str().unwrap(),
+            "--json",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        let v = json(&o);
+        assert_eq!(v["status"], "solved");
+        assert_eq!(v["benchmark_id"], "KS2:WX1:USA_US101-3_3_T-1:2020a");
+        assert_eq!(v["goal_reached_step"][0], 30);
+        assert!(v["min_clearance_m"].as_f64().is_some_and(|m| m > 0.0), "{v}");
+        for k in ["median", "p99", "max"] {
+            assert!(v["plan_ms"][k].as_f64().is_some_and(f64::is_finite), "{k}: {v}");
+        }
+        assert_eq!(v["solution"], out.to_str().unwrap());
+        let xml = std::fs::read_to_string(&out).unwrap();
+        assert!(xml.contains("<ksTrajectory planningProblem=\"396\">"), "{xml}");
+        // Unsolvable (every start in a loading bay off the lanes): exit 1 with the reason, no file.
+        let bay = data.join("ZAM_Loading_Bay-1_1_T.xml");
+        let none = d.join("none.xml");
+        let o = navband(&[
+            "commonroad",
+            bay.to_str().unwrap(),
+            "--json",
+            "--out",
+            none.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(1));
+        assert_eq!(json(&o)["status"], "no_route");
+        assert!(!none.exists());
+    }
+    let bad = d.join("bad.xml");
+    std::fs::write(
+        &bad,
+        "<commonRoad timeStepSize=\"0.1\" commonRoadVersion=\"2020a\">\n<lanelet id=\"x\"/>\n</commonRoad>",
+    )
+    .unwrap();
+    let o = navband(&["commonroad", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("bad.xml:2: <lanelet>: an integer attribute id"), "{err}");
+}

@@ -79,7 +79,8 @@ fn the_official_checker_accepts_references_navbands_solutions_and_rejects_a_move
             planner: navband::nav::LocalPlannerKind::Homotopy,
         };
         let (summary, xml) = solve(&sc, &opts);
-        assert_eq!(summary.status, "solved", "{name}: {:?}", summary.problems[0].status);
+        assert!(summary.solved, "{name}: {:?}", summary.problems[0].status);
+        assert_eq!(summary.status, "solved");
         let out = tmp.join(format!("{name}.xml"));
         std::fs::write(&out, xml.unwrap()).unwrap();
         let v = check(&py, &path, &out);

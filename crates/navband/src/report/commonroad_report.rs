@@ -54,10 +54,7 @@ pub fn write_report(out: &Path, files: &[PathBuf]) -> Result<Vec<CommonRoadRow>,
     for f in files {
         let sc = commonroad::read(f)?;
         let stem = f.file_stem().map_or(String::new(), |s| s.to_string_lossy().to_string());
-        for (prediction, tag) in [
-            (CrPrediction::Recorded, "recorded"),
-            (CrPrediction::ConstantVelocity, "cv"),
-        ] {
+        for (tag, prediction) in CrPrediction::ALL {
             let opts = CrOptions {
                 vehicle: vehicle::VEHICLES[1],
                 prediction,

@@ -21,13 +21,13 @@ use crate::scenario::commonroad::{CrScenario, EgoState, GoalPosition, PlanningPr
 use crate::teb::TebParams;
 use crate::vehicle::{Footprint, Kinematics};
 use serde::Serialize;
+use std::time::Instant;
 
 mod check;
 mod perceive;
 
 use check::{on_road, polygon_gap, rect};
 use perceive::{outline_at, perceive};
-use std::time::Instant;
 
 /// How the other road users' motion is predicted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
@@ -38,6 +38,24 @@ pub enum CrPrediction {
     Recorded,
     /// Constant velocity from their present position, heading and speed only.
     ConstantVelocity,
+}
+
+impl CrPrediction {
+    /// Every prediction with its name (`recorded`, `cv`).
+    pub const ALL: [(&'static str, CrPrediction); 2] = [
+        ("recorded", CrPrediction::Recorded),
+        ("cv", CrPrediction::ConstantVelocity),
+    ];
+
+    /// The prediction named `s` (`recorded`, `cv`).
+    pub fn named(s: &str) -> Result<Self, String> {
+        crate::fsio::parse_named(&Self::ALL, s)
+    }
+
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        Self::ALL.iter().find(|(_, p)| *p == self).map_or("", |(n, _)| n)
+    }
 }
 
 /// Settings of a CommonRoad run.
@@ -86,6 +104,20 @@ pub enum CrStatus {
     /// No road around the start, or the navigator refused the goal (off the road raster or in
     /// a wall).
     InfeasibleStart,
+}
+
+impl CrStatus {
+    /// The outcome's name, as its JSON `kind`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            CrStatus::Reached { .. } => "reached",
+            CrStatus::Collision { .. } => "collision",
+            CrStatus::OffRoad { .. } => "off_road",
+            CrStatus::GoalMissed { .. } => "goal_missed",
+            CrStatus::NoRoute => "no_route",
+            CrStatus::InfeasibleStart => "infeasible_start",
+        }
+    }
 }
 
 /// The drive of one planning problem.
@@ -372,7 +404,9 @@ fn route_left(route: Option<&[Vec2]>, at: Vec2, goal: Vec2) -> f64 {
 /// reached their goals.
 #[derive(Debug, Clone, Serialize)]
 pub struct CrSummary {
-    /// `solved` when every problem reached its goal, else the first failure's kind.
+    /// Whether every problem reached its goal (and the solution was made).
+    pub solved: bool,
+    /// `solved`, else the first failure's kind ([`CrStatus::kind`]).
     pub status: String,
     /// The solution's benchmark id (`KS2:WX1:<scenario>:2020a`).
     pub benchmark_id: String,
@@ -400,17 +434,11 @@ pub fn solve(sc: &CrScenario, o: &CrOptions) -> (CrSummary, Option<String>) {
             _ => None,
         })
         .collect();
-    let status = runs
-        .iter()
-        .find(|r| !matches!(r.status, CrStatus::Reached { .. }))
-        .map_or("solved".to_string(), |r| {
-            serde_json::to_value(r.status)
-                .ok()
-                .and_then(|v| v.get("kind").and_then(|k| k.as_str()).map(str::to_string))
-                .unwrap_or_default()
-        });
+    let failed = runs.iter().find(|r| !matches!(r.status, CrStatus::Reached { .. }));
+    let solved = failed.is_none();
+    let status = failed.map_or("solved", |r| r.status.kind()).to_string();
     let id = crate::scenario::commonroad::solution::benchmark_id(&sc.benchmark_id, o.vehicle.id, "WX1", runs.len());
-    let xml = (status == "solved").then(|| {
+    let xml = solved.then(|| {
         let sols: Vec<_> = runs
             .iter()
             .map(|r| crate::scenario::commonroad::solution::ProblemSolution {
@@ -423,6 +451,7 @@ pub fn solve(sc: &CrScenario, o: &CrOptions) -> (CrSummary, Option<String>) {
     let mut ms: Vec<f64> = runs.iter().flat_map(|r| r.plan_ms.iter().copied()).collect();
     ms.sort_by(f64::total_cmp);
     let summary = CrSummary {
+        solved,
         status,
         benchmark_id: id,
         goal_reached_step: steps,
