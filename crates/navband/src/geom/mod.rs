@@ -43,6 +43,11 @@ impl Vec2 {
     pub fn angle(self) -> f64 {
         self.y.atan2(self.x)
     }
+    /// The vector rotated by `theta` (rad), counter-clockwise.
+    pub fn rotated(self, theta: f64) -> Vec2 {
+        let (s, c) = theta.sin_cos();
+        Vec2::new(c * self.x - s * self.y, s * self.x + c * self.y)
+    }
 }
 
 impl std::ops::Add for Vec2 {

@@ -99,16 +99,10 @@ impl CrShape {
                 width,
                 center,
                 orientation,
-            } => {
-                let (s, c) = orientation.sin_cos();
-                [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)]
-                    .iter()
-                    .map(|&(a, b)| {
-                        let (u, v) = (0.5 * length * a, 0.5 * width * b);
-                        *center + Vec2::new(c * u - s * v, s * u + c * v)
-                    })
-                    .collect()
-            }
+            } => [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)]
+                .iter()
+                .map(|&(a, b)| *center + Vec2::new(0.5 * length * a, 0.5 * width * b).rotated(*orientation))
+                .collect(),
             CrShape::Circle { radius, center } => {
                 let r = radius / (std::f64::consts::PI / 16.0).cos();
                 (0..16)
@@ -120,6 +114,22 @@ impl CrShape {
             }
             CrShape::Polygon { vertices } => vertices.clone(),
         }
+    }
+
+    /// The outline (m) of the shape — given in an obstacle's frame — with every vertex moved
+    /// `grow` (m) farther from the shape's centre, rotated by `theta` (rad) and translated to
+    /// `at` (m): the obstacle's occupancy at a state.
+    pub fn placed(&self, at: Vec2, theta: f64, grow: f64) -> Vec<Vec2> {
+        let c = self.center();
+        self.outline()
+            .into_iter()
+            .map(|v| {
+                let r = v - c;
+                let n = r.norm();
+                let v = if n > 1e-9 { c + r * ((n + grow) / n) } else { v };
+                at + v.rotated(theta)
+            })
+            .collect()
     }
 
     /// The shape's centre: the rectangle's or circle's, a polygon's vertex mean (m).
@@ -297,15 +307,6 @@ impl CrScenario {
     pub fn lanelet(&self, id: i64) -> Option<&Lanelet> {
         self.lanelets.iter().find(|l| l.id == id)
     }
-
-    /// The last time step any obstacle is recorded at.
-    pub fn last_obstacle_step(&self) -> i64 {
-        self.obstacles
-            .iter()
-            .flat_map(|o| o.states.iter().map(|s| s.time_step))
-            .max()
-            .unwrap_or(0)
-    }
 }
 
 /// The ego state a goal is judged on.
@@ -345,5 +346,37 @@ impl PlanningProblem {
     /// Whether `s` reaches any of the goal states.
     pub fn reached(&self, s: &EgoState, sc: &CrScenario) -> bool {
         self.goals.iter().any(|g| g.reached(s, sc))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_shape_is_placed_rotated_about_the_obstacle_origin_and_grown_about_its_centre() {
+        // A polygon given away from the obstacle's origin (a road boundary) stays where it is at
+        // the origin; grown by 1 m, its vertices move 1 m out from its centre.
+        let square = CrShape::Polygon {
+            vertices: vec![
+                Vec2::new(9.0, -1.0),
+                Vec2::new(11.0, -1.0),
+                Vec2::new(11.0, 1.0),
+                Vec2::new(9.0, 1.0),
+            ],
+        };
+        assert_eq!(square.placed(Vec2::default(), 0.0, 0.0), square.outline());
+        let grown = square.placed(Vec2::default(), 0.0, 1.0);
+        assert!((grown[0].dist(Vec2::new(10.0, 0.0)) - (2f64.sqrt() + 1.0)).abs() < 1e-12);
+        // A car rectangle at (1, 2) heading +90°: its front-left corner at (1 - 0.9, 2 + 2.25).
+        let car = CrShape::Rectangle {
+            length: 4.5,
+            width: 1.8,
+            center: Vec2::default(),
+            orientation: 0.0,
+        };
+        let c = car.placed(Vec2::new(1.0, 2.0), std::f64::consts::FRAC_PI_2, 0.0);
+        assert!(c[0].dist(Vec2::new(0.1, 4.25)) < 1e-12, "{c:?}");
+        assert!(car.contains(Vec2::new(2.2, 0.8)) && !car.contains(Vec2::new(0.0, 1.0)));
     }
 }

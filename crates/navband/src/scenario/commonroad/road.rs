@@ -123,20 +123,10 @@ pub fn road_costmap(sc: &CrScenario, center: Vec2, half_extent: f64, resolution:
         .filter(|o| o.role == Role::Static && o.kind == "roadBoundary")
     {
         if let Some(s) = o.states.first() {
-            fill(&mut cm, &placed(&o.shape, s.position, s.orientation), cost::LETHAL);
+            fill(&mut cm, &o.shape.placed(s.position, s.orientation, 0.0), cost::LETHAL);
         }
     }
     Ok(cm)
-}
-
-/// The outline of `shape` (obstacle frame) placed at `at` heading `theta` (m, rad).
-fn placed(shape: &super::CrShape, at: Vec2, theta: f64) -> Vec<Vec2> {
-    let (sn, cs) = theta.sin_cos();
-    shape
-        .outline()
-        .iter()
-        .map(|v| at + Vec2::new(cs * v.x - sn * v.y, sn * v.x + cs * v.y))
-        .collect()
 }
 
 /// Marks the outlines of the static obstacles of `sc` (road boundaries and parked vehicles
@@ -144,7 +134,7 @@ fn placed(shape: &super::CrShape, at: Vec2, theta: f64) -> Vec<Vec2> {
 pub fn block_static_obstacles(cm: &mut Costmap, sc: &CrScenario) {
     for o in sc.obstacles.iter().filter(|o| o.role == Role::Static) {
         if let Some(s) = o.states.first() {
-            fill(cm, &placed(&o.shape, s.position, s.orientation), cost::LETHAL);
+            fill(cm, &o.shape.placed(s.position, s.orientation, 0.0), cost::LETHAL);
         }
     }
 }

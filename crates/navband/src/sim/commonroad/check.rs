@@ -3,40 +3,23 @@
 
 use crate::geom::Vec2;
 use crate::map::Costmap;
-
-/// The rectangle of length `l`, width `w` at `c` heading `psi` (m, rad).
-pub(super) fn rect(c: Vec2, psi: f64, l: f64, w: f64) -> [Vec2; 4] {
-    let (s, co) = psi.sin_cos();
-    let corner = |a: f64, b: f64| c + Vec2::new(co * a - s * b, s * a + co * b);
-    [
-        corner(0.5 * l, 0.5 * w),
-        corner(-0.5 * l, 0.5 * w),
-        corner(-0.5 * l, -0.5 * w),
-        corner(0.5 * l, -0.5 * w),
-    ]
-}
+use crate::obstacle::shape::polygon_distance;
 
 /// Distance between two convex polygons (m), 0 when they overlap.
 pub(super) fn polygon_gap(a: &[Vec2], b: &[Vec2]) -> f64 {
-    let inside = |p: Vec2, q: &[Vec2]| crate::geom::point_in_polygon(p, q.len(), &|i| q[i]);
-    if a.iter().any(|&p| inside(p, b)) || b.iter().any(|&p| inside(p, a)) {
-        return 0.0;
-    }
-    let edge = |p: Vec2, q: &[Vec2]| {
-        (0..q.len())
-            .map(|i| crate::obstacle::shape::segment(p, q[i], q[(i + 1) % q.len()]).0)
-            .fold(f64::INFINITY, f64::min)
-    };
-    let ab = a.iter().map(|&p| edge(p, b)).fold(f64::INFINITY, f64::min);
-    let ba = b.iter().map(|&p| edge(p, a)).fold(f64::INFINITY, f64::min);
-    // Crossing edges without a vertex inside: treat as touching.
+    // Crossing edges with no vertex inside the other polygon: touching all the same.
     let crosses = (0..a.len())
         .any(|i| (0..b.len()).any(|j| segments_cross(a[i], a[(i + 1) % a.len()], b[j], b[(j + 1) % b.len()])));
     if crosses {
-        0.0
-    } else {
-        ab.min(ba)
+        return 0.0;
     }
+    // Each vertex's distance to the other polygon (0 inside it).
+    let to = |p: &[Vec2], q: &[Vec2]| {
+        p.iter()
+            .map(|&v| polygon_distance(v, q.len(), |i| q[i]).0)
+            .fold(f64::INFINITY, f64::min)
+    };
+    to(a, b).min(to(b, a))
 }
 
 fn segments_cross(p: Vec2, q: Vec2, r: Vec2, s: Vec2) -> bool {
@@ -46,9 +29,9 @@ fn segments_cross(p: Vec2, q: Vec2, r: Vec2, s: Vec2) -> bool {
 }
 
 /// Whether the rectangle's outline, sampled every 10 cm, lies in free road cells.
-pub(super) fn on_road(cm: &Costmap, corners: &[Vec2; 4]) -> bool {
-    (0..4).all(|i| {
-        let (a, b) = (corners[i], corners[(i + 1) % 4]);
+pub(super) fn on_road(cm: &Costmap, corners: &[Vec2]) -> bool {
+    (0..corners.len()).all(|i| {
+        let (a, b) = (corners[i], corners[(i + 1) % corners.len()]);
         let n = (a.dist(b) / 0.1).ceil().max(1.0) as usize;
         (0..=n).all(|k| {
             let p = a + (b - a) * (k as f64 / n as f64);

@@ -17,7 +17,7 @@ use crate::nav::{LocalPlannerKind, NavParams, Navigator, Odometry};
 use crate::scenario::commonroad::road::{block_static_obstacles, centre_line, lane_ahead, lane_route, road_costmap};
 use crate::scenario::commonroad::solution::KsSolutionState;
 use crate::scenario::commonroad::vehicle::{CrVehicle, KsState};
-use crate::scenario::commonroad::{CrScenario, EgoState, GoalPosition, PlanningProblem};
+use crate::scenario::commonroad::{CrScenario, CrShape, EgoState, GoalPosition, PlanningProblem};
 use crate::teb::TebParams;
 use crate::vehicle::{Footprint, Kinematics};
 use serde::Serialize;
@@ -26,8 +26,8 @@ use std::time::Instant;
 mod check;
 mod perceive;
 
-use check::{on_road, polygon_gap, rect};
-use perceive::{outline_at, perceive};
+use check::{on_road, polygon_gap};
+use perceive::perceive;
 
 /// How the other road users' motion is predicted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
@@ -282,10 +282,16 @@ pub fn drive(sc: &CrScenario, pp: &PlanningProblem, o: &CrOptions) -> ProblemRun
     if nav.set_goal(d.goal).is_err() {
         return run;
     }
-    if !d.blocked {
-        nav.set_route(d.route.clone(), init.time_step as f64 * sc.dt);
+    let Drive {
+        route,
+        blocked,
+        goal,
+        last_step,
+        positional,
+    } = d;
+    if !blocked {
+        nav.set_route(route, init.time_step as f64 * sc.dt);
     }
-    let (goal, last_step, positional) = (d.goal, d.last_step, d.positional);
     let steer0 = if init.velocity.abs() > 0.1 {
         (v.wheelbase() * init.yaw_rate / init.velocity)
             .atan()
@@ -320,16 +326,10 @@ pub fn drive(sc: &CrScenario, pp: &PlanningProblem, o: &CrOptions) -> ProblemRun
         let t0 = Instant::now();
         let cmd = nav.update(t, &odom, &obstacles);
         run.plan_ms.push(t0.elapsed().as_secs_f64() * 1e3);
-        let mut v_cmd = cmd.v;
-        if positional {
-            if let Some(w) = pp.goals.first().and_then(|g| g.time_step) {
-                let left_s = ((w.start + w.end) as f64 * 0.5 - step as f64) * sc.dt;
-                let left_m = route_left(nav.route(), odom.pose.pos(), goal.pos());
-                if left_s > sc.dt {
-                    v_cmd = v_cmd.min(left_m / left_s);
-                }
-            }
-        }
+        let v_cmd = match time_to_arrival(sc, pp, step, positional) {
+            Some(left_s) => cmd.v.min(route_left(nav.route(), odom.pose.pos(), goal.pos()) / left_s),
+            None => cmd.v,
+        };
         let steer = cmd.steering.unwrap_or_else(|| {
             if cmd.v.abs() > 1e-3 {
                 (v.wheelbase() * cmd.omega / cmd.v).atan()
@@ -374,10 +374,16 @@ fn collided(
     min_clearance: &mut Option<f64>,
 ) -> Option<CrStatus> {
     let step = s.time_step;
-    let ego = rect(Vec2::new(s.x, s.y), s.orientation, v.length, v.width);
+    let ego = CrShape::Rectangle {
+        length: v.length,
+        width: v.width,
+        center: Vec2::default(),
+        orientation: 0.0,
+    }
+    .placed(Vec2::new(s.x, s.y), s.orientation, 0.0);
     for ob in sc.obstacles.iter().filter(|x| x.kind != "roadBoundary") {
         let Some(st) = ob.state_at(step) else { continue };
-        let d = polygon_gap(&ego, &outline_at(ob, st.position, st.orientation, 0.0));
+        let d = polygon_gap(&ego, &ob.shape.placed(st.position, st.orientation, 0.0));
         *min_clearance = Some(min_clearance.map_or(d, |m: f64| m.min(d)));
         if d <= 0.0 {
             return Some(CrStatus::Collision { step, obstacle: ob.id });
@@ -387,6 +393,14 @@ fn collided(
         return Some(CrStatus::OffRoad { step });
     }
     None
+}
+
+/// The arrival governor's time (s) left at `step` until the middle of the goal's time window,
+/// when the goal has a position and a window more than a step away.
+fn time_to_arrival(sc: &CrScenario, pp: &PlanningProblem, step: i64, positional: bool) -> Option<f64> {
+    let w = pp.goals.first().and_then(|g| g.time_step).filter(|_| positional)?;
+    let left_s = ((w.start + w.end) as f64 * 0.5 - step as f64) * sc.dt;
+    (left_s > sc.dt).then_some(left_s)
 }
 
 /// Length (m) of the route from `at` to `goal` (the straight line without a route).

@@ -5,23 +5,7 @@
 use super::CrPrediction;
 use crate::geom::Vec2;
 use crate::obstacle::{ObstacleMotion, PredictedObstacle, Shape};
-use crate::scenario::commonroad::{CrObstacle, CrScenario, CrShape, Role};
-
-/// An obstacle's outline at its state `s` (m), grown by the state's position uncertainty.
-pub(super) fn outline_at(o: &CrObstacle, pos: Vec2, psi: f64, grow: f64) -> Vec<Vec2> {
-    let (sn, cs) = psi.sin_cos();
-    let c = o.shape.center();
-    o.shape
-        .outline()
-        .iter()
-        .map(|&v| {
-            let r = v - c;
-            let n = r.norm();
-            let r = if n > 1e-9 { r * ((n + grow) / n) } else { r };
-            pos + Vec2::new(cs * r.x - sn * r.y, sn * r.x + cs * r.y)
-        })
-        .collect()
-}
+use crate::scenario::commonroad::{CrScenario, CrShape, Role};
 
 /// The circles (offset along the length (m), radius (m)) that cover a shape of the obstacle frame.
 fn cover(shape: &CrShape) -> Vec<(Vec2, f64)> {
@@ -53,7 +37,7 @@ pub(super) fn perceive(sc: &CrScenario, step: i64, prediction: CrPrediction) -> 
         }
         let Some(now) = o.state_at(step) else { continue };
         if o.role == Role::Static {
-            let poly = outline_at(o, now.position, now.orientation, now.position_spread);
+            let poly = o.shape.placed(now.position, now.orientation, now.position_spread);
             let vertices = poly.iter().map(|&p| p - now.position).collect();
             out.push(PredictedObstacle::fixed(Shape::Polygon { vertices }, now.position));
             continue;
@@ -62,11 +46,7 @@ pub(super) fn perceive(sc: &CrScenario, step: i64, prediction: CrPrediction) -> 
         for (off, r) in cover(&o.shape) {
             let grow = now.position_spread + off.norm() * now.orientation_spread.sin();
             let shape = Shape::Circle { radius: r + grow };
-            let at = |p: Vec2, psi: f64| {
-                let (s, c) = psi.sin_cos();
-                let q = off + c0;
-                p + Vec2::new(c * q.x - s * q.y, s * q.x + c * q.y)
-            };
+            let at = |p: Vec2, psi: f64| p + (off + c0).rotated(psi);
             let motion = match prediction {
                 CrPrediction::Recorded => ObstacleMotion::Samples {
                     samples: o
