@@ -224,6 +224,7 @@ pub fn run(a: Args) -> Outcome {
     let prediction_entries = prediction_section(&a.out)?;
     let crowd_entries = crowd_section(&a.out)?;
     let commonroad_entries = commonroad_section(&a.out)?;
+    let ros2_entries = crate::demo_ros2::ros2_section(&a.out)?;
     let rows = navband::report::paper_report::write_report(&a.out.join("paper"), 200, &mut |_| {})?;
     outln!();
     outln!("Table 2 (homotopy planner, 200 warm cycles from the fixed start; the paper's figures in brackets)");
@@ -252,6 +253,7 @@ pub fn run(a: Args) -> Outcome {
             "CommonRoad traffic (../shared/data/commonroad)".to_string(),
             commonroad_entries,
         ),
+        ("ROS 2 node on the wire (Cyclone DDS peer)".to_string(), ros2_entries),
         (
             "Table 2 (open loop, warm-started)".to_string(),
             std::iter::once(Entry {

@@ -28,6 +28,7 @@ mod cmd_predict;
 mod cmd_run;
 mod cmd_schema;
 mod cmd_track;
+mod demo_ros2;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -268,6 +268,9 @@ pub fn crowd<'py>(
         deadline_ms,
         replays,
     };
-    let report = py.detach(|| run_crowd(&file, &spec, &out, &|| {})).map_err(bad_input)?;
+    // The error becomes its message inside the detached closure: no large value crosses back.
+    let report = py
+        .detach(|| run_crowd(&file, &spec, &out, &|| {}).map_err(|e| e.to_string()))
+        .map_err(bad_input)?;
     conv::to_py(py, &report)
 }

@@ -171,6 +171,9 @@ impl Track {
     }
 }
 
+/// Predicted positions (steps, 2) (m) and their covariances (steps, 2, 2) (m²).
+type Prediction<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray3<f64>>);
+
 /// Predicts `steps` positions after the last row of `history`, an (N, 2) array of positions (m)
 /// sampled every `period_s` (s), with `model` (cvm, kf-cv, kf-ca, acv). Returns (positions
 /// (steps, 2) in m, covariances (steps, 2, 2) in m², zero for cvm).
@@ -182,7 +185,7 @@ pub fn predict<'py>(
     model: &str,
     period_s: f64,
     steps: usize,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray3<f64>>)> {
+) -> PyResult<Prediction<'py>> {
     use navband::track::predict::{Cov2, Predictor};
     let p = Predictor::named(model).map_err(|e| bad_input(format!("model: {e}")))?;
     if !(period_s > 0.0 && period_s.is_finite()) {

@@ -9,11 +9,11 @@ use super::world::TrueObstacle;
 use crate::geom::Vec2;
 use crate::map::{Costmap, GridInfo};
 use crate::obstacle::extract::ExtractParams;
+use crate::obstacle::ObstacleMotion;
 use crate::obstacle::PredictedObstacle;
-use crate::obstacle::{ObstacleMotion, Shape};
 use crate::scenario::file::{PerceptionKind, SimSpec};
 use crate::sim::sensor::{CentroidSensor, CostmapSensor};
-use crate::track::perception::{CostmapPerception, PerceivedShape};
+use crate::track::perception::{CostmapPerception, PerceivedObstacle};
 use crate::track::{Tracker, TrackerParams};
 
 /// Cell side of the perception costmap (m).
@@ -109,24 +109,8 @@ impl Perceiver {
                 let scan = sensor.scan(base, &circles);
                 perception
                     .update(dt, &scan)
-                    .into_iter()
-                    .map(|po| match po.shape {
-                        PerceivedShape::Circle(_, r) => {
-                            let shape = Shape::Circle { radius: r };
-                            match po.motion {
-                                ObstacleMotion::Static { position } => PredictedObstacle::fixed(shape, position),
-                                ObstacleMotion::ConstantAcceleration { position, velocity, .. } => {
-                                    PredictedObstacle::moving(shape, cv(position, velocity))
-                                }
-                                m => PredictedObstacle::moving(shape, m),
-                            }
-                        }
-                        PerceivedShape::Polygon(v) => {
-                            let c = v.iter().fold(Vec2::default(), |a, &p| a + p) * (1.0 / v.len().max(1) as f64);
-                            let vertices = v.iter().map(|&p| p - c).collect();
-                            PredictedObstacle::fixed(Shape::Polygon { vertices }, c)
-                        }
-                    })
+                    .iter()
+                    .map(PerceivedObstacle::predicted)
                     .collect()
             }
         }

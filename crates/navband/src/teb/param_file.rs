@@ -81,6 +81,19 @@ impl TebParams {
         )
     }
 
+    /// The motion model these parameters describe, as teb reads them: car-like when
+    /// min_turning_radius > 0 (m) (with wheelbase (m)), differential drive otherwise.
+    pub fn kinematics(&self) -> crate::vehicle::Kinematics {
+        if self.robot.min_turning_radius > 0.0 {
+            crate::vehicle::Kinematics::CarLike {
+                min_turning_radius: self.robot.min_turning_radius,
+                wheelbase: self.robot.wheelbase,
+            }
+        } else {
+            crate::vehicle::Kinematics::DiffDrive
+        }
+    }
+
     /// Every number finite; every weight (`weight_*`) and tolerance (`*_tolerance`) >= 0.
     fn validate_all_finite(&self, source_name: &str) -> Result<(), TebParamError> {
         let (Ok(now), Ok(base)) = (serde_json::to_value(self), serde_json::to_value(Self::default())) else {

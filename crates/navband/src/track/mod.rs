@@ -6,6 +6,7 @@ mod assign;
 pub mod kalman;
 pub mod perception;
 pub mod predict;
+pub mod scan;
 mod tracker;
 
 pub use assign::Assignment;

@@ -6,7 +6,7 @@ use super::{Detection, Tracker, TrackerParams};
 use crate::geom::Vec2;
 use crate::map::Costmap;
 use crate::obstacle::extract::{extract, Cluster, ExtractParams};
-use crate::obstacle::ObstacleMotion;
+use crate::obstacle::{ObstacleMotion, PredictedObstacle, Shape};
 
 /// The shape of a perceived obstacle.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,6 +26,31 @@ pub struct PerceivedObstacle {
     pub motion: ObstacleMotion,
     /// The track behind it, if any.
     pub track_id: Option<u64>,
+}
+
+impl PerceivedObstacle {
+    /// The obstacle as the planners take it: a tracked circle moving at its tracked velocity (a
+    /// track's noisy acceleration, extrapolated over a 20 s band, would move it metres off), a
+    /// polygon fixed where it is (its vertices about their mean).
+    pub fn predicted(&self) -> PredictedObstacle {
+        match &self.shape {
+            PerceivedShape::Circle(_, r) => {
+                let shape = Shape::Circle { radius: *r };
+                match self.motion.clone() {
+                    ObstacleMotion::Static { position } => PredictedObstacle::fixed(shape, position),
+                    ObstacleMotion::ConstantAcceleration { position, velocity, .. } => {
+                        PredictedObstacle::moving(shape, ObstacleMotion::ConstantVelocity { position, velocity })
+                    }
+                    m => PredictedObstacle::moving(shape, m),
+                }
+            }
+            PerceivedShape::Polygon(v) => {
+                let c = v.iter().fold(Vec2::default(), |a, &p| a + p) * (1.0 / v.len().max(1) as f64);
+                let vertices = v.iter().map(|&p| p - c).collect();
+                PredictedObstacle::fixed(Shape::Polygon { vertices }, c)
+            }
+        }
+    }
 }
 
 /// Costmap-based perception with its tracker.
