@@ -190,6 +190,17 @@ class ObstacleArrayMsg(IdlStruct, typename=ros("costmap_converter_msgs", "Obstac
     obstacles: sequence[ObstacleMsg] = field(default_factory=list)
 
 
+def qos_reliable():
+    return Qos(Policy.Reliability.Reliable(duration(milliseconds=100)), Policy.Durability.Volatile,
+               Policy.History.KeepLast(10))
+
+
+def qos_latched():
+    """As map_server publishes the map: reliable, transient local, the last one kept."""
+    return Qos(Policy.Reliability.Reliable(duration(milliseconds=100)), Policy.Durability.TransientLocal,
+               Policy.History.KeepLast(1))
+
+
 def stamp(t):
     sec = math.floor(t)
     return Time(sec=int(sec), nanosec=min(int(round((t - sec) * 1e9)), 999_999_999))
@@ -337,11 +348,7 @@ def main():
 
     if args.hostile:
         dp = DomainParticipant(args.domain)
-        reliable = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)), Policy.Durability.Volatile,
-                       Policy.History.KeepLast(10))
-        latched = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)), Policy.Durability.TransientLocal,
-                      Policy.History.KeepLast(1))
-        print(json.dumps(hostile(args, dp, reliable, latched)))
+        print(json.dumps(hostile(args, dp, qos_reliable(), qos_latched())))
         return 0
     with open(args.scenario, "rb") as f:
         sc = tomllib.load(f)
@@ -355,10 +362,7 @@ def main():
     robot_radius = 0.0  # paper scenarios: a point robot
 
     dp = DomainParticipant(args.domain)
-    reliable = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)), Policy.Durability.Volatile,
-                   Policy.History.KeepLast(10))
-    latched = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)), Policy.Durability.TransientLocal,
-                  Policy.History.KeepLast(1))
+    reliable, latched = qos_reliable(), qos_latched()
     w_map = DataWriter(dp, Topic(dp, "rt/map", OccupancyGrid), qos=latched)
     w_odom = DataWriter(dp, Topic(dp, "rt/odom", Odometry), qos=reliable)
     w_obst = DataWriter(dp, Topic(dp, "rt/obstacles", ObstacleArrayMsg), qos=reliable)

@@ -3,8 +3,8 @@
 
 use crate::Outcome;
 use anyhow::Context;
+use navband::report::words::count;
 use navband::sim::batch::{self, Job};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -16,17 +16,13 @@ pub struct Args {
     /// Number of random scenarios (see `navband::sim::random` for the generator).
     #[arg(long)]
     random: Option<u64>,
-    /// Seed of the random scenarios.
+    /// Seed of the random scenarios (each scenario's sensor seed follows from it).
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Generator of the random scenarios: `mixed` (navband::sim::random) or `patterns`
     /// (streams, head-on, overtaking, random walkers, bouncers: navband::sim::patterns).
     #[arg(long, default_value = "mixed", value_parser = ["mixed", "patterns"])]
     generator: String,
-    /// Override every scenario's perception: ground_truth, centroids (noisy centroids through
-    /// the Kalman tracker) or costmap (a costmap scan through extraction and tracking).
-    #[arg(long, value_parser = ["ground_truth", "centroids", "costmap"])]
-    perception: Option<String>,
     /// Worker threads (0: one per core).
     #[arg(long, default_value_t = 0)]
     jobs: usize,
@@ -39,10 +35,12 @@ pub struct Args {
     /// Also write every scenario (not only the failing ones) into OUT/scenarios/.
     #[arg(long)]
     keep_all: bool,
-    /// Override every scenario's compute deadline per cycle (ms) (a long one makes runs
-    /// reproducible on a loaded machine).
-    #[arg(long)]
-    deadline_ms: Option<f64>,
+    /// Applied to every scenario.
+    #[command(flatten)]
+    params: crate::cli_scenario::ParamFlags,
+    /// Applied to every scenario.
+    #[command(flatten)]
+    sim: crate::cli_scenario::SimFlags,
 }
 
 /// Runs the subcommand; exit code 1 when a run collided or a scenario was rejected.
@@ -56,25 +54,14 @@ pub fn run(a: Args) -> Outcome {
         }
         _ => anyhow::bail!("give either a folder of scenarios or --random N"),
     };
-    if let Some(p) = &a.perception {
-        batch::set_perception(
-            &mut jobs,
-            p.parse().map_err(anyhow::Error::msg).context("--perception")?,
-        );
+    for (i, (sc, _)) in jobs.iter_mut().enumerate() {
+        a.params.apply(sc, i == 0)?;
     }
-    if let Some(d) = a.deadline_ms {
-        batch::set_deadline(&mut jobs, d).context("--deadline-ms")?;
-    }
-    let bar = if std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(jobs.len() as u64);
-        b.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, eta {eta}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        b
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    batch::apply_overrides(&mut jobs, &a.sim.overrides(None)?)?;
+    let bar = crate::cli_progress::bar(
+        jobs.len() as u64,
+        "{bar:40} {pos}/{len} runs, {elapsed} elapsed, eta {eta}",
+    );
     let metrics = batch::run_all(&jobs, a.jobs, &|| bar.inc(1));
     bar.finish_and_clear();
     let summary = batch::summarize(&metrics);
@@ -83,14 +70,14 @@ pub fn run(a: Args) -> Outcome {
         outln!("{}", serde_json::to_string(&summary)?);
     } else {
         outln!(
-            "{} runs: {} reached the goal, {} collisions, {} safe stops; cycle p99 {:.2} ms, {} deadline misses, {} deadline stops; failed: {}",
-            summary.runs,
+            "{}: {} reached the goal, {}, {}; cycle p99 {:.2} ms, {}, {}; failed: {}",
+            count(summary.runs, "run", "runs"),
             summary.reached_goal,
-            summary.collisions,
-            summary.safe_stops,
+            count(summary.collisions, "collision", "collisions"),
+            count(summary.safe_stops, "safe stop", "safe stops"),
             summary.cycle_ms_p99,
-            summary.deadline_misses,
-            summary.deadline_stops,
+            count(summary.deadline_misses, "deadline miss", "deadline misses"),
+            count(summary.deadline_stops, "deadline stop", "deadline stops"),
             summary.failed_list()
         );
         outln!("summary: {}", a.out.join("summary.json").display());

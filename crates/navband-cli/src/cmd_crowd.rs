@@ -5,7 +5,6 @@ use crate::Outcome;
 use anyhow::Context;
 use navband::report::crowd_report::{run_crowd, CrowdSpec};
 use navband::sim::crowd::Variant;
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -58,16 +57,7 @@ pub fn run(a: Args) -> Outcome {
         replays: a.replays,
     };
     let total = a.pairs * spec.variants.len() as u64;
-    let bar = if std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(total);
-        b.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, eta {eta}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        b
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    let bar = crate::cli_progress::bar(total, "{bar:40} {pos}/{len} runs, {elapsed} elapsed, eta {eta}");
     let r = run_crowd(&a.file, &spec, &a.out, &|| bar.inc(1))?;
     bar.finish_and_clear();
     if a.json {

@@ -11,8 +11,9 @@ use navband::eval::tracebacks::compare_tracebacks;
 use navband::global::{GlobalPlanner, GlobalPlannerParams, POT_HIGH};
 use navband::map::Costmap;
 use navband::report::filter_plot::figure;
-use navband::report::index::{index_html, Entry};
+use navband::report::index::{index_html, Entry, SummaryRow};
 use navband::report::svg::comparison_svg;
+use navband::report::words::count;
 use navband::scenario::parking;
 use navband::track::Formulation;
 use std::path::PathBuf;
@@ -152,6 +153,7 @@ pub fn run(a: Args) -> Outcome {
     }
     outln!();
     outln!("the navigator on real maps (../shared/data; Nav2's TurtleBot3 sandbox, homotopy TEB at 10 Hz)");
+    let mut summary: Vec<SummaryRow> = runs.iter().map(SummaryRow::of).collect();
     let mut map_entries = Vec::new();
     for file in ["scenarios/tb3-sandbox.toml", "scenarios/tb3-sandbox-fits.toml"] {
         let path = PathBuf::from(file);
@@ -162,6 +164,7 @@ pub fn run(a: Args) -> Outcome {
         match navband::report::paper_report::drive_on_map(&a.out, &path)? {
             None => outln!("{file}: skipped: its map is not there (../shared/data absent)"),
             Some(m) => {
+                summary.push(SummaryRow::of(&m));
                 outln!(
                     "{:<28} {:>9} {:>10} {:>13.3}  {}",
                     m.scenario,
@@ -208,11 +211,11 @@ pub fn run(a: Args) -> Outcome {
         batch_entries.push(Entry {
             title: label.clone(),
             summary: format!(
-                "{} of {} reached the goal, {} collisions, {} safe stops; failed: {}",
+                "{} of {} reached the goal, {}, {}; failed: {}",
                 s.reached_goal,
                 s.runs,
-                s.collisions,
-                s.safe_stops,
+                count(s.collisions, "collision", "collisions"),
+                count(s.safe_stops, "safe stop", "safe stops"),
                 s.failed_list()
             ),
             links: ["summary.json", "runs.json"]
@@ -233,7 +236,12 @@ pub fn run(a: Args) -> Outcome {
         .iter()
         .map(|r| Entry {
             title: r.scenario.clone(),
-            summary: format!("{} classes, {} states, {:.2} s", r.classes, r.states, r.duration_s),
+            summary: format!(
+                "{}, {} states, {:.2} s",
+                count(r.classes, "class", "classes"),
+                r.states,
+                r.duration_s
+            ),
             links: vec![
                 ("Fig. 5".into(), format!("paper/{}-fig5.svg", r.scenario)),
                 ("x-y-t".into(), format!("paper/{}-xyt.svg", r.scenario)),
@@ -280,7 +288,7 @@ pub fn run(a: Args) -> Outcome {
     let index = a.out.join("index.html");
     write_out(
         &index,
-        index_html("navband: the paper's experiments", &sections).as_bytes(),
+        index_html("navband: the paper's experiments", &summary, &sections, &a.out).as_bytes(),
     )?;
     outln!();
     outln!("open {}", index.display());

@@ -2,9 +2,8 @@
 //! and without it.
 
 use crate::Outcome;
-use navband::eval::density::{density_stats, BEND_CURVATURE};
+use navband::eval::density::{compare, DensityStats, BEND_CURVATURE};
 use navband::scenario::file::Scenario;
-use navband::teb::TebPlanner;
 use serde_json::json;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -25,21 +24,10 @@ pub struct Args {
 /// Runs the subcommand.
 pub fn run(a: Args) -> Outcome {
     let sc = Scenario::load(&a.scenario)?;
-    let obstacles = sc.frozen_obstacles();
-    let field = sc.distance_field(&a.scenario)?;
-    let vias = sc.via_point_list();
-    let req = sc.request(&obstacles, field.as_ref(), &vias);
-    let mut rows = Vec::new();
-    for density in [false, true] {
-        let mut params = sc.planner.clone();
-        params.navband.trajectory_density = density;
-        let mut planner = TebPlanner::new(params)?;
-        let mut plan = planner.plan(&req);
-        for _ in 1..a.cycles.max(1) {
-            plan = planner.plan(&req);
-        }
-        rows.push((density, plan.status.as_str(), density_stats(&plan.band)));
-    }
+    let rows: Vec<(bool, &str, DensityStats)> = compare(&sc, &a.scenario, a.cycles)?
+        .into_iter()
+        .map(|r| (r.trajectory_density, r.status, r.stats))
+        .collect();
     if a.json {
         let v: Vec<_> = rows
             .iter()

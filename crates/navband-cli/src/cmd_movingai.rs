@@ -2,7 +2,7 @@
 
 use crate::Outcome;
 use clap::ValueEnum;
-use navband::eval::movingai::{evaluate, OctileSearch};
+use navband::eval::movingai::{evaluate_observed, OctileSearch};
 use navband::map::movingai::load_scen;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -39,7 +39,13 @@ pub fn run(a: Args) -> Outcome {
         SearchKind::Jps => OctileSearch::Jps,
         SearchKind::Astar => OctileSearch::AStar,
     };
-    let r = evaluate(&q, search)?;
+    // Progress on a terminal; nothing when stderr is piped.
+    let bar = crate::cli_progress::bar(
+        q.len() as u64,
+        "{bar:40} {pos}/{len} queries, {elapsed} elapsed, eta {eta}",
+    );
+    let r = evaluate_observed(&q, search, &mut || bar.inc(1))?;
+    bar.finish_and_clear();
     if a.json {
         outln!("{}", serde_json::to_string(&r)?);
     } else {

@@ -18,16 +18,12 @@ use std::process::ExitCode;
 pub struct Args {
     /// Scenario file (TOML), e.g. scenarios/test-optim.toml.
     scenario: PathBuf,
-    /// Planning cycles, each warm-started from the previous band.
-    #[arg(long, default_value_t = 10)]
+    /// Planning cycles, each warm-started from the previous band (20, as teb's test_optim_node
+    /// runs it in the README's tour).
+    #[arg(long, default_value_t = 20)]
     cycles: usize,
-    /// teb_local_planner parameter YAML applied over the scenario's parameters.
-    #[arg(long)]
-    params: Option<PathBuf>,
-    /// Accept names in --params that neither navband nor teb_local_planner has (with a warning)
-    /// instead of refusing them.
-    #[arg(long)]
-    allow_unknown: bool,
+    #[command(flatten)]
+    params: crate::cli_scenario::ParamFlags,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
@@ -60,27 +56,7 @@ pub enum PlannerKind {
 /// Runs the subcommand; exit code 1 when the final plan is not feasible.
 pub fn run(a: Args) -> Outcome {
     let mut sc = Scenario::load(&a.scenario)?;
-    let mut unknown = Vec::new();
-    if let Some(f) = &a.params {
-        let text = navband::fsio::read_text(f)?;
-        let applied = sc.apply_teb_yaml(&f.display().to_string(), &text, a.allow_unknown)?;
-        if !applied.ignored.is_empty() {
-            eprintln!(
-                "navband: {}: {} parameter(s) not used by navband: {}",
-                f.display(),
-                applied.ignored.len(),
-                applied.ignored.join(", ")
-            );
-        }
-        if let Some(fp) = &applied.footprint {
-            eprintln!(
-                "navband: {}: footprint_model {} replaces the scenario's footprint",
-                f.display(),
-                serde_json::to_string(fp)?
-            );
-        }
-        unknown = applied.ignored;
-    }
+    let unknown = a.params.apply(&mut sc, true)?;
     let mut params = sc.planner.clone();
     anyhow::ensure!(
         (1..=MAX_CYCLES).contains(&a.cycles),
@@ -147,11 +123,11 @@ pub fn run(a: Args) -> Outcome {
         outln!("{out}");
     } else {
         outln!(
-            "{}: {} ({}), {} class(es), {} poses, {:.2} s, clearance {:.3} m (predicted {:.3} m), max speed {:.3} m/s, limit violation {:.4}, cycle median {:.2} ms",
+            "{}: {} ({}), {}, {} poses, {:.2} s, clearance {:.3} m (predicted {:.3} m), max speed {:.3} m/s, limit violation {:.4}, cycle median {:.2} ms",
             sc.name,
             plan.status.as_str(),
             reason.as_deref().unwrap_or("limits and clearance hold"),
-            classes,
+            navband::report::words::count(classes, "class", "classes"),
             plan.band.len(),
             plan.band.duration(),
             fig.min_clearance_m,

@@ -1,6 +1,7 @@
 //! `navband run`: one scenario closed-loop, its metrics, log, figures and replay.
 
 use crate::Outcome;
+use navband::report::words::count;
 use navband::scenario::file::Scenario;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -16,24 +17,29 @@ pub struct Args {
     /// Also print metrics.json.
     #[arg(long)]
     json: bool,
-    /// Override the scenario's compute deadline per cycle (ms) (a long one makes the run
-    /// reproducible on a loaded machine or under a profiler).
+    #[command(flatten)]
+    params: crate::cli_scenario::ParamFlags,
+    #[command(flatten)]
+    sim: crate::cli_scenario::SimFlags,
+    /// Override the sensor noise seed (sim.seed).
     #[arg(long)]
-    deadline_ms: Option<f64>,
+    seed: Option<u64>,
 }
 
 /// Runs the subcommand; exit code 1 when the goal is not reached or a collision happened.
 pub fn run(a: Args) -> Outcome {
     let mut sc = Scenario::load(&a.scenario)?;
-    if let Some(d) = a.deadline_ms {
-        anyhow::ensure!(
-            d.is_finite() && d > 0.0,
-            "--deadline-ms: expected a positive number of milliseconds"
-        );
-        sc.sim.deadline_ms = d;
-    }
+    a.params.apply(&mut sc, true)?;
+    a.sim.overrides(a.seed)?.apply(&mut sc, &a.scenario)?;
     let cm = sc.costmap(&a.scenario)?;
-    let log = navband::sim::run(&sc, cm.as_ref()).map_err(|e| anyhow::anyhow!("{}: {e}", a.scenario.display()))?;
+    // Progress in simulated seconds on a terminal; nothing when stderr is piped.
+    let bar = crate::cli_progress::bar(
+        sc.sim.max_time_s.ceil() as u64,
+        "{bar:40} {pos}/{len} s simulated, {elapsed} elapsed",
+    );
+    let log = navband::sim::run_observed(&sc, cm.as_ref(), &mut |t| bar.set_position(t as u64))
+        .map_err(|e| anyhow::anyhow!("{}: {e}", a.scenario.display()))?;
+    bar.finish_and_clear();
     let out = a
         .out
         .unwrap_or_else(|| PathBuf::from("navband-out").join(navband::fsio::safe_file_name(&sc.name)));
@@ -49,17 +55,17 @@ pub fn run(a: Args) -> Outcome {
         outln!("{}", serde_json::to_string(m)?);
     } else {
         outln!(
-            "{}: {} — {}; min clearance {:.3} m, path {:.2} m, {} cycles (median {:.2} ms), {} deadline misses, {} deadline stops, {} safe stops",
+            "{}: {} — {}; min clearance {:.3} m, path {:.2} m, {} (median {:.2} ms), {}, {}, {}",
             m.scenario,
             m.outcome,
             m.reason,
             m.min_clearance_m,
             m.path_length_m,
-            m.cycles,
+            count(m.cycles, "cycle", "cycles"),
             m.cycle_ms.median,
-            m.deadline_misses,
-            m.deadline_stops,
-            m.safe_stops
+            count(m.deadline_misses, "deadline miss", "deadline misses"),
+            count(m.deadline_stops, "deadline stop", "deadline stops"),
+            count(m.safe_stops, "safe stop", "safe stops")
         );
         if let Some(w) = m.load_warning(sc.sim.deadline_ms) {
             eprintln!("navband: warning: {w}");

@@ -8,14 +8,21 @@ use std::process::ExitCode;
 /// Arguments of `navband schema`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Output file.
-    #[arg(long, default_value = "docs/scenario.schema.json")]
-    out: PathBuf,
+    /// Output file (the repository keeps it as docs/scenario.schema.json); without it the
+    /// schema goes to stdout.
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 /// Runs the subcommand.
 pub fn run(a: Args) -> Outcome {
-    write_out(&a.out, navband::scenario::file::json_schema().as_bytes())?;
-    outln!("wrote {}", a.out.display());
+    let schema = navband::scenario::file::json_schema();
+    match &a.out {
+        Some(out) => {
+            write_out(out, schema.as_bytes())?;
+            outln!("wrote {}", out.display());
+        }
+        None => outln!("{}", schema.trim_end_matches('\n')),
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -13,6 +13,8 @@ macro_rules! outln {
 }
 
 mod cli_map;
+mod cli_progress;
+mod cli_scenario;
 mod cmd_batch;
 mod cmd_commonroad;
 mod cmd_costmap;
@@ -77,8 +79,9 @@ enum Command {
     Schema(cmd_schema::Args),
     /// Write a built-in map as ROS map_server YAML + PGM.
     Maps(cmd_maps::Args),
-    /// The main job (also what runs with no subcommand): the paper's closed loops, Table 2, Fig. 1,
-    /// filter experiments, random batches and the ETH/UCY prediction benchmark.
+    /// The main job (what `cargo run --release` runs): the paper's closed loops and Table 2, Fig. 1,
+    /// the filter experiments, random batches, the navigator on the shared maps, ETH/UCY prediction
+    /// and crowds, CommonRoad, the ROS 2 node over DDS -> navband-out/index.html.
     Demo(cmd_demo::Args),
 }
 
@@ -103,7 +106,10 @@ fn main() -> ExitCode {
         Some(Command::Predict(a)) => cmd_predict::run(a),
         Some(Command::Crowd(a)) => cmd_crowd::run(a),
         Some(Command::Demo(a)) => cmd_demo::run(a),
-        None => cmd_demo::run(cmd_demo::Args::default()),
+        // `cargo run --release` in the repository is the main job; an installed binary run bare
+        // does not write a folder into wherever it was started: it says what it can do.
+        None if std::env::var_os("CARGO_MANIFEST_DIR").is_some() => cmd_demo::run(cmd_demo::Args::default()),
+        None => bare_usage(),
     };
     match result {
         Ok(code) => code,
@@ -114,6 +120,15 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+/// The usage, and how to run the main job.
+fn bare_usage() -> Outcome {
+    use clap::CommandFactory;
+    let mut cmd = Cli::command();
+    outln!("{}", cmd.render_help());
+    outln!("The main job (the paper's closed loops, Table 2, Fig. 1, the filter experiments, random batches, ETH/UCY, CommonRoad, the ROS 2 node over DDS) is `navband demo [--out navband-out]`; in the repository `cargo run --release` runs it.");
+    Ok(ExitCode::SUCCESS)
 }
 
 /// Whether `e` is a write to a pipe whose reader has closed it.

@@ -269,6 +269,29 @@ fn main_job_writes_the_figure() {
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("gradient") && out.contains("grid"));
     assert!(d.join("fig1-parking.svg").exists());
+    // The report page: the summary table first, every figure inline and decoded, nothing
+    // requested from outside the file.
+    let page = d.join("index.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.find("id=\"summary\"").unwrap() < html.find("<h2>Closed-loop runs</h2>").unwrap());
+    let Some(chrome) = common::chromium() else { return };
+    let (r, log) = common::selftest(&chrome, &page);
+    assert!(r["images"].as_u64() >= Some(5), "{r}");
+    assert_eq!(r["images"], r["decoded"], "an image did not decode: {r}");
+    assert!(r["rows"].as_u64() >= Some(5), "{r}");
+    assert_eq!(r["external"], 0, "{r}");
+    common::no_console_errors(&log);
+    let shots =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join(if std::env::var("NAVBAND_SCREENSHOTS").is_ok_and(|v| v == "1") {
+            "../../docs/img"
+        } else {
+            "../../target/screenshots"
+        });
+    common::screenshot(
+        &chrome,
+        &format!("file://{}", page.display()),
+        &shots.join("report.png"),
+    );
 }
 
 #[test]
@@ -589,4 +612,121 @@ fn commonroad_prints_the_documented_json_writes_the_solution_and_names_a_bad_ele
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("bad.xml:2: <lanelet>: an integer attribute id"), "{err}");
+}
+
+#[test]
+fn bare_navband_prints_usage_and_writes_nothing() {
+    let d = tmp("bare");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_navband"))
+        .current_dir(&d)
+        .env_remove("CARGO_MANIFEST_DIR")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("Usage:") && out.contains("navband demo"), "{out}");
+    assert_eq!(
+        std::fs::read_dir(&d).unwrap().count(),
+        0,
+        "a bare navband wrote into its folder"
+    );
+}
+
+#[test]
+fn schema_without_out_prints_the_shipped_schema() {
+    let o = navband(&["schema"]);
+    assert_eq!(o.status.code(), Some(0));
+    let shipped =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scenario.schema.json")).unwrap();
+    assert_eq!(String::from_utf8_lossy(&o.stdout), shipped);
+}
+
+#[test]
+fn run_takes_params_perception_seed_and_max_time() {
+    let d = tmp("run-flags");
+    let params = d.join("teb.yaml");
+    std::fs::write(&params, "TebLocalPlannerROS:\n  max_vel_x: 0.25\n").unwrap();
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-all.toml");
+    let out = d.join("out");
+    let o = navband(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--params",
+        params.to_str().unwrap(),
+        "--perception",
+        "centroids",
+        "--seed",
+        "3",
+        "--max-time",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    // Two simulated seconds are not enough at 0.25 m/s: a time-limit stop, exit 1.
+    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    let m = json(&o);
+    assert_eq!(m["stop"]["kind"], "time_limit", "{m}");
+    assert!(m["path_length_m"].as_f64().unwrap() <= 0.25 * 2.0 + 1e-6, "{m}");
+    common::refused(
+        &navband(&["run", scenario.to_str().unwrap(), "--max-time", "-1"]),
+        "--max-time",
+    );
+    common::refused(
+        &navband(&[
+            "batch",
+            "--random",
+            "2",
+            "--max-time",
+            "0",
+            "--out",
+            out.to_str().unwrap(),
+        ]),
+        "--max-time",
+    );
+}
+
+/// The fields a docs/json.md table lists under `heading`.
+fn documented_fields(heading: &str) -> std::collections::BTreeSet<String> {
+    let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/json.md")).unwrap();
+    let section = doc
+        .split(heading)
+        .nth(1)
+        .unwrap_or_else(|| panic!("docs/json.md lacks {heading}"));
+    let section = section.split("\n## ").next().unwrap_or("");
+    section
+        .lines()
+        .filter_map(|l| l.strip_prefix("| `"))
+        .filter_map(|l| l.split('`').next())
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn docs_json_names_exactly_the_fields_run_and_optimize_print() {
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-static.toml");
+    let out = tmp("json-doc");
+    let run = json(&navband(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]));
+    let keys = |v: &Value| {
+        v.as_object()
+            .unwrap()
+            .keys()
+            .cloned()
+            .collect::<std::collections::BTreeSet<_>>()
+    };
+    assert_eq!(keys(&run), documented_fields("## `navband run --json`"));
+    let opt = json(&navband(&[
+        "optimize",
+        scenario.to_str().unwrap(),
+        "--cycles",
+        "2",
+        "--json",
+    ]));
+    assert_eq!(keys(&opt), documented_fields("## `navband optimize --json`"));
 }

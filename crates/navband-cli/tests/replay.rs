@@ -4,24 +4,11 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn chromium() -> Option<PathBuf> {
-    let p = std::env::var_os("NAVBAND_CHROMIUM")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| "/usr/bin/chromium".into());
-    if p.exists() {
-        return Some(p);
-    }
-    assert!(
-        std::env::var("CI").as_deref() != Ok("true"),
-        "chromium missing under CI: .ci/run installs Debian's chromium"
-    );
-    eprintln!("skipping: no chromium at {} (set NAVBAND_CHROMIUM)", p.display());
-    None
-}
+mod common;
 
 #[test]
 fn the_replay_plays_in_headless_chromium() {
-    let Some(chrome) = chromium() else { return };
+    let Some(chrome) = common::chromium() else { return };
     let d = std::env::temp_dir().join(format!("navband-replay-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     let sc = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-all.toml");
@@ -31,39 +18,7 @@ fn the_replay_plays_in_headless_chromium() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let page = d.join("replay.html");
-    let profile = d.join("chromium-profile");
-    let o = Command::new(chrome)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--enable-logging=stderr",
-            "--v=0",
-            "--virtual-time-budget=5000",
-            &format!("--user-data-dir={}", profile.display()),
-            "--dump-dom",
-            &format!("file://{}#selftest", page.display()),
-        ])
-        .output()
-        .unwrap();
-    let dom = String::from_utf8_lossy(&o.stdout);
-    let log = String::from_utf8_lossy(&o.stderr);
-    let start = dom
-        .find("<pre id=\"selftest\">")
-        .expect("the page has its self-test output")
-        + 19;
-    let end = start + dom[start..].find("</pre>").unwrap();
-    let result: serde_json::Value = serde_json::from_str(&dom[start..end]).unwrap_or_else(|e| {
-        panic!(
-            "self-test output is not JSON ({e}): {:?}\nchromium: {log}",
-            &dom[start..end]
-        )
-    });
+    let (result, log) = common::selftest(&chrome, &page);
     let frames = result["frames"].as_u64().unwrap();
     assert!(frames > 100, "{frames} frames for a ~21 s run at 10 Hz");
     let steps = result["steps"].as_array().unwrap();
@@ -82,10 +37,31 @@ fn the_replay_plays_in_headless_chromium() {
         assert_eq!(rgb, vec![26, 150, 65], "{s}");
     }
     assert_ne!(steps[0]["label"], steps[2]["label"]);
-    for line in log.lines().filter(|l| l.contains("CONSOLE")) {
-        assert!(
-            !line.contains("Uncaught") && !line.to_lowercase().contains("error"),
-            "console error: {line}"
+    // Space plays and pauses, play at the end starts again, four playback speeds.
+    let c = &result["controls"];
+    assert_eq!(c["space_plays"], true, "{c}");
+    assert_eq!(c["space_pauses"], true, "{c}");
+    assert_eq!(c["restarts_at_end"], true, "{c}");
+    assert_eq!(c["speeds"], 4, "{c}");
+    common::no_console_errors(&log);
+    // Screenshots at the start, the middle and the end (docs/img/ keeps the committed ones:
+    // NAVBAND_SCREENSHOTS=1 writes them there).
+    let shots = screenshot_dir();
+    for (name, at) in [("replay-start", 0.0), ("replay-middle", 0.5), ("replay-end", 1.0)] {
+        common::screenshot(
+            &chrome,
+            &format!("file://{}#at={at}", page.display()),
+            &shots.join(format!("{name}.png")),
         );
+    }
+}
+
+/// Where the screenshots go: docs/img with NAVBAND_SCREENSHOTS=1, else the target folder.
+fn screenshot_dir() -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    if std::env::var("NAVBAND_SCREENSHOTS").is_ok_and(|v| v == "1") {
+        root.join("docs/img")
+    } else {
+        root.join("target/screenshots")
     }
 }

@@ -6,30 +6,13 @@ use crate::msg::{ColorRgba, Header, Marker, MarkerArray, Point, Time, Vector3};
 use navband::obstacle::PredictedObstacle;
 use navband::teb::LocalPlan;
 
-const GREEN: ColorRgba = ColorRgba {
-    r: 0.1,
-    g: 0.8,
-    b: 0.2,
-    a: 1.0,
-};
-const GREY: ColorRgba = ColorRgba {
-    r: 0.6,
-    g: 0.6,
-    b: 0.6,
-    a: 0.8,
-};
-const RED: ColorRgba = ColorRgba {
-    r: 0.9,
-    g: 0.2,
-    b: 0.1,
-    a: 0.8,
-};
-const ORANGE: ColorRgba = ColorRgba {
-    r: 1.0,
-    g: 0.6,
-    b: 0.0,
-    a: 0.6,
-};
+const fn rgba(r: f32, g: f32, b: f32, a: f32) -> ColorRgba {
+    ColorRgba { r, g, b, a }
+}
+const GREEN: ColorRgba = rgba(0.1, 0.8, 0.2, 1.0);
+const GREY: ColorRgba = rgba(0.6, 0.6, 0.6, 0.8);
+const RED: ColorRgba = rgba(0.9, 0.2, 0.1, 0.8);
+const ORANGE: ColorRgba = rgba(1.0, 0.6, 0.0, 0.6);
 
 fn header(frame: &str) -> Header {
     Header {

@@ -9,7 +9,7 @@ use crate::bridge::{Bridge, Output};
 use crate::msg::{self, RosMessage};
 use crate::params::ObstacleSource;
 use ros2_client::{
-    qos::{Durability, History, WhenFull},
+    qos::{Durability, History},
     Context, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher, QosProfile, Subscription,
 };
 use rustdds::mio1::{Events, Interest, Poll, Token};
@@ -66,18 +66,10 @@ fn sensor_qos() -> QosProfile {
         .history(History::KeepLast { depth: 5 })
 }
 
-/// The map as map_server publishes it: reliable, transient local, the last one kept.
-fn map_qos() -> QosProfile {
-    QosProfile::subscription_default()
-        .reliability_reliable(WhenFull::DEFAULT)
-        .durability(Durability::TransientLocal)
-        .history(History::KeepLast { depth: 1 })
-}
-
-/// The route out: reliable, transient local, the last one kept for late subscribers.
+/// Reliable, transient local, the last one kept: the map as map_server publishes it, and the
+/// route out, which a late subscriber still gets.
 fn latched_qos() -> QosProfile {
     QosProfile::publisher_default()
-        .reliability_reliable(WhenFull::DEFAULT)
         .durability(Durability::TransientLocal)
         .history(History::KeepLast { depth: 1 })
 }
@@ -85,7 +77,6 @@ fn latched_qos() -> QosProfile {
 /// Goals and outputs: reliable, volatile (rviz and Nav2 defaults).
 fn reliable_qos() -> QosProfile {
     QosProfile::publisher_default()
-        .reliability_reliable(WhenFull::DEFAULT)
         .durability(Durability::Volatile)
         .history(History::KeepLast { depth: 10 })
 }
@@ -227,7 +218,7 @@ pub fn run(mut bridge: Bridge, opts: &WireOptions) -> Result<(), WireError> {
     let mut goal = w.subscribe::<msg::PoseStamped>("goal_topic", &p.goal_topic, &reliable_qos())?;
     let mut map = match p.map_topic.is_empty() {
         true => None,
-        false => Some(w.subscribe::<msg::OccupancyGrid>("map_topic", &p.map_topic, &map_qos())?),
+        false => Some(w.subscribe::<msg::OccupancyGrid>("map_topic", &p.map_topic, &latched_qos())?),
     };
     let mut obstacles = match p.obstacle_source {
         ObstacleSource::Obstacles => {

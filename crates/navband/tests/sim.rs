@@ -161,3 +161,54 @@ fn a_blocked_start_and_bad_sim_settings_are_refused_by_name() {
     let e = Scenario::parse(Path::new("bad.toml"), &bad).unwrap_err().to_string();
     assert!(e.contains("max_vel_x"), "{e}");
 }
+
+#[test]
+fn a_replay_takes_at_most_1_5_mb_per_simulated_minute_with_five_obstacles() {
+    // 20 m at 0.4 m/s among five moving people: about a minute of simulated time.
+    let text = r#"
+name = "five"
+start = [-10.0, 0.0, 0.0]
+goal = [10.0, 0.0, 0.0]
+[sim]
+max_time_s = 90.0
+[[obstacles]]
+position = [-6.0, 3.0]
+velocity = [0.0, -0.3]
+[[obstacles]]
+position = [-2.0, -3.0]
+velocity = [0.0, 0.3]
+[[obstacles]]
+position = [2.0, 3.0]
+velocity = [0.1, -0.3]
+[[obstacles]]
+position = [6.0, -3.0]
+velocity = [-0.1, 0.3]
+[[obstacles]]
+position = [9.0, 2.0]
+velocity = [-0.3, 0.0]
+"#;
+    let sc = Scenario::parse(Path::new("five.toml"), text).unwrap();
+    let log = run(&sc, None).unwrap();
+    let html = navband::report::replay::replay_html(&log, &[], 0.0, sc.planner.obstacles.min_obstacle_dist);
+    let t = log.steps.last().unwrap().t;
+    let per_minute = html.len() as f64 / (t / 60.0);
+    eprintln!(
+        "replay: {} bytes for {t:.1} s simulated: {:.2} MB per simulated minute",
+        html.len(),
+        per_minute / 1e6
+    );
+    assert!(t > 40.0, "the run is too short to measure: {t} s");
+    assert!(per_minute <= 1.5e6, "{per_minute} bytes per simulated minute");
+    // Coordinates in the frames are written to the millimetre, not to 17 digits.
+    let frames = html
+        .split("\"frames\":")
+        .nth(1)
+        .and_then(|r| r.split("\"labels\":").next())
+        .unwrap();
+    let longest = frames
+        .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .filter_map(|n| n.split_once('.').map(|(_, d)| d.len()))
+        .max()
+        .unwrap_or(0);
+    assert!(longest <= 3, "a frame number with {longest} decimals");
+}

@@ -47,6 +47,15 @@ pub enum OctileSearch {
 /// Runs `queries` (maps loaded once each) with `search`. A query whose map cannot be read is an
 /// error naming it.
 pub fn evaluate(queries: &[Query], search: OctileSearch) -> Result<MovingAiReport, MapError> {
+    evaluate_observed(queries, search, &mut || {})
+}
+
+/// [`evaluate`], calling `on_query` after each query (progress).
+pub fn evaluate_observed(
+    queries: &[Query],
+    search: OctileSearch,
+    on_query: &mut dyn FnMut(),
+) -> Result<MovingAiReport, MapError> {
     let mut grids: HashMap<PathBuf, OctileGrid> = HashMap::new();
     for q in queries {
         if !grids.contains_key(&q.map) {
@@ -84,6 +93,7 @@ pub fn evaluate(queries: &[Query], search: OctileSearch) -> Result<MovingAiRepor
         let t0 = Instant::now();
         let r = run(g, q.start, q.goal);
         let dt = t0.elapsed().as_secs_f64();
+        on_query();
         total += dt;
         times.push(dt * 1e6);
         match r {

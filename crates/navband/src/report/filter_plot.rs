@@ -39,6 +39,7 @@ pub fn figure(name: &str, filter: &str, r: &RunReport) -> String {
             });
             let rm = [r.rmse.pos, r.rmse.vel, r.rmse.acc][k / 2][axis];
             panels.push(TimePanel {
+                limits: Vec::new(),
                 title: format!("{} {q} [{unit}], RMSE {rm:.3}", ["x", "y"][axis]),
                 series,
             });

@@ -5,6 +5,7 @@
 pub mod band_svg;
 pub mod commonroad_report;
 pub mod crowd_report;
+pub mod doc_tables;
 pub mod filter_plot;
 pub mod index;
 pub mod paper_report;
@@ -14,4 +15,5 @@ pub mod run_report;
 pub mod run_svg;
 pub mod svg;
 pub mod timeseries;
+pub mod words;
 pub mod xyt_svg;

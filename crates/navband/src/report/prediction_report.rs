@@ -83,6 +83,7 @@ pub fn figure(scores: &[(String, SceneScore)]) -> String {
     for (scene, s) in scores {
         let rule = s.protocol.name();
         panels.push(TimePanel {
+            limits: Vec::new(),
             title: format!("{scene}, {rule} rule: mean error (m) vs horizon (s)"),
             series: s
                 .models
@@ -116,6 +117,7 @@ pub fn figure(scores: &[(String, SceneScore)]) -> String {
             dots: true,
         });
         panels.push(TimePanel {
+            limits: Vec::new(),
             title: format!("{scene}, {rule} rule: fraction inside the 1σ ellipse"),
             series: coverage,
         });

@@ -1,11 +1,37 @@
 //! `replay.html`: one self-contained page (no network, no external scripts) that plays a run —
-//! play/pause, a time slider, the vehicle footprint, the obstacles with their safety circles and
+//! play/pause (also Space; from the start again at the end), playback speed, a time slider,
+//! `#at=F` to open at a fraction F of the run, the vehicle footprint, the obstacles with their safety circles and
 //! predicted paths, the selected band and the candidates, walls, and the metrics. Opened with
 //! `#selftest` it steps the slider itself and writes what it drew into `<pre id="selftest">`
 //! (used by the headless-Chromium test).
 
 use crate::sim::RunLog;
 use serde_json::json;
+
+/// A coordinate (m), angle (rad) or speed (m/s) rounded to a thousandth: millimetres are finer
+/// than anything the page draws, and 17-digit floats made the page several times larger.
+fn milli(v: f64) -> f64 {
+    (v * 1000.0).round() / 1000.0
+}
+
+fn milli_points<const N: usize>(pts: &[[f64; N]]) -> Vec<[f64; N]> {
+    pts.iter().map(|p| p.map(milli)).collect()
+}
+
+/// A point (m) rounded to the centimetre: for the dashed lines (candidates, predictions), under
+/// a pixel at the page's scale.
+fn centi(p: &[f64; 2]) -> [f64; 2] {
+    p.map(|v| (v * 100.0).round() / 100.0)
+}
+
+/// A candidate band drawn as a dashed line: every other pose (and the last), to the centimetre.
+fn thinned(pts: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let mut out: Vec<[f64; 2]> = pts.iter().step_by(2).map(centi).collect();
+    if pts.len() % 2 == 0 {
+        out.extend(pts.last().map(centi));
+    }
+    out
+}
 
 /// The replay page of `log`; `walls` from [`super::run_svg::wall_rects`], `radius` the
 /// footprint's bounding radius (m), `safety` min_obstacle_dist (m).
@@ -20,19 +46,26 @@ pub fn replay_html(log: &RunLog, walls: &[[f64; 4]], radius: f64, safety: f64) -
         let r = log.steps.get(k);
         frames.push(json!({
             "t": (c.t * 1000.0).round() / 1000.0,
-            "pose": r.map(|r| [r.state.pose.x, r.state.pose.y, r.state.pose.theta]),
-            "v": r.map(|r| r.state.v),
+            "pose": r.map(|r| [r.state.pose.x, r.state.pose.y, r.state.pose.theta].map(milli)),
+            "v": r.map(|r| milli(r.state.v)),
             // An obstacle not in the scene (a recorded person outside their track) is null.
             "obstacles": r.map(|r| {
                 r.obstacles
                     .iter()
                     .zip(&r.present)
-                    .map(|(o, &here)| if here { json!([o.x, o.y]) } else { serde_json::Value::Null })
+                    .map(|(o, &here)| {
+                        if here {
+                            json!([milli(o.x), milli(o.y)])
+                        } else {
+                            serde_json::Value::Null
+                        }
+                    })
                     .collect::<Vec<_>>()
             }),
-            "band": c.band,
-            "candidates": c.candidates,
-            "predictions": c.predictions,
+            // The page draws the band's path, not its headings.
+            "band": c.band.iter().map(|q| [milli(q[0]), milli(q[1])]).collect::<Vec<_>>(),
+            "candidates": c.candidates.iter().map(|b| thinned(b)).collect::<Vec<_>>(),
+            "predictions": c.predictions.iter().map(|p| p.iter().map(centi).collect::<Vec<_>>()).collect::<Vec<_>>(),
             "stop": c.safe_stop,
         }));
     }
@@ -40,12 +73,12 @@ pub fn replay_html(log: &RunLog, walls: &[[f64; 4]], radius: f64, safety: f64) -
     let data = json!({
         "metrics": log.metrics,
         "frames": frames,
-        "walls": walls,
+        "walls": milli_points(walls),
         "radius": radius,
         "safety": safety,
         "radii": radii,
         "labels": log.labels,
-        "path": log.steps.iter().step_by(5).map(|r| [r.state.pose.x, r.state.pose.y]).collect::<Vec<_>>(),
+        "path": log.steps.iter().step_by(5).map(|r| [milli(r.state.pose.x), milli(r.state.pose.y)]).collect::<Vec<_>>(),
     });
     // `</` cannot appear inside the script element.
     let data = data.to_string().replace("</", "<\\/");
@@ -62,7 +95,7 @@ canvas{border:1px solid #ccc;background:#fff}
 table{border-collapse:collapse;margin-top:8px}td{padding:2px 10px;border-bottom:1px solid #eee}
 </style></head><body>
 <h2 id="title">navband replay</h2>
-<div id="bar"><button id="play">play</button><input id="slider" type="range" min="0" max="0" value="0" style="width:600px"><span id="t"></span></div>
+<div id="bar"><button id="play" title="Space">play</button><select id="speed" title="playback speed"><option value="0.5">0.5x</option><option value="1" selected>1x</option><option value="2">2x</option><option value="4">4x</option></select><input id="slider" type="range" min="0" max="0" value="0" style="width:600px"><span id="t"></span></div>
 <canvas id="view" width="960" height="560"></canvas>
 <table id="metrics"></table>
 <pre id="selftest"></pre>
@@ -134,16 +167,29 @@ function draw(i) {
 }
 slider.addEventListener("input", () => draw(+slider.value));
 let timer = null;
-playBtn.addEventListener("click", () => {
-  if (timer) { clearInterval(timer); timer = null; playBtn.textContent = "play"; return; }
+const speed = document.getElementById("speed");
+function stop() { if (timer) { clearInterval(timer); timer = null; } playBtn.textContent = "play"; }
+function play() {
+  // Played to the end, it starts again from the beginning.
+  if (+slider.value >= +slider.max) { slider.value = 0; draw(0); }
   playBtn.textContent = "pause";
+  // Frames are planning cycles, 0.1 s apart at 10 Hz: the interval follows the chosen speed.
   timer = setInterval(() => {
-    let i = +slider.value + 1;
-    if (i > +slider.max) { clearInterval(timer); timer = null; playBtn.textContent = "play"; return; }
+    const i = +slider.value + 1;
+    if (i > +slider.max) { stop(); return; }
     slider.value = i; draw(i);
-  }, 100);
+  }, 100 / +speed.value);
+}
+playBtn.addEventListener("click", () => { if (timer) stop(); else play(); });
+speed.addEventListener("change", () => { if (timer) { stop(); play(); } });
+document.addEventListener("keydown", e => {
+  if (e.code === "Space" && e.target.tagName !== "INPUT") { e.preventDefault(); if (timer) stop(); else play(); }
 });
-draw(0);
+// `#at=0.5` opens the run half-way (0: the start, 1: the end).
+const at = /#at=([0-9.]+)/.exec(location.hash);
+const first = at ? Math.round(Math.min(1, Math.max(0, +at[1])) * +slider.max) : 0;
+slider.value = first;
+draw(first);
 if (location.hash === "#selftest") {
   // Step the slider as a user would and record what is drawn at the vehicle's position.
   const out = { frames: D.frames.length, steps: [] };
@@ -158,6 +204,14 @@ if (location.hash === "#selftest") {
       : [0, 0, 0, 0];
     out.steps.push({ i, slider: +slider.value, label: tl.textContent, vehicle_rgb: [px[0], px[1], px[2]] });
   }
+  // The controls: Space plays and pauses; play at the end starts from the beginning.
+  const space = () => document.dispatchEvent(new KeyboardEvent("keydown", { code: "Space", bubbles: true }));
+  space(); const plays = playBtn.textContent === "pause";
+  space(); const pauses = playBtn.textContent === "play";
+  slider.value = slider.max; playBtn.click();
+  const restarts = +slider.value === 0 && playBtn.textContent === "pause";
+  stop();
+  out.controls = { space_plays: plays, space_pauses: pauses, restarts_at_end: restarts, speeds: speed.options.length };
   document.getElementById("selftest").textContent = JSON.stringify(out);
 }
 </script></body></html>

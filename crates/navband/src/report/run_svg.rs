@@ -10,7 +10,7 @@ use crate::obstacle::ObstacleMotion;
 use crate::obstacle::PredictedObstacle;
 use crate::sim::RunLog;
 use crate::teb::Band;
-use svg::node::element::{Circle, Line, Rectangle};
+use svg::node::element::{Circle, Group, Line, Rectangle};
 
 /// Lethal cells of `cm` merged into runs along each row: [x, y, width, height] (m).
 pub fn wall_rects(cm: &Costmap) -> Vec<[f64; 4]> {
@@ -85,6 +85,8 @@ pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize])
             pts.extend(c.band.iter().map(|b| Vec2::new(b[0], b[1])));
         }
     }
+    let goal = Vec2::new(log.limits.goal[0], log.limits.goal[1]);
+    pts.push(goal);
     let (x0, y0, x1, y1) = bounds(pts);
     let pad = safety + 0.5;
     let (x0, y0, x1, y1) = (x0 - pad, y0 - pad, x1 + pad, y1 + pad);
@@ -109,21 +111,9 @@ pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize])
         8.0,
         40.0,
         12.0,
-        "driven path (black arrows), obstacles' true paths (blue) with safety circles at the drawn moments, selected band (red) and alternatives (grey)",
+        "black: driven (heading ticks) · blue: obstacles' paths, safety circles · red: band · grey: alternatives · green: start · ring: goal",
     ));
-    for r in walls {
-        if r[0] + r[2] < x0 || r[0] > x1 || r[1] + r[3] < y0 || r[1] > y1 {
-            continue;
-        }
-        doc = doc.add(
-            Rectangle::new()
-                .set("x", tx(r[0]))
-                .set("y", ty(r[1] + r[3]))
-                .set("width", r[2] * sc + 0.5)
-                .set("height", r[3] * sc + 0.5)
-                .set("fill", "#555"),
-        );
-    }
+    doc = doc.add(wall_group(walls, (x0, y0, x1, y1), sc, (&tx, &ty)));
     let poly = |p: &[Vec2], color: &str, width: f64, dash: &str| {
         polyline(p.iter().map(|q| (tx(q.x), ty(q.y))), color, width, dash)
     };
@@ -173,6 +163,13 @@ pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize])
     }
     let driven: Vec<Vec2> = log.steps.iter().map(|r| r.state.pose.pos()).collect();
     doc = doc.add(poly(&driven, "#222", 1.6, "none"));
+    doc = doc.add(markers(
+        driven.first().copied(),
+        goal,
+        log.limits.xy_goal_tolerance * sc,
+        (&tx, &ty),
+    ));
+    doc = doc.add(scale_bar(sc, h));
     for r in log.steps.iter().step_by(25) {
         doc = doc.add(heading_tick(tx(r.state.pose.x), ty(r.state.pose.y), r.state.pose.theta));
     }
@@ -188,8 +185,13 @@ pub fn run_timeseries_svg(log: &RunLog) -> String {
     let dt = if t.len() > 1 { t[1] - t[0] } else { 1.0 };
     let mut a = vec![0.0];
     a.extend(v.windows(2).map(|p| (p[1] - p[0]) / dt));
+    let lim = log.limits;
     let panels = [
         TimePanel {
+            limits: vec![
+                ("max_vel_x".into(), lim.max_vel_x),
+                ("-max_vel_x_backwards".into(), -lim.max_vel_x_backwards),
+            ],
             title: "speed v [m/s]".into(),
             series: vec![Series {
                 label: "v",
@@ -199,6 +201,10 @@ pub fn run_timeseries_svg(log: &RunLog) -> String {
             }],
         },
         TimePanel {
+            limits: vec![
+                ("max_vel_theta".into(), lim.max_vel_theta),
+                ("-max_vel_theta".into(), -lim.max_vel_theta),
+            ],
             title: "turn rate ω [rad/s]".into(),
             series: vec![Series {
                 label: "ω",
@@ -208,6 +214,10 @@ pub fn run_timeseries_svg(log: &RunLog) -> String {
             }],
         },
         TimePanel {
+            limits: vec![
+                ("acc_lim_x".into(), lim.acc_lim_x),
+                ("-acc_lim_x".into(), -lim.acc_lim_x),
+            ],
             title: "acceleration [m/s²]".into(),
             series: vec![Series {
                 label: "a",
@@ -217,6 +227,7 @@ pub fn run_timeseries_svg(log: &RunLog) -> String {
             }],
         },
         TimePanel {
+            limits: vec![("min_obstacle_dist".into(), lim.min_obstacle_dist)],
             title: "ground-truth clearance [m]".into(),
             series: vec![Series {
                 label: "clearance",
@@ -227,6 +238,90 @@ pub fn run_timeseries_svg(log: &RunLog) -> String {
         },
     ];
     grid_svg(&format!("{}: over time", log.metrics.scenario), &t, &panels, 2)
+}
+
+/// The walls inside the figure's bounds (m) as grey rectangles.
+fn wall_group(
+    walls: &[[f64; 4]],
+    (x0, y0, x1, y1): (f64, f64, f64, f64),
+    sc: f64,
+    (tx, ty): (&dyn Fn(f64) -> f64, &dyn Fn(f64) -> f64),
+) -> Group {
+    let mut g = Group::new();
+    for r in walls {
+        if r[0] + r[2] < x0 || r[0] > x1 || r[1] + r[3] < y0 || r[1] > y1 {
+            continue;
+        }
+        g = g.add(
+            Rectangle::new()
+                .set("x", tx(r[0]))
+                .set("y", ty(r[1] + r[3]))
+                .set("width", r[2] * sc + 0.5)
+                .set("height", r[3] * sc + 0.5)
+                .set("fill", "#555"),
+        );
+    }
+    g
+}
+
+/// The start (a green disc) and the goal (a ring of xy_goal_tolerance, `tol_px`), labelled.
+fn markers(
+    start: Option<Vec2>,
+    goal: Vec2,
+    tol_px: f64,
+    (tx, ty): (&dyn Fn(f64) -> f64, &dyn Fn(f64) -> f64),
+) -> Group {
+    let mut g = Group::new();
+    if let Some(s) = start {
+        g = g
+            .add(
+                Circle::new()
+                    .set("cx", tx(s.x))
+                    .set("cy", ty(s.y))
+                    .set("r", 5)
+                    .set("fill", "#1a9641"),
+            )
+            .add(text(tx(s.x) - 14.0, ty(s.y) + 18.0, 11.0, "start"));
+    }
+    g.add(
+        Circle::new()
+            .set("cx", tx(goal.x))
+            .set("cy", ty(goal.y))
+            .set("r", tol_px.max(5.0))
+            .set("fill", "none")
+            .set("stroke", "#d7191c")
+            .set("stroke-width", 2),
+    )
+    .add(text(
+        tx(goal.x) - 12.0,
+        ty(goal.y) + tol_px.max(5.0) + 13.0,
+        11.0,
+        "goal",
+    ))
+}
+
+/// A scale bar of a round length (1, 2 or 5 × 10^k m, about 120 px) at the lower left of a
+/// figure `h` px high drawn at `sc` px per metre.
+fn scale_bar(sc: f64, h: f64) -> Group {
+    let (ticks, _) = super::timeseries::nice_ticks(0.0, 120.0 / sc.max(1e-9), 1);
+    let len_m = ticks.get(1).copied().unwrap_or(1.0);
+    let (x, y) = (12.0, h - 10.0);
+    let label = if len_m >= 1.0 {
+        format!("{len_m:.0} m")
+    } else {
+        format!("{len_m} m")
+    };
+    Group::new()
+        .add(
+            Line::new()
+                .set("x1", x)
+                .set("x2", x + len_m * sc)
+                .set("y1", y)
+                .set("y2", y)
+                .set("stroke", "#222")
+                .set("stroke-width", 3),
+        )
+        .add(text(x + len_m * sc + 6.0, y + 4.0, 11.0, &label))
 }
 
 /// A black tick of 12 px from (cx, cy) px along heading `theta` (rad).

@@ -25,6 +25,37 @@ pub struct TimePanel<'a> {
     pub title: String,
     /// The series.
     pub series: Vec<Series<'a>>,
+    /// Limits drawn as dashed lines: (label, value) in the panel's units.
+    pub limits: Vec<(String, f64)>,
+}
+
+/// Ticks at round values (1, 2 or 5 times a power of ten) covering [lo, hi], at most about `n`,
+/// and the decimals their labels need.
+pub fn nice_ticks(lo: f64, hi: f64, n: usize) -> (Vec<f64>, usize) {
+    let span = hi - lo;
+    if !(span.is_finite() && span > 0.0) {
+        return (vec![lo], 0);
+    }
+    let raw = span / n.max(1) as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|&s| s >= raw)
+        .unwrap_or(10.0 * mag);
+    let first = (lo / step).ceil();
+    let ticks: Vec<f64> = (0..)
+        .map(|k| (first + k as f64) * step)
+        .take_while(|&v| v <= hi + 1e-9 * step)
+        .take(1000)
+        .map(|v| if v.abs() < 1e-12 * step { 0.0 } else { v })
+        .collect();
+    let decimals = if step >= 1.0 {
+        0
+    } else {
+        (-step.log10().floor()) as usize
+    };
+    (ticks, decimals)
 }
 
 const W: f64 = 520.0;
@@ -32,6 +63,22 @@ const H: f64 = 200.0;
 const ML: f64 = 52.0;
 const MT: f64 = 26.0;
 const MB: f64 = 26.0;
+
+/// A limit as a dashed red line across the plot at `y` (px), labelled at its right end.
+fn limit_line(label: &str, y: f64, pw: f64) -> Group {
+    Group::new()
+        .add(
+            Line::new()
+                .set("x1", ML)
+                .set("x2", ML + pw)
+                .set("y1", y)
+                .set("y2", y)
+                .set("stroke", "#b2182b")
+                .set("stroke-dasharray", "5 3")
+                .set("stroke-width", 1.0),
+        )
+        .add(text(ML + pw - 6.5 * label.len() as f64 - 4.0, y - 3.0, 10.0, label).set("fill", "#b2182b"))
+}
 
 fn panel(p: &TimePanel, t: &[f64], x0: f64, y0: f64) -> Group {
     let mut g = Group::new().set("transform", format!("translate({x0},{y0})"));
@@ -43,6 +90,7 @@ fn panel(p: &TimePanel, t: &[f64], x0: f64, y0: f64) -> Group {
         .series
         .iter()
         .flat_map(|s| s.values.iter().copied())
+        .chain(p.limits.iter().map(|l| l.1))
         .filter(|v| v.is_finite());
     let (mut lo, mut hi) = vals.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     if !lo.is_finite() {
@@ -67,9 +115,9 @@ fn panel(p: &TimePanel, t: &[f64], x0: f64, y0: f64) -> Group {
             .set("stroke", "#999"),
     );
     g = g.add(text(ML, 16.0, 13.0, &p.title).set("font-weight", "bold"));
-    for k in 0..=4 {
-        let v = lo + (hi - lo) * k as f64 / 4.0;
-        g = g.add(text(4.0, sy(v) + 4.0, 10.0, &format!("{v:.2}")));
+    let (yt, yd) = nice_ticks(lo, hi, 5);
+    for v in yt {
+        g = g.add(text(4.0, sy(v) + 4.0, 10.0, &format!("{v:.yd$}")));
         g = g.add(
             Line::new()
                 .set("x1", ML)
@@ -79,9 +127,12 @@ fn panel(p: &TimePanel, t: &[f64], x0: f64, y0: f64) -> Group {
                 .set("stroke", "#eee"),
         );
     }
-    for k in 0..=5 {
-        let v = t0 + (t1 - t0) * k as f64 / 5.0;
-        g = g.add(text(sx(v) - 8.0, H - 8.0, 10.0, &format!("{v:.0} s")));
+    let (xt, xd) = nice_ticks(t0, t1, 6);
+    for v in xt {
+        g = g.add(text(sx(v) - 8.0, H - 8.0, 10.0, &format!("{v:.xd$} s")));
+    }
+    for (label, v) in &p.limits {
+        g = g.add(limit_line(label, sy(*v), pw));
     }
     let mut lx = ML + 8.0;
     for s in &p.series {
@@ -138,4 +189,18 @@ pub fn grid_svg(title: &str, t: &[f64], panels: &[TimePanel], columns: usize) ->
         doc = doc.add(panel(p, t, (k % columns) as f64 * W, 30.0 + (k / columns) as f64 * H));
     }
     doc.to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::nice_ticks;
+
+    #[test]
+    fn ticks_fall_on_round_values() {
+        assert_eq!(nice_ticks(0.0, 17.3, 6), (vec![0.0, 5.0, 10.0, 15.0], 0));
+        assert_eq!(nice_ticks(0.53, 0.545, 5).0.len(), 4);
+        let (t, d) = nice_ticks(-0.33, 0.41, 5);
+        assert_eq!((t, d), (vec![-0.2, 0.0, 0.2, 0.4], 1));
+        assert_eq!(nice_ticks(1.0, 1.0, 5).0, vec![1.0]);
+    }
 }

@@ -2,5 +2,6 @@
 
 pub mod commonroad;
 pub mod file;
+pub mod overrides;
 pub mod parking;
 mod validate;

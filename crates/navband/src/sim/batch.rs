@@ -173,6 +173,23 @@ pub fn set_deadline(jobs: &mut [Job], ms: f64) -> Result<(), BatchError> {
     Ok(())
 }
 
+/// Applies `o` to every scenario (named by its name in errors); unchanged on error.
+pub fn apply_overrides(
+    jobs: &mut [Job],
+    o: &crate::scenario::overrides::Overrides,
+) -> Result<(), crate::scenario::overrides::OverrideError> {
+    let mut changed: Vec<Scenario> = Vec::with_capacity(jobs.len());
+    for (sc, _) in jobs.iter() {
+        let mut s = sc.clone();
+        o.apply(&mut s, std::path::Path::new(&sc.name))?;
+        changed.push(s);
+    }
+    for ((sc, _), s) in jobs.iter_mut().zip(changed) {
+        *sc = s;
+    }
+    Ok(())
+}
+
 /// Sets every scenario's perception to `kind`.
 pub fn set_perception(jobs: &mut [Job], kind: crate::scenario::file::PerceptionKind) {
     for (sc, _) in jobs {

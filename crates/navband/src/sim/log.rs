@@ -136,6 +136,27 @@ pub struct RunLog {
     pub shapes: Vec<Shape>,
     /// Their labels from the scenario (empty when none).
     pub labels: Vec<String>,
+    /// The planner's limits, drawn beside the driven figures.
+    pub limits: RunLimits,
+}
+
+/// The planner limits a run was driven under (teb's names).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RunLimits {
+    /// max_vel_x (m/s).
+    pub max_vel_x: f64,
+    /// max_vel_x_backwards (m/s).
+    pub max_vel_x_backwards: f64,
+    /// max_vel_theta (rad/s).
+    pub max_vel_theta: f64,
+    /// acc_lim_x (m/s²).
+    pub acc_lim_x: f64,
+    /// min_obstacle_dist (m).
+    pub min_obstacle_dist: f64,
+    /// The goal: x (m), y (m), yaw (rad).
+    pub goal: [f64; 3],
+    /// xy_goal_tolerance (m).
+    pub xy_goal_tolerance: f64,
 }
 
 impl RunLog {

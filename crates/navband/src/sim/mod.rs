@@ -15,6 +15,6 @@ mod run;
 pub mod sensor;
 pub mod world;
 
-pub use log::{CycleSnap, Metrics, RunLog, StepRow};
+pub use log::{CycleSnap, Metrics, RunLimits, RunLog, StepRow};
 pub use outcome::{Outcome, RunStop, SimError};
-pub use run::{nav_params, run};
+pub use run::{nav_params, run, run_observed};

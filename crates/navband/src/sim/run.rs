@@ -10,7 +10,7 @@
 //! (sim.max_time_s) passed — after which the vehicle is brought to rest within its deceleration
 //! limit, still checked for clearance.
 
-use super::log::{CycleSnap, Metrics, RunLog};
+use super::log::{CycleSnap, Metrics, RunLimits, RunLog};
 use super::outcome::{Outcome, RunStop, SimError};
 use super::perceive::Perceiver;
 use super::plant::Plant;
@@ -58,6 +58,15 @@ enum End {
 
 /// Runs `sc` closed-loop; `costmap` is the scenario's map (walls), if any.
 pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError> {
+    run_observed(sc, costmap, &mut |_| {})
+}
+
+/// [`run`], telling `on_cycle` the simulated time (s) at every control cycle (progress).
+pub fn run_observed(
+    sc: &Scenario,
+    costmap: Option<&Costmap>,
+    on_cycle: &mut dyn FnMut(f64),
+) -> Result<RunLog, SimError> {
     let p = &sc.planner;
     let sim = &sc.sim;
     let kin = sc.vehicle.kinematics;
@@ -85,6 +94,7 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
     let end = loop {
         let t = plant.i as f64 * plant.dt;
         if plant.i % per_cycle == 0 {
+            on_cycle(t);
             let odom = plant.odometry();
             if nav.goal_reached(&odom) {
                 break End::Reached(t);
@@ -135,6 +145,15 @@ pub fn run(sc: &Scenario, costmap: Option<&Costmap>) -> Result<RunLog, SimError>
             .iter()
             .map(|o| o.label.clone().unwrap_or_default())
             .collect(),
+        limits: RunLimits {
+            max_vel_x: p.robot.max_vel_x,
+            max_vel_x_backwards: p.robot.max_vel_x_backwards,
+            max_vel_theta: p.robot.max_vel_theta,
+            acc_lim_x: p.robot.acc_lim_x,
+            min_obstacle_dist: p.obstacles.min_obstacle_dist,
+            goal: [goal.x, goal.y, goal.theta],
+            xy_goal_tolerance: p.goal_tolerance.xy_goal_tolerance,
+        },
     })
 }
 
