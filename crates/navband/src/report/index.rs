@@ -30,6 +30,8 @@ pub struct SummaryRow {
     pub scenario: String,
     /// `reached`, `collision`, `safe_stop`.
     pub outcome: String,
+    /// Whether the goal was reached without collision (the others are marked).
+    pub ok: bool,
     /// Time to the goal (s), when reached.
     pub time_to_goal_s: Option<f64>,
     /// Smallest ground-truth clearance (m); NaN without obstacles.
@@ -52,6 +54,7 @@ impl SummaryRow {
         Self {
             scenario: m.scenario.clone(),
             outcome: m.outcome.to_string(),
+            ok: m.reached_goal && !m.collision,
             time_to_goal_s: m.time_to_goal_s,
             min_clearance_m: m.min_clearance_m,
             cycle_ms: (m.cycle_ms.median, m.cycle_ms.p99),
@@ -115,7 +118,7 @@ fn summary_table(rows: &[SummaryRow]) -> String {
          <th>min clearance [m]</th><th>cycle median / p99 [ms]</th><th>deadline misses</th></tr></thead><tbody>\n",
     );
     for r in rows {
-        let bad = if r.outcome == "reached" { "" } else { " class=\"bad\"" };
+        let bad = if r.ok { "" } else { " class=\"bad\"" };
         let paper_t = r.paper.map_or(String::new(), |(d, _)| {
             format!(" <span class=\"p\">(paper {d:.2})</span>")
         });
@@ -195,6 +198,7 @@ mod tests {
         let rows = [SummaryRow {
             scenario: "paper-static".into(),
             outcome: "reached".into(),
+            ok: true,
             time_to_goal_s: Some(20.5),
             min_clearance_m: 0.6,
             cycle_ms: (0.5, 3.0),
