@@ -415,6 +415,7 @@ def main():
         next_goal = t0
         goal_taken = False
         reached_at = None
+        last_status = None
         last = t0
         while True:
             now = time.monotonic()
@@ -476,6 +477,7 @@ def main():
                 if st.get("goal") is not None and abs(st["goal"][0] - goal[0]) < 1e-6:
                     goal_taken = True
                 mode = (st.get("mode") or {}).get("mode")
+                last_status = st
                 if goal_taken and reached_at is None and st.get("compute_ms") is not None and st["cycles"] > seen_cycles:
                     compute.append(st["compute_ms"])
                     seen_cycles = st["cycles"]
@@ -492,6 +494,8 @@ def main():
         leg["time_s"] = reached_at
         leg["final"] = [x, y, th]
         leg["min_clearance_m"] = min_clearance
+        # What the node said last: its mode with the reason, when a leg does not reach the goal.
+        leg["last_mode"] = last_status.get("mode") if last_status else None
         legs.append(leg)
         # Stop the robot between legs.
         v = w = 0.0
