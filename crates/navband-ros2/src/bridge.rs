@@ -11,7 +11,7 @@ use crate::params::{Config, ObstacleSource};
 use navband::geom::{Pose2, Vec2};
 use navband::map::Costmap;
 use navband::nav::{Mode, Navigator, Odometry};
-use navband::obstacle::{ObstacleMotion, PredictedObstacle, Shape};
+use navband::obstacle::{ObstacleMotion, PredictedObstacle};
 use navband::track::perception::CostmapPerception;
 use navband::track::scan::ScanPerception;
 use navband::track::TrackerParams;
@@ -114,9 +114,7 @@ pub struct Bridge {
     map_to_odom: Transform,
     /// Odometry in the map frame, its stamp, and when it arrived (s).
     odom: Option<(Odometry, msg::Time, f64)>,
-    /// The last obstacle message and when it arrived (s).
-    obstacle_msg: Option<(msg::ObstacleArrayMsg, Transform, f64)>,
-    /// Obstacles perceived by navband (scan, costmap), and when (s).
+    /// The obstacles as of their last message (obstacles, scan or costmap), and when (s).
     perceived: Option<(Vec<PredictedObstacle>, f64)>,
     perception: Perception,
     goal: Option<Pose2>,
@@ -145,7 +143,6 @@ impl Bridge {
             map: None,
             map_to_odom,
             odom: None,
-            obstacle_msg: None,
             perceived: None,
             perception,
             goal: None,
@@ -298,11 +295,12 @@ impl Bridge {
             let e = self.frame_error(&m.header.frame_id);
             return self.reject(&topic, e, now_s);
         };
-        // Checked now, so that a malformed message never replaces a good one.
-        if let Err(e) = convert::obstacles(m, tf, 0.0) {
-            return self.reject(&topic, e, now_s);
+        // Converted once, on arrival: a malformed message never replaces a good one, and each
+        // cycle advances the obstacles by their age as it does the perceived ones.
+        match convert::obstacles(m, tf) {
+            Ok(o) => self.perceived = Some((o, now_s)),
+            Err(e) => self.reject(&topic, e, now_s),
         }
-        self.obstacle_msg = Some((m.clone(), tf, now_s));
     }
 
     /// A laser scan (when obstacle_source is `scan`): needs odometry to place it.
@@ -348,16 +346,7 @@ impl Bridge {
         };
         match &self.perception {
             Perception::None => Ok(Vec::new()),
-            Perception::Messages => {
-                let Some((m, tf, at)) = &self.obstacle_msg else {
-                    return Err(State::WaitingForObstacles);
-                };
-                if let Some(s) = stale(*at) {
-                    return Err(s);
-                }
-                Ok(convert::obstacles(m, *tf, now_s - at).unwrap_or_default())
-            }
-            Perception::Scan(_) | Perception::Costmap(_) => {
+            Perception::Messages | Perception::Scan(_) | Perception::Costmap(_) => {
                 let Some((o, at)) = &self.perceived else {
                     return Err(State::WaitingForObstacles);
                 };
@@ -468,16 +457,6 @@ fn advance(o: &PredictedObstacle, age: f64) -> PredictedObstacle {
             },
         ),
         _ => o.clone(),
-    }
-}
-
-/// The radius a marker draws for `shape` (m).
-pub(crate) fn marker_radius(shape: &Shape) -> f64 {
-    match shape {
-        Shape::Point => 0.05,
-        Shape::Circle { radius } => *radius,
-        Shape::Segment { a, b } => a.norm().max(b.norm()),
-        Shape::Polygon { vertices } => vertices.iter().map(|v| v.norm()).fold(0.0, f64::max),
     }
 }
 

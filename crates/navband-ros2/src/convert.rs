@@ -101,10 +101,9 @@ pub fn grid(m: &msg::OccupancyGrid) -> Result<OccupancyGrid, String> {
 }
 
 /// The obstacles of an ObstacleArrayMsg in the map frame (`to_map` takes the message's frame
-/// there), advanced by their velocity over `age_s` (s), the time since the message arrived:
-/// one point is a point (radius 0) or a circle, two a segment, more a polygon; the velocity is
+/// there): one point is a point (radius 0) or a circle, two a segment, more a polygon; the velocity is
 /// `velocities.twist.linear` (m/s) in the message's frame.
-pub fn obstacles(m: &msg::ObstacleArrayMsg, to_map: Transform, age_s: f64) -> Result<Vec<PredictedObstacle>, String> {
+pub fn obstacles(m: &msg::ObstacleArrayMsg, to_map: Transform) -> Result<Vec<PredictedObstacle>, String> {
     if m.obstacles.len() > MAX_OBSTACLES {
         return Err(format!(
             "obstacles: expected at most {MAX_OBSTACLES}, found {}",
@@ -148,11 +147,16 @@ pub fn obstacles(m: &msg::ObstacleArrayMsg, to_map: Transform, age_s: f64) -> Re
                 vertices: pts.iter().map(|&p| p - c).collect(),
             },
         };
-        let position = c + v * age_s.max(0.0);
         out.push(if v.norm() > 0.0 {
-            PredictedObstacle::moving(shape, ObstacleMotion::ConstantVelocity { position, velocity: v })
+            PredictedObstacle::moving(
+                shape,
+                ObstacleMotion::ConstantVelocity {
+                    position: c,
+                    velocity: v,
+                },
+            )
         } else {
-            PredictedObstacle::fixed(shape, position)
+            PredictedObstacle::fixed(shape, c)
         });
     }
     Ok(out)
@@ -266,10 +270,10 @@ mod tests {
             ..Default::default()
         };
         let to_map = Transform::from_array([10.0, 0.0, std::f64::consts::FRAC_PI_2]);
-        let o = obstacles(&m, to_map, 0.5).unwrap();
+        let o = obstacles(&m, to_map).unwrap();
         assert_eq!(o[0].shape, Shape::Circle { radius: 0.3 });
         // (1, 0) in the odom frame is (10, 1) in the map; its velocity (1, 0) is (0, 1) there.
-        let p = o[0].at(0.0);
+        let p = o[0].at(0.5);
         assert!((p.x - 10.0).abs() < 1e-9 && (p.y - 1.5).abs() < 1e-9, "{p:?}");
         assert!(matches!(o[1].shape, Shape::Segment { .. }) && o[1].motion.is_none());
         assert!(matches!(o[2].shape, Shape::Polygon { .. }));
@@ -281,7 +285,7 @@ mod tests {
             obstacles: vec![obstacle(&[(f32::NAN, 0.0)], 0.0, (0.0, 0.0))],
             ..Default::default()
         };
-        let e = obstacles(&bad, Transform::default(), 0.0).unwrap_err();
+        let e = obstacles(&bad, Transform::default()).unwrap_err();
         assert!(e.contains("obstacles[0].polygon.points[0].x"), "{e}");
         let mut g = msg::OccupancyGrid::default();
         g.info.width = 3;

@@ -3,7 +3,7 @@
 //! path over the next 5 s). Each array starts with DELETEALL so markers of a past cycle vanish.
 
 use crate::msg::{ColorRgba, Header, Marker, MarkerArray, Point, Time, Vector3};
-use navband::obstacle::PredictedObstacle;
+use navband::obstacle::{PredictedObstacle, Shape};
 use navband::teb::LocalPlan;
 
 const fn rgba(r: f32, g: f32, b: f32, a: f32) -> ColorRgba {
@@ -73,7 +73,7 @@ pub fn predicted(obstacles: &[PredictedObstacle], frame: &str) -> MarkerArray {
     for (i, o) in obstacles.iter().enumerate() {
         let id = i32::try_from(i).unwrap_or(i32::MAX);
         let p = o.at(0.0);
-        let d = 2.0 * crate::bridge::marker_radius(&o.shape).max(0.05);
+        let d = 2.0 * marker_radius(&o.shape).max(0.05);
         markers.push(Marker {
             header: header(frame),
             ns: "obstacles".into(),
@@ -106,4 +106,14 @@ pub fn predicted(obstacles: &[PredictedObstacle], frame: &str) -> MarkerArray {
         }
     }
     MarkerArray { markers }
+}
+
+/// The radius a marker draws for `shape` (m).
+fn marker_radius(shape: &Shape) -> f64 {
+    match shape {
+        Shape::Point => 0.05,
+        Shape::Circle { radius } => *radius,
+        Shape::Segment { a, b } => a.norm().max(b.norm()),
+        Shape::Polygon { vertices } => vertices.iter().map(|v| v.norm()).fold(0.0, f64::max),
+    }
 }
