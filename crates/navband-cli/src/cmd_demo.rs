@@ -152,10 +152,10 @@ pub fn run(a: Args) -> Outcome {
         });
     }
     outln!();
-    outln!("the navigator on real maps (../shared/data; Nav2's TurtleBot3 sandbox, homotopy TEB at 10 Hz)");
+    outln!("the navigator on real maps (../shared/data: Nav2's TurtleBot3 sandbox; with people walking: a warehouse, a depot, the sandbox, Willow Garage; homotopy TEB at 10 Hz)");
     let mut summary: Vec<SummaryRow> = runs.iter().map(SummaryRow::of).collect();
     let mut map_entries = Vec::new();
-    for file in ["scenarios/tb3-sandbox.toml", "scenarios/tb3-sandbox-fits.toml"] {
+    for file in navband::report::paper_report::MAP_SCENARIOS {
         let path = PathBuf::from(file);
         if !path.exists() {
             outln!("{file}: skipped (run from the repository root)");
@@ -166,17 +166,18 @@ pub fn run(a: Args) -> Outcome {
             Some(m) => {
                 summary.push(SummaryRow::of(&m));
                 outln!(
-                    "{:<28} {:>9} {:>10} {:>13.3}  {}",
+                    "{:<28} {:>9} {:>10} {:>13.3}  {}{}",
                     m.scenario,
                     m.outcome,
                     m.time_to_goal_s.map_or("-".into(), |t| format!("{t:.2}")),
                     m.min_clearance_m,
-                    m.reason
+                    m.reason,
+                    if m.collision { " (COLLISION)" } else { "" }
                 );
                 map_entries.push(Entry {
                     title: m.scenario.clone(),
                     summary: format!("{} ({})", m.outcome, m.reason),
-                    links: ["replay.html", "run.svg", "metrics.json"]
+                    links: ["replay.html", "run.svg", "timeseries.svg", "metrics.json"]
                         .iter()
                         .map(|f| (f.to_string(), format!("{}/{f}", m.scenario)))
                         .collect(),

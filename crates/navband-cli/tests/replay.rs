@@ -37,12 +37,27 @@ fn the_replay_plays_in_headless_chromium() {
         assert_eq!(rgb, vec![26, 150, 65], "{s}");
     }
     assert_ne!(steps[0]["label"], steps[2]["label"]);
+    // The Navigator's mode in words below the canvas: following a class while driving.
+    let mode = |k: usize| steps[k]["mode"].as_str().unwrap().to_string();
+    assert!(mode(1).starts_with("Navigator: following class"), "{}", mode(1));
+    // The goal ring is drawn in its red (#d7191c, anti-aliased) on the xy_goal_tolerance circle.
+    let ring: Vec<u64> = result["goal_ring_rgb"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    assert!(ring[0] > 180 && ring[1] < 110 && ring[2] < 110, "{ring:?}");
     // Space plays and pauses, play at the end starts again, four playback speeds.
     let c = &result["controls"];
     assert_eq!(c["space_plays"], true, "{c}");
     assert_eq!(c["space_pauses"], true, "{c}");
     assert_eq!(c["restarts_at_end"], true, "{c}");
     assert_eq!(c["speeds"], 4, "{c}");
+    // The wheel zooms about the cursor, a drag pans, follow centres the robot, fit restores.
+    for k in ["zooms", "pans", "follows", "fits"] {
+        assert_eq!(c[k], true, "{k}: {c}");
+    }
     common::no_console_errors(&log);
     // Screenshots at the start, the middle and the end (docs/img/ keeps the committed ones:
     // NAVBAND_SCREENSHOTS=1 writes them there).

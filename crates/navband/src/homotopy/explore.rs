@@ -17,8 +17,11 @@ use rand::{Rng, SeedableRng};
 pub struct Exploration<'a> {
     /// Start (m).
     pub start: Vec2,
-    /// Goal (m).
+    /// Goal of the exploration (m): the final goal, or a point along the route.
     pub goal: Vec2,
+    /// The rest of the route beyond `goal` (m; empty when `goal` is the final goal): every path
+    /// found goes on along it, and its signature is the whole path's.
+    pub tail: &'a [Vec2],
     /// Obstacles with their predicted motion.
     pub obstacles: &'a [PredictedObstacle],
     /// Walls, if any.
@@ -167,7 +170,7 @@ pub fn explore(e: &Exploration, p: &TebParams, known: &[Signature], want: usize)
         }
         dfs(&adj, goal, &mut stack, &mut expansions, &mut |path| {
             complete += 1;
-            let poly: Vec<Vec2> = path.iter().map(|&i| nodes[i]).collect();
+            let poly: Vec<Vec2> = path.iter().map(|&i| nodes[i]).chain(e.tail.iter().copied()).collect();
             let sig = Signature::of_path(&poly, e.speed, e.obstacles);
             if !known
                 .iter()
@@ -225,6 +228,7 @@ mod tests {
         let e = Exploration {
             start: Vec2::new(-4.0, 0.0),
             goal: Vec2::new(4.0, 0.0),
+            tail: &[],
             obstacles: &one,
             field: None,
             radius: 0.0,

@@ -199,9 +199,15 @@ impl HomotopyPlanner {
     /// New candidates from the exploration for the classes still missing; fruitless explorations
     /// back off exponentially.
     fn explore_new(&mut self, req: &Request, p: &TebParams) {
+        // Along a route (a map's global path), the exploration looks max_global_plan_lookahead_dist
+        // along it; its paths go on along the rest of the route.
+        let (goal, tail) = req.initial_path.map_or((req.goal.pos(), &[][..]), |route| {
+            route_split(route, p.trajectory.max_global_plan_lookahead_dist).unwrap_or((req.goal.pos(), &[][..]))
+        });
         let e = Exploration {
             start: req.start.pos(),
-            goal: req.goal.pos(),
+            goal,
+            tail,
             obstacles: req.obstacles,
             field: req.field,
             radius: req.footprint.bounding_radius(),
@@ -338,4 +344,48 @@ pub fn selection_cost(plan: &Plan, p: &TebParams) -> f64 {
         INFEASIBLE_COST
     };
     plan.band.duration() + p.homotopy.selection_obst_cost_scale * short * short + infeasible
+}
+
+/// The point `lookahead` (m) along `route` and the route's points beyond it; None when the route
+/// is no longer than that (the exploration then goes to the goal itself).
+fn route_split(route: &[Vec2], lookahead: f64) -> Option<(Vec2, &[Vec2])> {
+    let mut left = lookahead;
+    for (k, w) in route.windows(2).enumerate() {
+        let l = w[0].dist(w[1]);
+        if l >= left && l > 0.0 {
+            let at = w[0] + (w[1] - w[0]) * (left / l);
+            // The next route point is kept unless it is within a few centimetres.
+            let rest = if at.dist(w[1]) < 0.05 {
+                &route[k + 2..]
+            } else {
+                &route[k + 1..]
+            };
+            return (!rest.is_empty()).then_some((at, rest));
+        }
+        left -= l;
+    }
+    None
+}
+
+#[cfg(test)]
+mod route_tests {
+    use super::*;
+
+    #[test]
+    fn the_exploration_goal_lies_the_lookahead_along_the_route_and_the_rest_follows() {
+        let route = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(2.0, 0.0),
+            Vec2::new(2.0, 4.0),
+            Vec2::new(5.0, 4.0),
+        ];
+        let (at, rest) = route_split(&route, 3.0).unwrap();
+        assert!((at - Vec2::new(2.0, 1.0)).norm() < 1e-12, "{at:?}");
+        assert_eq!(rest, &route[2..]);
+        // On a route point the point is not repeated; a route no longer than the lookahead
+        // leaves the exploration to the goal itself.
+        let (at, rest) = route_split(&route, 2.0).unwrap();
+        assert!((at - route[1]).norm() < 1e-12 && rest == &route[2..], "{at:?} {rest:?}");
+        assert!(route_split(&route, 9.0).is_none() && route_split(&route, 20.0).is_none());
+    }
 }

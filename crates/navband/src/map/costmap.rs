@@ -23,7 +23,7 @@ pub mod cost {
 }
 
 /// Static-layer and inflation-layer parameters, with costmap_2d's names and defaults.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct CostmapParams {
     /// Occupancy value (0..100) at or above which a cell is lethal.

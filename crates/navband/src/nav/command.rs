@@ -154,6 +154,22 @@ impl Mode {
     }
 }
 
+impl std::fmt::Display for Mode {
+    /// The mode in words, e.g. `following class 3`, `safe stop: no feasible band: ...`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Follow { class, feasible: true } => write!(f, "following class {class}"),
+            Self::Follow { class, feasible: false } => {
+                write!(f, "following class {class} (feasible only at its start)")
+            }
+            Self::Evade { class } => write!(f, "evading along class {class}"),
+            Self::Escape => write!(f, "escaping (backing off / turning away)"),
+            Self::SafeStop(r) => write!(f, "safe stop: {r}"),
+            Self::Reached => write!(f, "goal reached"),
+        }
+    }
+}
+
 /// The command of a cycle: forward speed v (m/s) and turn rate ω (rad/s), for a car-like robot
 /// also the steering angle (rad), and how it was chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

@@ -104,6 +104,18 @@ pub fn closed_loop(dir: &Path, progress: &mut dyn FnMut(&str)) -> Result<Vec<cra
     Ok(out)
 }
 
+/// The main job's scenarios on the real maps of ../shared/data (paths from the repository root):
+/// the TurtleBot3 sandbox without and with room for the band, then people walking on the four
+/// ROS maps (docs/scenario.md, `walk`).
+pub const MAP_SCENARIOS: [&str; 6] = [
+    "scenarios/tb3-sandbox.toml",
+    "scenarios/tb3-sandbox-fits.toml",
+    "scenarios/people/warehouse-aisles.toml",
+    "scenarios/people/depot-crossing.toml",
+    "scenarios/people/tb3-doorway.toml",
+    "scenarios/people/willow-corridor.toml",
+];
+
 /// Drives the scenario file at `path` closed-loop on its map, writing the run's files into
 /// `dir/NAME/`; None (skipped) when its map file is absent (the shared data is not there).
 pub fn drive_on_map(dir: &Path, path: &Path) -> Result<Option<crate::sim::Metrics>, ReportError> {

@@ -10,31 +10,50 @@ use crate::obstacle::ObstacleMotion;
 use crate::obstacle::PredictedObstacle;
 use crate::sim::RunLog;
 use crate::teb::Band;
-use svg::node::element::{Circle, Group, Line, Rectangle};
+use std::fmt::Write;
+use svg::node::element::{Circle, Group, Line};
 
-/// Lethal cells of `cm` merged into runs along each row: [x, y, width, height] (m).
+/// Lethal and unknown cells of `cm` (not the inflation around them) as rectangles
+/// [x, y, width, height] (m): runs along each row, a run merged with the same run of the rows
+/// below it, so a rack is one rectangle and the figures draw no seams between rows.
 pub fn wall_rects(cm: &Costmap) -> Vec<[f64; 4]> {
     let i = &cm.info;
+    let wall = |r: usize, c: usize| cm.cost[r * i.width + c] >= crate::map::cost::LETHAL;
+    // Open rectangles keyed by their column span: (c0, c1) -> first row.
+    let mut open: std::collections::BTreeMap<(usize, usize), usize> = std::collections::BTreeMap::new();
     let mut out = Vec::new();
-    for r in 0..i.height {
+    let close = |(c0, c1): (usize, usize), r0: usize, r1: usize, out: &mut Vec<[f64; 4]>| {
+        out.push([
+            i.origin.x + c0 as f64 * i.resolution,
+            i.origin.y + r0 as f64 * i.resolution,
+            (c1 - c0) as f64 * i.resolution,
+            (r1 - r0) as f64 * i.resolution,
+        ]);
+    };
+    for r in 0..=i.height {
+        let mut runs = Vec::new();
         let mut c = 0;
-        while c < i.width {
-            if cm.cost[r * i.width + c] >= 253 {
+        while r < i.height && c < i.width {
+            if wall(r, c) {
                 let c0 = c;
-                while c < i.width && cm.cost[r * i.width + c] >= 253 {
+                while c < i.width && wall(r, c) {
                     c += 1;
                 }
-                out.push([
-                    i.origin.x + c0 as f64 * i.resolution,
-                    i.origin.y + r as f64 * i.resolution,
-                    (c - c0) as f64 * i.resolution,
-                    i.resolution,
-                ]);
+                runs.push((c0, c));
             } else {
                 c += 1;
             }
         }
+        let ended: Vec<(usize, usize)> = open.keys().filter(|k| !runs.contains(k)).copied().collect();
+        for k in ended {
+            let r0 = open.remove(&k).unwrap_or(r);
+            close(k, r0, r, &mut out);
+        }
+        for k in runs {
+            open.entry(k).or_insert(r);
+        }
     }
+    out.sort_by(|a, b| a[1].total_cmp(&b[1]).then(a[0].total_cmp(&b[0])));
     out
 }
 
@@ -75,11 +94,11 @@ pub fn true_obstacles(log: &RunLog) -> Vec<PredictedObstacle> {
         .collect()
 }
 
-/// The map figure of a run; `moments` cycle indices at which the bands are drawn.
-pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize]) -> String {
-    let m = &log.metrics;
+/// The bounds (m) of a run's figure: the driven path, the bands at `moments`, the goal, and the
+/// obstacles where they come within 3 m + `safety` of those (one that walks away across the map
+/// does not shrink the run to a corner).
+fn view_bounds(log: &RunLog, moments: &[usize], safety: f64) -> (f64, f64, f64, f64) {
     let mut pts: Vec<Vec2> = log.steps.iter().map(|r| r.state.pose.pos()).collect();
-    pts.extend(log.steps.iter().flat_map(|r| r.present_obstacles()));
     for &k in moments {
         if let Some(c) = log.cycles.get(k) {
             pts.extend(c.band.iter().map(|b| Vec2::new(b[0], b[1])));
@@ -87,7 +106,23 @@ pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize])
     }
     let goal = Vec2::new(log.limits.goal[0], log.limits.goal[1]);
     pts.push(goal);
-    let (x0, y0, x1, y1) = bounds(pts);
+    let (bx0, by0, bx1, by1) = bounds(pts.clone());
+    let near = 3.0 + safety;
+    pts.extend(
+        log.steps
+            .iter()
+            .step_by(5)
+            .flat_map(|r| r.present_obstacles())
+            .filter(|o| o.x > bx0 - near && o.x < bx1 + near && o.y > by0 - near && o.y < by1 + near),
+    );
+    bounds(pts)
+}
+
+/// The map figure of a run; `moments` cycle indices at which the bands are drawn.
+pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize]) -> String {
+    let m = &log.metrics;
+    let goal = Vec2::new(log.limits.goal[0], log.limits.goal[1]);
+    let (x0, y0, x1, y1) = view_bounds(log, moments, safety);
     let pad = safety + 0.5;
     let (x0, y0, x1, y1) = (x0 - pad, y0 - pad, x1 + pad, y1 + pad);
     let sc = 900.0 / (x1 - x0).max(1e-6);
@@ -111,8 +146,10 @@ pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize])
         8.0,
         40.0,
         12.0,
-        "black: driven (heading ticks) · blue: obstacles' paths, safety circles · red: band · grey: alternatives · green: start · ring: goal",
+        "black: driven (heading arrows) · blue: obstacles' paths, safety circles · red: band · grey: alternatives · green: start · ring: goal",
     ));
+    let (grid, grid_labels) = metre_grid((x0, y0, x1, y1), (w, h), (&tx, &ty));
+    doc = doc.add(grid);
     doc = doc.add(wall_group(walls, (x0, y0, x1, y1), sc, (&tx, &ty)));
     let poly = |p: &[Vec2], color: &str, width: f64, dash: &str| {
         polyline(p.iter().map(|q| (tx(q.x), ty(q.y))), color, width, dash)
@@ -153,12 +190,13 @@ pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize])
                         .set("stroke", "#2b83ba"),
                 );
             }
-            doc = doc.add(text(
-                tx(r.state.pose.x) + 4.0,
-                ty(r.state.pose.y) - 6.0,
-                11.0,
-                &format!("t = {:.1} s", c.t),
-            ));
+            // Beside the path, on its left, on a white halo so that lines do not cross it.
+            let th = r.state.pose.theta;
+            let (lx, ly) = (
+                tx(r.state.pose.x) - th.sin() * 16.0,
+                ty(r.state.pose.y) - th.cos() * 16.0,
+            );
+            doc = doc.add(halo(text(lx - 16.0, ly + 4.0, 11.0, &format!("t = {:.1} s", c.t))));
         }
     }
     let driven: Vec<Vec2> = log.steps.iter().map(|r| r.state.pose.pos()).collect();
@@ -170,8 +208,13 @@ pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize])
         (&tx, &ty),
     ));
     doc = doc.add(scale_bar(sc, h));
+    doc = doc.add(grid_labels);
     for r in log.steps.iter().step_by(25) {
-        doc = doc.add(heading_tick(tx(r.state.pose.x), ty(r.state.pose.y), r.state.pose.theta));
+        doc = doc.add(heading_arrow(
+            tx(r.state.pose.x),
+            ty(r.state.pose.y),
+            r.state.pose.theta,
+        ));
     }
     doc.to_string()
 }
@@ -240,26 +283,32 @@ pub fn run_timeseries_svg(log: &RunLog) -> String {
     grid_svg(&format!("{}: over time", log.metrics.scenario), &t, &panels, 2)
 }
 
-/// The walls inside the figure's bounds (m) as grey rectangles.
+/// The walls inside the figure's bounds (m) as one grey path (one shape, so no seams where
+/// rectangles meet).
 fn wall_group(
     walls: &[[f64; 4]],
     (x0, y0, x1, y1): (f64, f64, f64, f64),
     sc: f64,
     (tx, ty): (&dyn Fn(f64) -> f64, &dyn Fn(f64) -> f64),
 ) -> Group {
-    let mut g = Group::new();
+    let mut d = String::new();
     for r in walls {
         if r[0] + r[2] < x0 || r[0] > x1 || r[1] + r[3] < y0 || r[1] > y1 {
             continue;
         }
-        g = g.add(
-            Rectangle::new()
-                .set("x", tx(r[0]))
-                .set("y", ty(r[1] + r[3]))
-                .set("width", r[2] * sc + 0.5)
-                .set("height", r[3] * sc + 0.5)
-                .set("fill", "#555"),
+        let _ = write!(
+            d,
+            "M{:.2} {:.2}h{:.2}v{:.2}h{:.2}z",
+            tx(r[0]),
+            ty(r[1] + r[3]),
+            r[2] * sc,
+            r[3] * sc,
+            -r[2] * sc
         );
+    }
+    let mut g = Group::new();
+    if !d.is_empty() {
+        g = g.add(svg::node::element::Path::new().set("d", d).set("fill", "#555"));
     }
     g
 }
@@ -324,14 +373,68 @@ fn scale_bar(sc: f64, h: f64) -> Group {
         .add(text(x + len_m * sc + 6.0, y + 4.0, 11.0, &label))
 }
 
-/// A black tick of 12 px from (cx, cy) px along heading `theta` (rad).
-fn heading_tick(cx: f64, cy: f64, theta: f64) -> Line {
+/// A black arrow of 12 px from (cx, cy) px along heading `theta` (rad), with a filled head.
+fn heading_arrow(cx: f64, cy: f64, theta: f64) -> svg::node::element::Path {
     let (c, s) = (theta.cos(), -theta.sin());
-    Line::new()
-        .set("x1", cx)
-        .set("y1", cy)
-        .set("x2", cx + c * 12.0)
-        .set("y2", cy + s * 12.0)
+    let (ex, ey) = (cx + c * 12.0, cy + s * 12.0);
+    // The head: 5 px back from the tip, 3 px either side.
+    let (bx, by) = (ex - c * 5.0, ey - s * 5.0);
+    let (nx, ny) = (-s * 3.0, c * 3.0);
+    svg::node::element::Path::new()
+        .set(
+            "d",
+            format!(
+                "M{cx:.1} {cy:.1}L{bx:.1} {by:.1}M{ex:.1} {ey:.1}L{:.1} {:.1}L{:.1} {:.1}z",
+                bx + nx,
+                by + ny,
+                bx - nx,
+                by - ny
+            ),
+        )
         .set("stroke", "#222")
-        .set("stroke-width", 2.0)
+        .set("stroke-width", 1.6)
+        .set("fill", "#222")
+}
+
+/// A faint metre grid over the figure's bounds (m) at a round step, and its labels along the
+/// top and left edges of the `w` × `h` px figure (drawn last, over the walls).
+fn metre_grid(
+    (x0, y0, x1, y1): (f64, f64, f64, f64),
+    (w, h): (f64, f64),
+    (tx, ty): (&dyn Fn(f64) -> f64, &dyn Fn(f64) -> f64),
+) -> (Group, Group) {
+    let (xs, decimals) = super::timeseries::nice_ticks(x0, x1, 8);
+    let step = if xs.len() > 1 { xs[1] - xs[0] } else { 1.0 };
+    let mut ys = Vec::new();
+    let mut y = (y0 / step).ceil() * step;
+    while y <= y1 && ys.len() < 200 {
+        ys.push(y);
+        y += step;
+    }
+    let label = |v: f64| format!("{:.*}", decimals, if v.abs() < 1e-9 { 0.0 } else { v });
+    let mut d = String::new();
+    let mut g = Group::new();
+    for &x in &xs {
+        let _ = write!(d, "M{:.1} 50V{h:.1}", tx(x));
+        g = g.add(halo(text(tx(x) + 2.0, 62.0, 10.0, &label(x)).set("fill", "#666")));
+    }
+    for &y in &ys {
+        let _ = write!(d, "M0 {:.1}H{w:.1}", ty(y));
+        g = g.add(halo(text(2.0, ty(y) - 2.0, 10.0, &label(y)).set("fill", "#666")));
+    }
+    g = g.add(halo(text(w - 46.0, 62.0, 10.0, "x, y [m]").set("fill", "#666")));
+    let lines = Group::new().add(
+        svg::node::element::Path::new()
+            .set("d", d)
+            .set("stroke", "#eee")
+            .set("fill", "none"),
+    );
+    (lines, g)
+}
+
+/// A label on a white halo, readable over lines and walls.
+fn halo(t: svg::node::element::Text) -> svg::node::element::Text {
+    t.set("stroke", "white")
+        .set("stroke-width", 3)
+        .set("paint-order", "stroke")
 }

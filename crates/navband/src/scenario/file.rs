@@ -65,6 +65,52 @@ pub enum TruthMotion {
         /// The samples [t, x, y].
         samples: Vec<[f64; 3]>,
     },
+    /// Walks from `position` through `points` [[x, y], ...] (m) at `speed` (m/s), after standing
+    /// at `position` until `start_s` (s); `repeat` says what happens at the last point. A walk
+    /// on a map must keep its shape clear of the walls (checked when the map is loaded), so
+    /// people walk the free space, not through pillars. No `velocity` or `acceleration` with it.
+    Walk {
+        /// The waypoints after `position` (m).
+        points: Vec<[f64; 2]>,
+        /// Walking speed (m/s).
+        speed: f64,
+        /// At the last point: stand (`once`), walk the points back (`back_and_forth`) or walk
+        /// straight back to `position` and round again (`loop`).
+        #[serde(default)]
+        repeat: WalkRepeat,
+        /// Time standing at `position` before walking off (s).
+        #[serde(default)]
+        start_s: f64,
+    },
+}
+
+impl TruthMotion {
+    /// A walk's path from `position` (m): `position`, the points, and `position` again for a
+    /// loop; None for the other motions.
+    pub fn walk_path(&self, position: [f64; 2]) -> Option<Vec<Vec2>> {
+        let TruthMotion::Walk { points, repeat, .. } = self else {
+            return None;
+        };
+        let at = |p: &[f64; 2]| Vec2::new(p[0], p[1]);
+        let mut path: Vec<Vec2> = std::iter::once(&position).chain(points).map(at).collect();
+        if *repeat == WalkRepeat::Loop {
+            path.push(at(&position));
+        }
+        Some(path)
+    }
+}
+
+/// What a walking obstacle does at its last waypoint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum WalkRepeat {
+    /// Stands there.
+    Once,
+    /// Walks the waypoints back to `position`, and again.
+    #[default]
+    BackAndForth,
+    /// Walks straight back to `position` and round again.
+    Loop,
 }
 
 /// How the simulated vehicle perceives obstacles.
@@ -199,6 +245,12 @@ pub struct Scenario {
     /// A ROS map_server YAML for walls, relative to the scenario file.
     #[serde(default)]
     pub map: Option<PathBuf>,
+    /// The costmap of the map (costmap_2d's static and inflation layer names: robot_radius,
+    /// inflation_radius (m), cost_scaling_factor (1/m), lethal_cost_threshold,
+    /// track_unknown_space, trinary_costmap); given, the global planner plans over the
+    /// inflated costmap; absent, over the static layer alone.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub costmap: Option<crate::map::CostmapParams>,
     /// Planner parameters (teb_local_planner names).
     #[serde(default)]
     pub planner: TebParams,
@@ -306,7 +358,9 @@ impl Scenario {
             .map(|cm| crate::map::DistanceField::from_costmap(&cm, true)))
     }
 
-    /// The static costmap of the scenario's map (costmap_2d defaults), or None without a map.
+    /// The costmap of the scenario's map, or None without a map: static and inflation layer with
+    /// `costmap`'s parameters when it has them, else the static layer (costmap_2d defaults).
+    /// Every walking obstacle's walk is checked against its walls ([`Self::check_walks`]).
     pub fn costmap(&self, path: &Path) -> Result<Option<crate::map::Costmap>, ScenarioError> {
         let Some(m) = &self.map else { return Ok(None) };
         let file = path.parent().unwrap_or(Path::new(".")).join(m);
@@ -314,10 +368,18 @@ impl Scenario {
             path: path.to_path_buf(),
             source,
         })?;
-        Ok(Some(crate::map::Costmap::from_occupancy_static(
-            &grid,
-            &crate::map::CostmapParams::default(),
-        )))
+        let cm = match &self.costmap {
+            Some(p) => crate::map::Costmap::from_occupancy(&grid, p),
+            None => crate::map::Costmap::from_occupancy_static(&grid, &crate::map::CostmapParams::default()),
+        };
+        if self
+            .obstacles
+            .iter()
+            .any(|o| matches!(o.truth, Some(TruthMotion::Walk { .. })))
+        {
+            self.check_walks(path, &crate::map::DistanceField::from_costmap(&cm, true))?;
+        }
+        Ok(Some(cm))
     }
 
     /// The planning request of this scenario from its start, over `obstacles` and the walls of

@@ -38,6 +38,20 @@ impl Scenario {
             return Err(bad("start_velocity", "finite [v m/s, ω rad/s] within ±1e3"));
         }
         s.validate_obstacles(path)?;
+        if s.costmap.is_some() && s.map.is_none() {
+            return Err(bad(
+                "costmap",
+                "a `map` for it to apply to (costmap parameters without a map)",
+            ));
+        }
+        if let Some(cm) = &s.costmap {
+            cm.validate(path).map_err(|e| match e {
+                crate::map::MapError::Field {
+                    field, expected, found, ..
+                } => bad(&format!("costmap.{field}"), &format!("{expected}, found {found}")),
+                e => bad("costmap", &e.to_string()),
+            })?;
+        }
         s.sim.validate(path)?;
         s.vehicle.validate(path)?;
         s.planner.validate(&path.display().to_string()).map_err(|e| match e {
@@ -90,49 +104,133 @@ impl Scenario {
             }
         }
         for (i, o) in s.obstacles.iter().enumerate() {
-            match &o.truth {
-                Some(TruthMotion::Bounce { min, max })
-                    if !(finite(min) && finite(max) && min[0] < max[0] && min[1] < max[1]) =>
-                {
-                    return Err(bad(&format!("obstacles[{i}].truth"), "a box with min < max [m]"));
-                }
-                Some(TruthMotion::RandomVelocity {
-                    period,
-                    sigma,
-                    max_speed,
-                    ..
-                }) if !(*period > 0.0
-                    && sigma.is_finite()
-                    && *sigma >= 0.0
-                    && *max_speed >= 0.0
-                    && max_speed.is_finite()) =>
-                {
-                    return Err(bad(
-                        &format!("obstacles[{i}].truth"),
-                        "period > 0 [s], sigma >= 0 and max_speed >= 0 [m/s]",
-                    ));
-                }
-                Some(TruthMotion::Recorded { samples }) => {
-                    let field = format!("obstacles[{i}].truth.samples");
-                    if samples.is_empty() || samples.len() > MAX_RECORDED_SAMPLES {
-                        return Err(bad(&field, &format!("1 to {MAX_RECORDED_SAMPLES} samples [t, x, y]")));
-                    }
-                    if !samples.iter().all(|s| within(s, 1e6)) {
-                        return Err(bad(&field, "finite [t s, x m, y m] within ±1e6"));
-                    }
-                    if let Some(k) = samples.windows(2).position(|w| !(w[1][0] > w[0][0])) {
+            validate_truth(path, i, o)?;
+        }
+        Ok(())
+    }
+
+    /// Every walking obstacle keeps its shape clear of the walls of `field` along its whole walk
+    /// (sampled every 0.02 m): an error naming the obstacle, the leg and the point otherwise.
+    pub fn check_walks(&self, path: &Path, field: &crate::map::DistanceField) -> Result<(), ScenarioError> {
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let Some(walk) = o.truth.as_ref().and_then(|t| t.walk_path(o.position)) else {
+                continue;
+            };
+            let r = o.shape.extent();
+            for (k, leg) in walk.windows(2).enumerate() {
+                let n = (leg[0].dist(leg[1]) / 0.02).ceil().clamp(1.0, 1e5) as usize;
+                for j in 0..=n {
+                    let p = leg[0] + (leg[1] - leg[0]) * (j as f64 / n as f64);
+                    let d = field.query(p).0;
+                    if d < r {
+                        let name = |m: usize| match m {
+                            0 => "position".to_string(),
+                            m if m <= o_points(o) => format!("points[{}]", m - 1),
+                            _ => "position (the loop's way back)".to_string(),
+                        };
+                        let (from, to) = (name(k), name(k + 1));
                         return Err(bad(
-                            &format!("{field}[{}]", k + 1),
-                            "a time after the previous sample's (s)",
+                            path,
+                            &format!("obstacles[{i}].truth"),
+                            &format!(
+                                "a walk clear of the map's walls: the leg {from} -> {to} comes within {d:.3} m \
+                                 of a wall at ({:.2}, {:.2}) m, less than the obstacle's radius {r:.3} m",
+                                p.x, p.y
+                            ),
                         ));
                     }
                 }
-                _ => {}
             }
         }
         Ok(())
     }
 }
+
+/// Checks obstacle `i`'s ground-truth motion.
+fn validate_truth(path: &Path, i: usize, o: &super::file::ObstacleSpec) -> Result<(), ScenarioError> {
+    let bad = |field: &str, expected: &str| bad(path, field, expected);
+    match &o.truth {
+        Some(TruthMotion::Bounce { min, max })
+            if !(finite(min) && finite(max) && min[0] < max[0] && min[1] < max[1]) =>
+        {
+            return Err(bad(&format!("obstacles[{i}].truth"), "a box with min < max [m]"));
+        }
+        Some(TruthMotion::RandomVelocity {
+            period,
+            sigma,
+            max_speed,
+            ..
+        }) if !(*period > 0.0 && sigma.is_finite() && *sigma >= 0.0 && *max_speed >= 0.0 && max_speed.is_finite()) => {
+            return Err(bad(
+                &format!("obstacles[{i}].truth"),
+                "period > 0 [s], sigma >= 0 and max_speed >= 0 [m/s]",
+            ));
+        }
+        Some(TruthMotion::Recorded { samples }) => {
+            let field = format!("obstacles[{i}].truth.samples");
+            if samples.is_empty() || samples.len() > MAX_RECORDED_SAMPLES {
+                return Err(bad(&field, &format!("1 to {MAX_RECORDED_SAMPLES} samples [t, x, y]")));
+            }
+            if !samples.iter().all(|s| within(s, 1e6)) {
+                return Err(bad(&field, "finite [t s, x m, y m] within ±1e6"));
+            }
+            if let Some(k) = samples.windows(2).position(|w| !(w[1][0] > w[0][0])) {
+                return Err(bad(
+                    &format!("{field}[{}]", k + 1),
+                    "a time after the previous sample's (s)",
+                ));
+            }
+        }
+        Some(TruthMotion::Walk {
+            points, speed, start_s, ..
+        }) => {
+            let field = format!("obstacles[{i}].truth");
+            if o.velocity.is_some() || o.acceleration.is_some() {
+                return Err(bad(
+                    &format!("obstacles[{i}]"),
+                    "no velocity or acceleration beside a walk (the walk sets them)",
+                ));
+            }
+            if points.is_empty() || points.len() > MAX_WALK_POINTS {
+                return Err(bad(
+                    &format!("{field}.points"),
+                    &format!("1 to {MAX_WALK_POINTS} waypoints [x, y]"),
+                ));
+            }
+            if let Some(k) = points.iter().position(|p| !within(p, MAX_COORDINATE_M)) {
+                return Err(bad(
+                    &format!("{field}.points[{k}]"),
+                    &format!("finite [x, y] within ±{MAX_COORDINATE_M:e} m"),
+                ));
+            }
+            if !(speed.is_finite() && *speed > 0.0 && *speed <= MAX_OBSTACLE_SPEED_MPS) {
+                return Err(bad(
+                    &format!("{field}.speed"),
+                    &format!("a speed > 0 and at most {MAX_OBSTACLE_SPEED_MPS:e} [m/s], found {speed}"),
+                ));
+            }
+            if !(start_s.is_finite() && (0.0..=1e6).contains(start_s)) {
+                return Err(bad(
+                    &format!("{field}.start_s"),
+                    &format!("a time from 0 to 1e6 [s], found {start_s}"),
+                ));
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// The number of waypoints of an obstacle's walk (0 for other motions).
+fn o_points(o: &super::file::ObstacleSpec) -> usize {
+    match &o.truth {
+        Some(TruthMotion::Walk { points, .. }) => points.len(),
+        _ => 0,
+    }
+}
+
+/// The most waypoints a walking obstacle may have.
+pub const MAX_WALK_POINTS: usize = 10_000;
 
 /// The most samples a recorded obstacle may have.
 pub const MAX_RECORDED_SAMPLES: usize = 100_000;

@@ -153,6 +153,7 @@ pub(crate) fn frame(
         obstacles,
         via_points: Vec::new(),
         map: None,
+        costmap: None,
         planner: TebParams::default(),
         sim: SimSpec::default(),
     }

@@ -1,11 +1,12 @@
 //! The ground truth: obstacles moving by their scenario motion (velocity, acceleration) or by a
 //! motion the planner does not assume (bouncing in a box, seeded random velocity changes, a
-//! recorded track replayed), integrated at the simulation step. A recorded obstacle is present
-//! only between its first and last sample.
+//! recorded track replayed, a walk through waypoints), integrated at the simulation step (the
+//! recorded and walking ones in closed form). A recorded obstacle is present only between its
+//! first and last sample.
 
 use crate::geom::Vec2;
 use crate::obstacle::Shape;
-use crate::scenario::file::{Scenario, TruthMotion};
+use crate::scenario::file::{Scenario, TruthMotion, WalkRepeat};
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 
@@ -27,6 +28,8 @@ pub struct TrueObstacle {
     truth: Option<TruthMotion>,
     rng: Option<rand_chacha::ChaCha8Rng>,
     next_change: f64,
+    /// A walking obstacle's path (m); empty for the other motions.
+    walk: Vec<Vec2>,
 }
 
 impl TrueObstacle {
@@ -38,6 +41,17 @@ impl TrueObstacle {
     /// Whether it moves now.
     pub fn moving(&self) -> bool {
         self.velocity.norm() > 1e-9 || self.acceleration.norm() > 1e-9 || self.truth.is_some()
+    }
+
+    /// Puts a walking obstacle where its walk has it at `t` (s).
+    fn advance_walk(&mut self, t: f64) {
+        if let Some(TruthMotion::Walk {
+            speed, repeat, start_s, ..
+        }) = &self.truth
+        {
+            (self.position, self.velocity) = walk_at(&self.walk, *speed, *repeat, *start_s, t);
+            self.acceleration = Vec2::default();
+        }
     }
 
     /// A recorded obstacle's position, velocity and presence at `t` (s).
@@ -58,6 +72,41 @@ impl TrueObstacle {
         let v = (at(k) - at(k - 1)) * (1.0 / (t1 - t0));
         (at(k - 1) + v * (t - t0), v, true)
     }
+}
+
+/// A walk's position and velocity at `t` (s): standing at `path[0]` until `start_s`, then at
+/// `speed` (m/s) along `path` (m), repeated as `repeat` says (a loop's path ends where it began).
+fn walk_at(path: &[Vec2], speed: f64, repeat: WalkRepeat, start_s: f64, t: f64) -> (Vec2, Vec2) {
+    let length: f64 = path.windows(2).map(|w| w[0].dist(w[1])).sum();
+    let Some(&first) = path.first() else {
+        return (Vec2::default(), Vec2::default());
+    };
+    if t <= start_s || !(length > 1e-12) || !(speed > 0.0) {
+        return (first, Vec2::default());
+    }
+    let s = speed * (t - start_s);
+    let (mut u, sign) = match repeat {
+        WalkRepeat::Once if s >= length => return (path[path.len() - 1], Vec2::default()),
+        WalkRepeat::Once => (s, 1.0),
+        WalkRepeat::Loop => (s % length, 1.0),
+        WalkRepeat::BackAndForth => {
+            let u = s % (2.0 * length);
+            if u <= length {
+                (u, 1.0)
+            } else {
+                (2.0 * length - u, -1.0)
+            }
+        }
+    };
+    for w in path.windows(2) {
+        let l = w[0].dist(w[1]);
+        if u <= l && l > 0.0 {
+            let dir = (w[1] - w[0]) * (1.0 / l);
+            return (w[0] + dir * u, dir * (sign * speed));
+        }
+        u -= l;
+    }
+    (path[path.len() - 1], Vec2::default())
 }
 
 /// The obstacles of a scenario at t = 0.
@@ -85,10 +134,15 @@ pub fn obstacles(sc: &Scenario) -> Vec<TrueObstacle> {
                 truth: o.truth.clone(),
                 rng,
                 next_change,
+                walk: Vec::new(),
             };
             if let Some(TruthMotion::Recorded { samples }) = &o.truth {
                 (ob.position, ob.velocity, ob.present) = TrueObstacle::replay(samples, 0.0);
                 ob.acceleration = Vec2::default();
+            }
+            if let Some(path) = o.truth.as_ref().and_then(|m| m.walk_path(o.position)) {
+                ob.walk = path;
+                ob.advance_walk(0.0);
             }
             ob
         })
@@ -98,6 +152,10 @@ pub fn obstacles(sc: &Scenario) -> Vec<TrueObstacle> {
 /// Advances every obstacle from time `t` (s) by `dt` (s).
 pub fn step(obs: &mut [TrueObstacle], t: f64, dt: f64) {
     for o in obs {
+        if !o.walk.is_empty() {
+            o.advance_walk(t + dt);
+            continue;
+        }
         if let Some(TruthMotion::Recorded { samples }) = &o.truth {
             let was = o.present;
             (o.position, o.velocity, o.present) = TrueObstacle::replay(samples, t + dt);
@@ -155,5 +213,46 @@ mod tests {
         let (p, _, present) = TrueObstacle::replay(&samples, 1.8);
         assert!(present && p == Vec2::new(0.4, 0.8));
         assert!(!TrueObstacle::replay(&samples, 1.81).2);
+    }
+
+    #[test]
+    fn a_walk_stands_then_follows_its_waypoints_and_repeats_as_asked() {
+        let path = [Vec2::new(0.0, 0.0), Vec2::new(2.0, 0.0), Vec2::new(2.0, 1.0)];
+        let close = |a: (Vec2, Vec2), p: Vec2, v: Vec2| (a.0 - p).norm() < 1e-9 && (a.1 - v).norm() < 1e-9;
+        // Standing until start_s, then 1 m/s along the first leg.
+        assert!(close(
+            walk_at(&path, 1.0, WalkRepeat::Once, 1.0, 0.5),
+            path[0],
+            Vec2::default()
+        ));
+        assert!(close(
+            walk_at(&path, 1.0, WalkRepeat::Once, 1.0, 2.5),
+            Vec2::new(1.5, 0.0),
+            Vec2::new(1.0, 0.0)
+        ));
+        // Second leg, then standing at the end.
+        assert!(close(
+            walk_at(&path, 1.0, WalkRepeat::Once, 0.0, 2.5),
+            Vec2::new(2.0, 0.5),
+            Vec2::new(0.0, 1.0)
+        ));
+        assert!(close(
+            walk_at(&path, 1.0, WalkRepeat::Once, 0.0, 9.0),
+            path[2],
+            Vec2::default()
+        ));
+        // Back and forth: 3 m out, on the way back at 3.5 m.
+        let back = walk_at(&path, 1.0, WalkRepeat::BackAndForth, 0.0, 3.5);
+        assert!(close(back, Vec2::new(2.0, 0.5), Vec2::new(0.0, -1.0)), "{back:?}");
+        assert!(close(
+            walk_at(&path, 1.0, WalkRepeat::BackAndForth, 0.0, 7.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.0, 0.0)
+        ));
+        // A loop closes on its start (the path given with the start appended).
+        let ring = [path[0], path[1], path[2], path[0]];
+        let l = 3.0 + 5f64.sqrt();
+        let p = walk_at(&ring, 0.5, WalkRepeat::Loop, 0.0, 2.0 * (l + 1.0));
+        assert!(close(p, Vec2::new(1.0, 0.0), Vec2::new(0.5, 0.0)), "{p:?}");
     }
 }

@@ -179,6 +179,10 @@ impl TebParams {
         let nonneg = |v: f64| v.is_finite() && v >= 0.0;
         for (name, v) in [
             ("dt_ref", self.trajectory.dt_ref),
+            (
+                "max_global_plan_lookahead_dist",
+                self.trajectory.max_global_plan_lookahead_dist,
+            ),
             ("max_vel_x", self.robot.max_vel_x),
             ("max_vel_theta", self.robot.max_vel_theta),
             ("acc_lim_x", self.robot.acc_lim_x),

@@ -109,6 +109,11 @@ pub struct TrajectoryParams {
     /// Poses of the band's start whose clearance a controller checks before following a band
     /// that is not feasible over its whole horizon (teb's feasibility check).
     pub feasibility_check_no_poses: usize,
+    /// How far along the global route the homotopy exploration looks for ways around obstacles
+    /// (m): its roadmap and keypoints lie between the robot and the route point this far along,
+    /// each path going on along the rest of the route (teb: the length of the global plan the
+    /// local plan takes; navband's band follows the whole route).
+    pub max_global_plan_lookahead_dist: f64,
 }
 
 impl Default for TrajectoryParams {
@@ -120,6 +125,7 @@ impl Default for TrajectoryParams {
             max_samples: 500,
             teb_autosize: true,
             feasibility_check_no_poses: 5,
+            max_global_plan_lookahead_dist: 3.0,
         }
     }
 }

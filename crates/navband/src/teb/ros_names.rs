@@ -46,7 +46,6 @@ pub const IGNORED: &[&str] = &[
     "length_start_orientation_vector",
     "line_obstacle_poses_affected",
     "map_frame",
-    "max_global_plan_lookahead_dist",
     "max_number_plans_in_current_class",
     "max_vel_trans",
     "max_vel_y",
