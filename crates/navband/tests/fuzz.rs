@@ -229,8 +229,10 @@ fn said<E: std::fmt::Display>(r: Result<(), E>) -> Result<(), String> {
 }
 
 fn scenarios(n: u64) {
+    // The people scenarios seed walks and costmap tables.
     let seeds: Vec<(PathBuf, Vec<u8>)> = seed_files("scenarios", "toml")
         .into_iter()
+        .chain(seed_files("scenarios/people", "toml"))
         .filter(|(p, _)| !p.file_name().unwrap().to_string_lossy().starts_with("kf-"))
         .collect();
     let tables: Vec<toml::Table> = seeds

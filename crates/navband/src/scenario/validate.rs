@@ -125,7 +125,7 @@ impl Scenario {
                     if d < r {
                         let name = |m: usize| match m {
                             0 => "position".to_string(),
-                            m if m <= o_points(o) => format!("points[{}]", m - 1),
+                            m if m <= walk_points(o) => format!("points[{}]", m - 1),
                             _ => "position (the loop's way back)".to_string(),
                         };
                         let (from, to) = (name(k), name(k + 1));
@@ -222,7 +222,7 @@ fn validate_truth(path: &Path, i: usize, o: &super::file::ObstacleSpec) -> Resul
 }
 
 /// The number of waypoints of an obstacle's walk (0 for other motions).
-fn o_points(o: &super::file::ObstacleSpec) -> usize {
+fn walk_points(o: &super::file::ObstacleSpec) -> usize {
     match &o.truth {
         Some(TruthMotion::Walk { points, .. }) => points.len(),
         _ => 0,
@@ -230,7 +230,7 @@ fn o_points(o: &super::file::ObstacleSpec) -> usize {
 }
 
 /// The most waypoints a walking obstacle may have.
-pub const MAX_WALK_POINTS: usize = 10_000;
+pub const MAX_WALK_POINTS: usize = 1_000;
 
 /// The most samples a recorded obstacle may have.
 pub const MAX_RECORDED_SAMPLES: usize = 100_000;
