@@ -255,7 +255,9 @@ function draw(i) {
     g.lineTo(X(f.pose[0] + 0.4 * Math.cos(f.pose[2])), Y(f.pose[1] + 0.4 * Math.sin(f.pose[2]))); g.stroke();
   }
   // What the Navigator is doing, on the canvas and below it.
-  const mode = (D.modes || [])[f.m] || "";
+  // The last frame also says how the run ended.
+  const end = i === D.frames.length - 1 ? " · end: " + D.metrics.outcome + " (" + D.metrics.reason + ")" : "";
+  const mode = ((D.modes || [])[f.m] || "") + end;
   const text = "t = " + f.t.toFixed(1) + " s · v = " + (f.v || 0).toFixed(2) + " m/s · " + mode;
   g.font = "bold 12px sans-serif"; const w = g.measureText(text).width;
   g.fillStyle = "rgba(255,255,255,0.85)"; g.fillRect(4, 4, w + 10, 20);
