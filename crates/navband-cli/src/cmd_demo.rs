@@ -459,7 +459,10 @@ fn crowd_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
                 s.personal_space_intrusions_s
             );
             let first = format!("crowd-{stem}/{v}/runs/crowd-{stem}-0-{v}/replay.html");
-            let mut links = vec![("summary".to_string(), format!("crowd-{stem}/summary.json"))];
+            let mut links = vec![
+                ("all runs".to_string(), format!("crowd-{stem}/{v}/runs.svg")),
+                ("summary".to_string(), format!("crowd-{stem}/summary.json")),
+            ];
             if dir.join(format!("{v}/runs/crowd-{stem}-0-{v}/replay.html")).exists() {
                 links.push(("replay of pair 0".into(), first));
             }

@@ -41,7 +41,11 @@ fn the_replay_plays_in_headless_chromium() {
     let mode = |k: usize| steps[k]["mode"].as_str().unwrap().to_string();
     assert!(mode(1).starts_with("Navigator: following class"), "{}", mode(1));
     // The last frame says how the run ended.
-    assert!(mode(2).ends_with("end: reached (goal reached at 20.70 s)"), "{}", mode(2));
+    assert!(
+        mode(2).ends_with("end: reached (goal reached at 20.70 s)"),
+        "{}",
+        mode(2)
+    );
     // The goal ring is drawn in its red (#d7191c, anti-aliased) on the xy_goal_tolerance circle.
     let ring: Vec<u64> = result["goal_ring_rgb"]
         .as_array()

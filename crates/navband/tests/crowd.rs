@@ -111,4 +111,24 @@ fn a_crowd_run_on_a_recording_is_deterministic_and_writes_its_replays() {
     }
     let rec = Recording::load(&file).unwrap();
     assert!(rec.tracks.len() > 300);
+    // Each variant's figure: one grey track per person, one path per run in its outcome's
+    // colour, the counts in the title; the same bytes from the same runs.
+    for (v, s) in ["acv", "frozen"].iter().zip(&a.variants) {
+        let svg = std::fs::read_to_string(out.join(format!("a/{v}/runs.svg"))).unwrap();
+        assert_eq!(
+            svg,
+            std::fs::read_to_string(out.join(format!("b/{v}/runs.svg"))).unwrap()
+        );
+        assert_eq!(svg.matches("stroke=\"#d0d0d0\"").count(), rec.tracks.len(), "{v}");
+        // (Only a path's polyline has a stroke colour followed by a dash array.)
+        let paths = |c: &str| svg.matches(&format!("stroke=\"{c}\" stroke-dasharray")).count();
+        let runs: usize = ["#1a9641", "#d7191c", "#fdae61"].iter().map(|c| paths(c)).sum();
+        assert_eq!(runs, s.runs, "{v}: a path per run");
+        assert_eq!(paths("#1a9641"), s.reached_goal, "{v}");
+        assert_eq!(paths("#d7191c"), s.robot_collisions, "{v}");
+        assert!(
+            svg.contains(&format!("{} of {} reached", s.reached_goal, s.runs)),
+            "{v}: the counts in the title"
+        );
+    }
 }

@@ -3,7 +3,8 @@
 //! for the failures and the first few pairs.
 //!
 //! Layout of `out`: `summary.json` (the [`CrowdReport`]), `VARIANT/summary.json`,
-//! `VARIANT/runs.json`, `VARIANT/failed/NAME.toml` (replay with `navband run`), and
+//! `VARIANT/runs.json`, `VARIANT/runs.svg` (every run of the variant on one map:
+//! `report::crowd_svg`), `VARIANT/failed/NAME.toml` (replay with `navband run`), and
 //! `VARIANT/runs/NAME/` (metrics.json, log.csv, figures, replay.html).
 
 use crate::fsio::{self, WriteError};
@@ -94,7 +95,8 @@ pub fn run_crowd(
     }
     let mut jobs = crowd::jobs(&rec, &scene, &pairs, &spec.variants);
     batch::set_deadline(&mut jobs, spec.deadline_ms)?;
-    let metrics = batch::run_all(&jobs, spec.threads, tick);
+    // The driven paths every 0.5 s, for the variant's figure.
+    let (metrics, paths): (Vec<_>, Vec<_>) = batch::run_all_paths(&jobs, spec.threads, 0.5, tick).into_iter().unzip();
     let mut variants = Vec::new();
     for (k, &v) in spec.variants.iter().enumerate() {
         let range = k * pairs.len()..(k + 1) * pairs.len();
@@ -116,7 +118,17 @@ pub fn run_crowd(
                 )?;
             }
         }
-        variants.push(crowd::summarize(v, &pairs, vm));
+        let summary = crowd::summarize(v, &pairs, vm);
+        let figure = super::crowd_svg::crowd_svg(
+            &scene,
+            &rec,
+            &pairs,
+            vm,
+            &paths[k * pairs.len()..(k + 1) * pairs.len()],
+            &summary,
+        );
+        fsio::write_file(&dir.join("runs.svg"), figure.as_bytes())?;
+        variants.push(summary);
     }
     let report = CrowdReport {
         scene,

@@ -5,6 +5,7 @@
 pub mod band_svg;
 pub mod commonroad_report;
 pub mod crowd_report;
+pub mod crowd_svg;
 pub mod doc_tables;
 pub mod filter_plot;
 pub mod index;

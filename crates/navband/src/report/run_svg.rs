@@ -351,7 +351,7 @@ fn markers(
 
 /// A scale bar of a round length (1, 2 or 5 × 10^k m, about 120 px) at the lower left of a
 /// figure `h` px high drawn at `sc` px per metre.
-fn scale_bar(sc: f64, h: f64) -> Group {
+pub(crate) fn scale_bar(sc: f64, h: f64) -> Group {
     let (ticks, _) = super::timeseries::nice_ticks(0.0, 120.0 / sc.max(1e-9), 1);
     let len_m = ticks.get(1).copied().unwrap_or(1.0);
     let (x, y) = (12.0, h - 10.0);
@@ -398,7 +398,7 @@ fn heading_arrow(cx: f64, cy: f64, theta: f64) -> svg::node::element::Path {
 
 /// A faint metre grid over the figure's bounds (m) at a round step, and its labels along the
 /// top and left edges of the `w` × `h` px figure (drawn last, over the walls).
-fn metre_grid(
+pub(crate) fn metre_grid(
     (x0, y0, x1, y1): (f64, f64, f64, f64),
     (w, h): (f64, f64),
     (tx, ty): (&dyn Fn(f64) -> f64, &dyn Fn(f64) -> f64),
@@ -422,7 +422,7 @@ fn metre_grid(
         let _ = write!(d, "M0 {:.1}H{w:.1}", ty(y));
         g = g.add(halo(text(2.0, ty(y) - 2.0, 10.0, &label(y)).set("fill", "#666")));
     }
-    g = g.add(halo(text(w - 46.0, 62.0, 10.0, "x, y [m]").set("fill", "#666")));
+    g = g.add(halo(text(w - 46.0, 76.0, 10.0, "x, y [m]").set("fill", "#666")));
     let lines = Group::new().add(
         svg::node::element::Path::new()
             .set("d", d)
@@ -433,7 +433,7 @@ fn metre_grid(
 }
 
 /// A label on a white halo, readable over lines and walls.
-fn halo(t: svg::node::element::Text) -> svg::node::element::Text {
+pub(crate) fn halo(t: svg::node::element::Text) -> svg::node::element::Text {
     t.set("stroke", "white")
         .set("stroke-width", 3)
         .set("paint-order", "stroke")

@@ -253,17 +253,38 @@ pub fn write_outputs(out: &Path, jobs: &[Job], metrics: &[Metrics], keep_all: bo
 /// (enable_multithreading off), since a planning cycle that waited on the pool could pick up
 /// another whole run meanwhile and miss its deadline; the results do not depend on it.
 pub fn run_all(jobs: &[Job], threads: usize, tick: &(dyn Fn() + Sync)) -> Vec<Metrics> {
+    run_all_paths(jobs, threads, 0.0, tick)
+        .into_iter()
+        .map(|(m, _)| m)
+        .collect()
+}
+
+/// [`run_all`], keeping each run's driven path (m) sampled every `every_s` (s; the last pose
+/// too); 0: no path.
+pub fn run_all_paths(
+    jobs: &[Job],
+    threads: usize,
+    every_s: f64,
+    tick: &(dyn Fn() + Sync),
+) -> Vec<(Metrics, Vec<[f64; 2]>)> {
     let work = || {
         jobs.par_iter()
             .map(|(sc, cm)| {
                 let mut sc = sc.clone();
                 sc.planner.homotopy.enable_multithreading = false;
-                let m = match run(&sc, cm.as_ref()) {
-                    Ok(log) => log.metrics,
-                    Err(e) => failed(&sc, &e.to_string()),
+                let out = match run(&sc, cm.as_ref()) {
+                    Ok(log) => {
+                        let path = if every_s > 0.0 {
+                            sampled_path(&log, every_s)
+                        } else {
+                            Vec::new()
+                        };
+                        (log.metrics, path)
+                    }
+                    Err(e) => (failed(&sc, &e.to_string()), Vec::new()),
                 };
                 tick();
-                m
+                out
             })
             .collect()
     };
@@ -273,6 +294,24 @@ pub fn run_all(jobs: &[Job], threads: usize, tick: &(dyn Fn() + Sync)) -> Vec<Me
         Ok(pool) => pool.install(work),
         Err(_) => work(),
     }
+}
+
+/// The driven path of `log` every `every_s` (s), and its last pose (m).
+fn sampled_path(log: &super::RunLog, every_s: f64) -> Vec<[f64; 2]> {
+    let mut out = Vec::new();
+    let mut next = 0.0;
+    for r in &log.steps {
+        if r.t + 1e-9 >= next {
+            out.push([r.state.pose.x, r.state.pose.y]);
+            next = r.t + every_s;
+        }
+    }
+    if let Some(r) = log.steps.last() {
+        if out.last() != Some(&[r.state.pose.x, r.state.pose.y]) {
+            out.push([r.state.pose.x, r.state.pose.y]);
+        }
+    }
+    out
 }
 
 fn failed(sc: &Scenario, reason: &str) -> Metrics {
