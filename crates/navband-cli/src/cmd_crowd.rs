@@ -32,6 +32,11 @@ pub struct Args {
     /// Replay pages for the first N pairs of each variant (every failure gets one).
     #[arg(long, default_value_t = 2)]
     replays: usize,
+    /// An interactive crowd: people give way to the robot by a social force (navband's
+    /// defaults: `sim.social_force` in docs/scenario.md) and steer back to their recorded tracks;
+    /// without it they replay their tracks whatever the robot does.
+    #[arg(long)]
+    social_force: bool,
     /// Output folder.
     #[arg(long, default_value = "navband-out/crowd")]
     out: PathBuf,
@@ -55,6 +60,7 @@ pub fn run(a: Args) -> Outcome {
         threads: a.jobs,
         deadline_ms: a.deadline_ms,
         replays: a.replays,
+        social_force: a.social_force.then(navband::scenario::file::SocialForce::default),
     };
     let total = a.pairs * spec.variants.len() as u64;
     let bar = crate::cli_progress::bar(total, "{bar:40} {pos}/{len} runs, {elapsed} elapsed, eta {eta}");

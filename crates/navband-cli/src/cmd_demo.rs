@@ -425,6 +425,7 @@ fn crowd_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
         threads: 0,
         deadline_ms: 1000.0,
         replays: 1,
+        social_force: None,
     };
     outln!(
         "{:<14} {:<13} {:>5} {:>8} {:>10} {:>9} {:>14} {:>11}",
@@ -443,45 +444,61 @@ fn crowd_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
             .file_stem()
             .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
         eprintln!("navband: crowd {stem}");
-        let dir = out.join(format!("crowd-{stem}"));
-        let r = run_crowd(f, &spec, &dir, &|| {})?;
-        for s in &r.variants {
-            let v = s.variant_name();
-            outln!(
-                "{:<14} {:<13} {:>5} {:>8} {:>10} {:>9} {:>14.2} {:>11.2}",
-                r.scene,
-                v,
-                s.runs,
-                s.reached_goal,
-                s.robot_collisions,
-                s.standing_contacts,
-                s.min_distance_m.median,
-                s.personal_space_intrusions_s
-            );
-            let first = format!("crowd-{stem}/{v}/runs/crowd-{stem}-0-{v}/replay.html");
-            let mut links = vec![
-                ("all runs".to_string(), format!("crowd-{stem}/{v}/runs.svg")),
-                ("summary".to_string(), format!("crowd-{stem}/summary.json")),
-            ];
-            if dir.join(format!("{v}/runs/crowd-{stem}-0-{v}/replay.html")).exists() {
-                links.push(("replay of pair 0".into(), first));
-            }
-            entries.push(Entry {
-                title: format!("{} / {v}", r.scene),
-                summary: format!(
-                    "{} of {} reached, {} robot collisions, {} standing contacts; failed: {}",
-                    s.reached_goal,
+        // The replayed crowd with every prediction, then the interactive one (people give way
+        // by the social force) with navband's predictor.
+        let interactive = CrowdSpec {
+            variants: vec![Variant::Acv],
+            social_force: Some(navband::scenario::file::SocialForce::default()),
+            ..spec.clone()
+        };
+        for (sp, folder, label) in [
+            (&spec, format!("crowd-{stem}"), ""),
+            (&interactive, format!("crowd-{stem}-interactive"), " (people give way)"),
+        ] {
+            let dir = out.join(&folder);
+            let r = run_crowd(f, sp, &dir, &|| {})?;
+            for s in &r.variants {
+                let v = s.variant_name();
+                outln!(
+                    "{:<14} {:<13} {:>5} {:>8} {:>10} {:>9} {:>14.2} {:>11.2}",
+                    r.scene,
+                    if label.is_empty() {
+                        v.to_string()
+                    } else {
+                        format!("{v}+social")
+                    },
                     s.runs,
+                    s.reached_goal,
                     s.robot_collisions,
                     s.standing_contacts,
-                    if s.failed.is_empty() {
-                        "none".to_string()
-                    } else {
-                        s.failed.join(", ")
-                    }
-                ),
-                links,
-            });
+                    s.min_distance_m.median,
+                    s.personal_space_intrusions_s
+                );
+                let replay = format!("{v}/runs/crowd-{stem}-0-{v}/replay.html");
+                let mut links = vec![
+                    ("all runs".to_string(), format!("{folder}/{v}/runs.svg")),
+                    ("summary".to_string(), format!("{folder}/summary.json")),
+                ];
+                if dir.join(&replay).exists() {
+                    links.push(("replay of pair 0".into(), format!("{folder}/{replay}")));
+                }
+                entries.push(Entry {
+                    title: format!("{} / {v}{label}", r.scene),
+                    summary: format!(
+                        "{} of {} reached, {} robot collisions, {} standing contacts; failed: {}",
+                        s.reached_goal,
+                        s.runs,
+                        s.robot_collisions,
+                        s.standing_contacts,
+                        if s.failed.is_empty() {
+                            "none".to_string()
+                        } else {
+                            s.failed.join(", ")
+                        }
+                    ),
+                    links,
+                });
+            }
         }
     }
     Ok(entries)

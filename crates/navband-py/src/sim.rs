@@ -235,9 +235,10 @@ pub fn bench_teb_cycles(py: Python<'_>, scenario: PathBuf, cycles: usize, planne
 
 /// A robot among the people of an ETH/UCY recording (as `navband crowd`): `pairs` seeded
 /// start-goal pairs, each of `variants` ("acv", "acv-inflated", "paper-ca", "frozen"; all when
-/// None) on the same pairs, into `out`. Returns the dict of `out/summary.json`.
+/// None) on the same pairs, into `out`; `social_force`: people give way to the robot (an
+/// interactive crowd, navband's defaults). Returns the dict of `out/summary.json`.
 #[pyfunction]
-#[pyo3(signature = (file, *, pairs = 20, seed = 1, variants = None, jobs = 0, deadline_ms = 1000.0, replays = 2, out = PathBuf::from("navband-out/crowd")))]
+#[pyo3(signature = (file, *, pairs = 20, seed = 1, variants = None, jobs = 0, deadline_ms = 1000.0, replays = 2, social_force = false, out = PathBuf::from("navband-out/crowd")))]
 #[allow(clippy::too_many_arguments)]
 pub fn crowd<'py>(
     py: Python<'py>,
@@ -248,6 +249,7 @@ pub fn crowd<'py>(
     jobs: usize,
     deadline_ms: f64,
     replays: usize,
+    social_force: bool,
     out: PathBuf,
 ) -> PyResult<Bound<'py, PyAny>> {
     use navband::report::crowd_report::{run_crowd, CrowdSpec};
@@ -267,6 +269,7 @@ pub fn crowd<'py>(
         threads: jobs,
         deadline_ms,
         replays,
+        social_force: social_force.then(navband::scenario::file::SocialForce::default),
     };
     // The error becomes its message inside the detached closure: no large value crosses back.
     let report = py

@@ -199,3 +199,13 @@ def test_crowd_equals_cli_crowd(cli, tmp_path):
             v.pop("cycle_ms_p99")  # wall time
     assert got == want
     assert "acv-inflated" in r.stdout
+    # The interactive crowd, the same way.
+    r = run_cli(cli, "crowd", str(path), *args, "--social-force", "--out", str(tmp_path / "cli-sf"), ok=(0, 1))
+    want = json.loads((tmp_path / "cli-sf" / "summary.json").read_text())
+    got = navband.crowd(
+        path, pairs=2, seed=4, variants=["acv-inflated"], replays=0, social_force=True, out=tmp_path / "py-sf"
+    )
+    for d in (want, got):
+        for v in d["variants"]:
+            v.pop("cycle_ms_p99")
+    assert got == want

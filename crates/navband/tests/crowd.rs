@@ -6,7 +6,7 @@ mod common;
 use navband::obstacle::recorded::Recording;
 use navband::obstacle::Shape;
 use navband::report::crowd_report::{run_crowd, CrowdSpec};
-use navband::scenario::file::{ObstacleSpec, Scenario, TruthMotion};
+use navband::scenario::file::{ObstacleSpec, Scenario, SocialForce, TruthMotion};
 use navband::sim::crowd::Variant;
 use navband::sim::{run, Outcome};
 use std::path::Path;
@@ -70,6 +70,7 @@ fn a_crowd_run_on_a_recording_is_deterministic_and_writes_its_replays() {
         threads: 2,
         deadline_ms: 1e7,
         replays: 1,
+        social_force: None,
     };
     let a = run_crowd(&file, &spec, &out.join("a"), &|| {}).unwrap();
     let b = run_crowd(&file, &spec, &out.join("b"), &|| {}).unwrap();
@@ -108,6 +109,23 @@ fn a_crowd_run_on_a_recording_is_deterministic_and_writes_its_replays() {
         for f in std::fs::read_dir(out.join(format!("a/{v}/failed"))).unwrap() {
             Scenario::load(&f.unwrap().path()).unwrap();
         }
+    }
+    // The interactive crowd is recorded in the summary and in every scenario file it writes, so
+    // a failure replays with the people giving way as they did.
+    let sf = CrowdSpec {
+        variants: vec![Variant::Frozen],
+        social_force: Some(SocialForce::default()),
+        ..spec.clone()
+    };
+    run_crowd(&file, &sf, &out.join("sf"), &|| {}).unwrap();
+    let summary = std::fs::read_to_string(out.join("sf/summary.json")).unwrap();
+    assert!(summary.contains("\"social_force\""), "{summary}");
+    assert!(!std::fs::read_to_string(out.join("a/summary.json"))
+        .unwrap()
+        .contains("social_force"));
+    for f in std::fs::read_dir(out.join("sf/frozen/failed")).unwrap() {
+        let sc = Scenario::load(&f.unwrap().path()).unwrap();
+        assert_eq!(sc.sim.social_force, Some(SocialForce::default()));
     }
     let rec = Recording::load(&file).unwrap();
     assert!(rec.tracks.len() > 300);

@@ -88,7 +88,7 @@ fn a_walk_through_a_wall_is_refused_naming_the_obstacle_and_the_leg() {
 }
 
 #[test]
-fn a_walk_and_a_costmap_out_of_their_domain_are_refused_by_field() {
+fn a_walk_a_costmap_and_a_social_force_out_of_their_domain_are_refused_by_field() {
     let base = "name = \"w\"\nstart = [0.0, 0.0, 0.0]\ngoal = [4.0, 0.0, 0.0]\n";
     for (extra, field) in [
         (
@@ -113,6 +113,9 @@ fn a_walk_and_a_costmap_out_of_their_domain_are_refused_by_field() {
         ),
         ("map = \"m.yaml\"\n[costmap]\ninflation = 0.2\n", "inflation"),
         ("[costmap]\nrobot_radius = 0.2\n", "costmap"),
+        ("[sim]\nsocial_force = { strength = -1.0 }\n", "sim.social_force.strength"),
+        ("[sim]\nsocial_force = { range = 0.0 }\n", "sim.social_force.range"),
+        ("[sim]\nsocial_force = { push = 1.0 }\n", "push"),
     ] {
         let text = format!("{base}{extra}");
         let e = Scenario::parse(Path::new("w.toml"), &text).unwrap_err().to_string();

@@ -283,6 +283,7 @@ def crowd(
     jobs: int = 0,
     deadline_ms: float = 1000.0,
     replays: int = 2,
+    social_force: bool = False,
     out: PathArg = "navband-out/crowd",
 ) -> Dict[str, Any]: ...
 def predict(

@@ -57,6 +57,9 @@ pub struct CrowdSpec {
     pub deadline_ms: f64,
     /// Replay pages for the first this many pairs of each variant (failures always get one).
     pub replays: usize,
+    /// People give way to the robot by this social force (an interactive crowd); None: they
+    /// walk their recorded tracks whatever the robot does.
+    pub social_force: Option<crate::scenario::file::SocialForce>,
 }
 
 /// A crowd run's summary (`summary.json`).
@@ -72,6 +75,9 @@ pub struct CrowdReport {
     pub pairs: Vec<Pair>,
     /// Deadline per cycle (ms).
     pub deadline_ms: f64,
+    /// The social force the people gave way by (absent: they replayed their tracks).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub social_force: Option<crate::scenario::file::SocialForce>,
     /// Each variant over the same pairs.
     pub variants: Vec<CrowdSummary>,
 }
@@ -95,6 +101,9 @@ pub fn run_crowd(
     }
     let mut jobs = crowd::jobs(&rec, &scene, &pairs, &spec.variants);
     batch::set_deadline(&mut jobs, spec.deadline_ms)?;
+    for (sc, _) in &mut jobs {
+        sc.sim.social_force = spec.social_force;
+    }
     // The driven paths every 0.5 s, for the variant's figure.
     let (metrics, paths): (Vec<_>, Vec<_>) = batch::run_all_paths(&jobs, spec.threads, 0.5, tick).into_iter().unzip();
     let mut variants = Vec::new();
@@ -136,6 +145,7 @@ pub fn run_crowd(
         seed: spec.seed,
         pairs,
         deadline_ms: spec.deadline_ms,
+        social_force: spec.social_force,
         variants,
     };
     fsio::write_json(&out.join("summary.json"), &report)?;

@@ -177,6 +177,46 @@ pub struct SimSpec {
     /// faster than 0.05 m/s and at least as fast as the obstacle closes on it, which has been in
     /// the scene longer than the vehicle needs to stop (v / acc_lim_x + 0.1 s).
     pub count_contacts_not_at_fault: bool,
+    /// People who give way: walking and recorded obstacles keep to their paths but are pushed
+    /// off them by a social force from the robot (and the walls, on a map), and steer back; None:
+    /// they follow their paths whatever the robot does (a replay).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub social_force: Option<SocialForce>,
+}
+
+/// The social force that makes walking and recorded people give way to the robot (after Helbing
+/// and Molnár's pedestrian model): a person steers toward where their path has them now,
+/// relaxing to that velocity in `relaxation_s`, and is pushed away from the robot's footprint
+/// circle by `strength` · exp((r_person + r_robot − d) / `range`) (m/s²), weighted by
+/// `anisotropy` for a robot behind them (1 ahead), and from walls by the same law. The defaults
+/// (navband's choice, not a calibration) keep a person walking at 1 m/s past a standing robot,
+/// 0.1 m off a head-on line, at least 0.15 m off its footprint (a unit test holds it).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct SocialForce {
+    /// Push at contact (m/s²).
+    pub strength: f64,
+    /// Decay length of the push (m).
+    pub range: f64,
+    /// Time to relax to the path's velocity (s).
+    pub relaxation_s: f64,
+    /// Weight of a robot behind the person against one ahead (0..1).
+    pub anisotropy: f64,
+    /// Fastest a pushed person moves (m/s); one whose path is faster may move at 1.3 times
+    /// its speed.
+    pub max_speed: f64,
+}
+
+impl Default for SocialForce {
+    fn default() -> Self {
+        Self {
+            strength: 8.0,
+            range: 0.5,
+            relaxation_s: 0.5,
+            anisotropy: 0.35,
+            max_speed: 2.0,
+        }
+    }
 }
 
 impl Default for SimSpec {
@@ -194,6 +234,7 @@ impl Default for SimSpec {
             prediction: crate::obstacle::MotionPrediction::ConstantVelocity,
             prediction_margin_sigmas: 1.0,
             count_contacts_not_at_fault: false,
+            social_force: None,
         }
     }
 }

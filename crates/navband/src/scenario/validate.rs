@@ -289,6 +289,53 @@ pub(super) fn within(v: &[f64], limit: f64) -> bool {
     v.iter().all(|x| x.is_finite() && x.abs() <= limit)
 }
 
+impl super::file::SocialForce {
+    fn validate(&self, path: &Path) -> Result<(), ScenarioError> {
+        let f = self;
+        for (name, v, ok, expected) in [
+            (
+                "strength",
+                f.strength,
+                (0.0..=100.0).contains(&f.strength),
+                "from 0 to 100 (m/s²)",
+            ),
+            (
+                "range",
+                f.range,
+                f.range > 0.0 && f.range <= 10.0,
+                "above 0 and at most 10 (m)",
+            ),
+            (
+                "relaxation_s",
+                f.relaxation_s,
+                f.relaxation_s >= 0.01 && f.relaxation_s <= 100.0,
+                "from 0.01 to 100 (s)",
+            ),
+            (
+                "anisotropy",
+                f.anisotropy,
+                (0.0..=1.0).contains(&f.anisotropy),
+                "from 0 to 1",
+            ),
+            (
+                "max_speed",
+                f.max_speed,
+                f.max_speed > 0.0 && f.max_speed <= MAX_OBSTACLE_SPEED_MPS,
+                "above 0 and at most 1000 (m/s)",
+            ),
+        ] {
+            if !ok {
+                return Err(bad(
+                    path,
+                    &format!("sim.social_force.{name}"),
+                    &format!("{expected}, found {}", crate::fsio::show(v)),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 impl SimSpec {
     pub(super) fn validate(&self, path: &Path) -> Result<(), ScenarioError> {
         let bad = |field: &str, expected: &str| bad(path, field, expected);
@@ -346,6 +393,9 @@ impl SimSpec {
             if !ok {
                 return Err(bad(name, &format!("{expected}, found {}", crate::fsio::show(v))));
             }
+        }
+        if let Some(f) = &sim.social_force {
+            f.validate(path)?;
         }
         let steps = sim.max_time_s / sim.step_s;
         if steps > MAX_SIM_STEPS {

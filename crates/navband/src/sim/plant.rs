@@ -35,6 +35,8 @@ pub(crate) struct Plant<'a> {
     pub(crate) field: Option<DistanceField>,
     pub(crate) state: VehicleState,
     pub(crate) truth: Vec<TrueObstacle>,
+    /// How people give way to the robot, if they do.
+    social: Option<crate::scenario::file::SocialForce>,
     pub(crate) dt: f64,
     pub(crate) i: usize,
     pub(crate) steps: Vec<StepRow>,
@@ -72,6 +74,7 @@ impl<'a> Plant<'a> {
                 steer: 0.0,
             },
             truth: world::obstacles(sc),
+            social: sc.sim.social_force,
             dt: sc.sim.step_s,
             i: 0,
             steps: Vec::new(),
@@ -106,7 +109,12 @@ impl<'a> Plant<'a> {
             .max(ex(alpha, p.robot.acc_lim_theta));
         self.path_len += next.pose.pos().dist(self.state.pose.pos());
         self.state = next;
-        world::step(&mut self.truth, t, self.dt);
+        let around = world::Surroundings {
+            robot: Some((self.state.pose.pos(), self.footprint.bounding_radius())),
+            field: self.field.as_ref(),
+            social: self.social.as_ref(),
+        };
+        world::step(&mut self.truth, t, self.dt, &around);
         self.i += 1;
         let c = clearance(self.footprint, self.state.pose, &self.truth, self.field.as_ref());
         let now = if c <= 0.0 {

@@ -5,8 +5,9 @@
 //! first and last sample.
 
 use crate::geom::Vec2;
+use crate::map::DistanceField;
 use crate::obstacle::Shape;
-use crate::scenario::file::{Scenario, TruthMotion, WalkRepeat};
+use crate::scenario::file::{Scenario, SocialForce, TruthMotion, WalkRepeat};
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 
@@ -149,9 +150,90 @@ pub fn obstacles(sc: &Scenario) -> Vec<TrueObstacle> {
         .collect()
 }
 
-/// Advances every obstacle from time `t` (s) by `dt` (s).
-pub fn step(obs: &mut [TrueObstacle], t: f64, dt: f64) {
+/// What the people who give way react to.
+#[derive(Clone, Copy, Default)]
+pub struct Surroundings<'a> {
+    /// The robot's position (m) and bounding radius (m).
+    pub robot: Option<(Vec2, f64)>,
+    /// The walls.
+    pub field: Option<&'a DistanceField>,
+    /// The social force; None: nobody gives way.
+    pub social: Option<&'a SocialForce>,
+}
+
+impl TrueObstacle {
+    /// Where a walking or recorded obstacle's path has it at `t` (s): position (m), velocity (m/s),
+    /// presence; None for the other motions.
+    fn intended(&self, t: f64) -> Option<(Vec2, Vec2, bool)> {
+        match &self.truth {
+            Some(TruthMotion::Recorded { samples }) => Some(Self::replay(samples, t)),
+            Some(TruthMotion::Walk {
+                speed, repeat, start_s, ..
+            }) => {
+                let (p, v) = walk_at(&self.walk, *speed, *repeat, *start_s, t);
+                Some((p, v, true))
+            }
+            _ => None,
+        }
+    }
+
+    /// One social-force step of `dt` (s) toward the path's point `q` moving at `qv` (m/s).
+    fn give_way(&mut self, (q, qv): (Vec2, Vec2), dt: f64, around: &Surroundings, f: &SocialForce) {
+        // Someone whose path is faster than `max_speed` may keep up with it (Helbing's 1.3).
+        let top = f.max_speed.max(1.3 * qv.norm());
+        let cap = |v: Vec2| {
+            let n = v.norm();
+            if n > top {
+                v * (top / n)
+            } else {
+                v
+            }
+        };
+        let desired = cap(qv + (q - self.position) * (1.0 / f.relaxation_s));
+        let mut a = (desired - self.velocity) * (1.0 / f.relaxation_s);
+        let r = self.radius();
+        if let Some((robot, rr)) = around.robot {
+            let away = self.position - robot;
+            let d = away.norm();
+            if d > 1e-9 {
+                let n = away * (1.0 / d);
+                let heading = if self.velocity.norm() > 1e-6 { self.velocity } else { qv };
+                let h = heading.norm();
+                // cos of the angle between the heading and the direction to the robot.
+                let ahead = if h > 1e-9 { -(heading.dot(n)) / h } else { 1.0 };
+                let w = f.anisotropy + (1.0 - f.anisotropy) * 0.5 * (1.0 + ahead);
+                a = a + n * (w * f.strength * ((r + rr - d) / f.range).min(50.0).exp());
+            }
+        }
+        if let Some(field) = around.field {
+            let (dw, g) = field.query(self.position);
+            let gn = g.norm();
+            if gn > 1e-9 {
+                a = a + g * (f.strength * ((r - dw) / f.range).min(50.0).exp() / gn);
+            }
+        }
+        self.velocity = cap(self.velocity + a * dt);
+        self.position = self.position + self.velocity * dt;
+        self.acceleration = Vec2::default();
+    }
+}
+
+/// Advances every obstacle from time `t` (s) by `dt` (s); walking and recorded ones give way
+/// by `around.social` when it is set.
+pub fn step(obs: &mut [TrueObstacle], t: f64, dt: f64, around: &Surroundings) {
     for o in obs {
+        if let (Some(f), Some((q, qv, present))) = (around.social, o.intended(t + dt)) {
+            if !present || !o.present {
+                // Out of the scene, or just come in: where the path has them.
+                if present && !o.present {
+                    o.appeared_s = t + dt;
+                }
+                (o.position, o.velocity, o.present) = (q, qv, present);
+            } else {
+                o.give_way((q, qv), dt, around, f);
+            }
+            continue;
+        }
         if !o.walk.is_empty() {
             o.advance_walk(t + dt);
             continue;
@@ -213,6 +295,55 @@ mod tests {
         let (p, _, present) = TrueObstacle::replay(&samples, 1.8);
         assert!(present && p == Vec2::new(0.4, 0.8));
         assert!(!TrueObstacle::replay(&samples, 1.81).2);
+    }
+
+    /// A person walking along y = 0.1 from x = -4 to x = 4 at 1 m/s, past a robot standing at the
+    /// origin, with or without giving way; the smallest distance between the centres (m) and
+    /// the person's distance from their path at the end (m).
+    fn walk_past(social: Option<&SocialForce>) -> (f64, f64) {
+        let walk = TruthMotion::Walk {
+            points: vec![[4.0, 0.1]],
+            speed: 1.0,
+            repeat: WalkRepeat::Once,
+            start_s: 0.0,
+        };
+        let mut o = TrueObstacle {
+            shape: Shape::Circle { radius: 0.25 },
+            position: Vec2::new(-4.0, 0.1),
+            velocity: Vec2::default(),
+            acceleration: Vec2::default(),
+            present: true,
+            appeared_s: 0.0,
+            walk: walk.walk_path([-4.0, 0.1]).unwrap(),
+            truth: Some(walk),
+            rng: None,
+            next_change: f64::INFINITY,
+        };
+        let around = Surroundings {
+            robot: Some((Vec2::new(0.0, 0.0), 0.3)),
+            field: None,
+            social,
+        };
+        let mut nearest = f64::INFINITY;
+        let dt = 0.02;
+        for i in 0..600 {
+            step(std::slice::from_mut(&mut o), i as f64 * dt, dt, &around);
+            nearest = nearest.min(o.position.norm());
+        }
+        (nearest, (o.position.y - 0.1).abs())
+    }
+
+    #[test]
+    fn a_person_who_gives_way_walks_round_a_standing_robot_and_back_onto_their_path() {
+        // Replayed, they walk through the robot (0.1 m between the centres, contact at 0.55 m).
+        let (nearest, _) = walk_past(None);
+        assert!((nearest - 0.1).abs() < 1e-9, "{nearest}");
+        // Giving way (the defaults), they keep 0.15 m off the robot's footprint and end on their
+        // path again.
+        let f = SocialForce::default();
+        let (nearest, off_path) = walk_past(Some(&f));
+        assert!(nearest > 0.55 + 0.15, "{nearest}");
+        assert!(off_path < 0.05, "{off_path}");
     }
 
     #[test]
