@@ -16,13 +16,18 @@ pub struct Args {
     /// CommonRoad vehicle type: 1 FORD_ESCORT, 2 BMW_320i, 3 VW_VANAGON.
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..=3))]
     vehicle: u8,
-    /// How the others are predicted: recorded (their recorded future) or cv (constant velocity
-    /// from their present state).
+    /// How the others are predicted: recorded (their recorded future), cv (constant velocity
+    /// from their present state) or ca (constant acceleration from it and the previous step's
+    /// velocity, until they stand).
     #[arg(long, default_value = "recorded", value_parser = CrPrediction::named)]
     prediction: CrPrediction,
     /// Write the solution here (only when every planning problem reached its goal).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Write the figure of the drive here (SVG: the road, the others' swept paths, the ego
+    /// trajectory coloured by time).
+    #[arg(long)]
+    svg: Option<PathBuf>,
     /// The navigator's compute deadline per cycle (ms). The default cannot bind, so the output is
     /// the same on any machine; the scenario step (100) emulates real time.
     #[arg(long, default_value_t = 1e5)]
@@ -52,6 +57,10 @@ pub fn run(a: Args) -> Outcome {
         },
     };
     let (summary, xml) = solve(&sc, &opts);
+    if let Some(p) = &a.svg {
+        let fig = navband::report::commonroad_svg::commonroad_svg(&sc, &opts.vehicle, opts.prediction, &summary);
+        navband::fsio::write_file(p, fig.as_bytes())?;
+    }
     let written = match (&a.out, &xml) {
         (Some(p), Some(x)) => {
             navband::fsio::write_file(p, x.as_bytes())?;

@@ -352,7 +352,7 @@ fn prediction_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
     Ok(entries)
 }
 
-/// Every shared CommonRoad scenario with both predictions (skipped with a note when the data is
+/// Every shared CommonRoad scenario with each prediction (skipped with a note when the data is
 /// absent): a table printed and the index entries.
 fn commonroad_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
     use navband::report::commonroad_report::{scenario_files, write_report};
@@ -388,7 +388,10 @@ fn commonroad_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
             clear,
             cycle
         );
-        let mut links = vec![("summary".to_string(), "commonroad/summary.json".to_string())];
+        let mut links = vec![
+            ("figure".to_string(), format!("commonroad/{}", r.figure)),
+            ("summary".to_string(), "commonroad/summary.json".to_string()),
+        ];
         if let Some(sol) = &r.solution {
             links.push(("solution".into(), format!("commonroad/{sol}")));
         }

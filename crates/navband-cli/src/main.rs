@@ -17,6 +17,7 @@ mod cli_progress;
 mod cli_scenario;
 mod cmd_batch;
 mod cmd_commonroad;
+mod cmd_commonroad_batch;
 mod cmd_costmap;
 mod cmd_crowd;
 mod cmd_demo;
@@ -71,6 +72,8 @@ enum Command {
     Track(cmd_track::Args),
     /// Drive a CommonRoad scenario's planning problems (KS vehicle) and write the solution XML.
     Commonroad(cmd_commonroad::Args),
+    /// Drive every CommonRoad scenario of a folder: a row per file, solutions, figures, batch.json.
+    CommonroadBatch(cmd_commonroad_batch::Args),
     /// Score pedestrian predictors on ETH/UCY recordings (observe 8 positions, predict 12).
     Predict(cmd_predict::Args),
     /// Drive a robot among the people of an ETH/UCY recording, each prediction side by side.
@@ -103,6 +106,7 @@ fn main() -> ExitCode {
         Some(Command::Schema(a)) => cmd_schema::run(a),
         Some(Command::Track(a)) => cmd_track::run(a),
         Some(Command::Commonroad(a)) => cmd_commonroad::run(a),
+        Some(Command::CommonroadBatch(a)) => cmd_commonroad_batch::run(a),
         Some(Command::Predict(a)) => cmd_predict::run(a),
         Some(Command::Crowd(a)) => cmd_crowd::run(a),
         Some(Command::Demo(a)) => cmd_demo::run(a),

@@ -569,12 +569,15 @@ fn commonroad_prints_the_documented_json_writes_the_solution_and_names_a_bad_ele
     if let Some(data) = shared("commonroad") {
         let sc = data.join("USA_US101-3_3_T-1.xml");
         let out = d.join("sol.xml");
+        let fig = d.join("fig.svg");
         let o = navband(&[
             "commonroad",
             sc.to_str().unwrap(),
             "--json",
             "--out",
             out.to_str().unwrap(),
+            "--svg",
+            fig.to_str().unwrap(),
         ]);
         assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
         let v = json(&o);
@@ -588,6 +591,10 @@ fn commonroad_prints_the_documented_json_writes_the_solution_and_names_a_bad_ele
         assert_eq!(v["solution"], out.to_str().unwrap());
         let xml = std::fs::read_to_string(&out).unwrap();
         assert!(xml.contains("<ksTrajectory planningProblem=\"396\">"), "{xml}");
+        // The figure: the outcome in the title and on the ego's start.
+        let svg = std::fs::read_to_string(&fig).unwrap();
+        assert!(svg.contains("recorded prediction: solved (goal steps 30)"), "{svg}");
+        assert!(svg.contains("ego 396: reached"));
         // Unsolvable (every start in a loading bay off the lanes): exit 1 with the reason, no file.
         let bay = data.join("ZAM_Loading_Bay-1_1_T.xml");
         let none = d.join("none.xml");
@@ -612,6 +619,70 @@ fn commonroad_prints_the_documented_json_writes_the_solution_and_names_a_bad_ele
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("bad.xml:2: <lanelet>: an integer attribute id"), "{err}");
+}
+
+#[test]
+fn commonroad_batch_drives_a_folder_a_row_per_file_an_unreadable_one_with_its_reason() {
+    let Some(data) = shared("commonroad") else { return };
+    let d = tmp("commonroad-batch");
+    let dir = d.join("in");
+    std::fs::create_dir_all(&dir).unwrap();
+    for f in ["USA_US101-3_3_T-1.xml", "ZAM_Loading_Bay-1_1_T.xml"] {
+        std::fs::copy(data.join(f), dir.join(f)).unwrap();
+    }
+    std::fs::write(
+        dir.join("bad.xml"),
+        "<commonRoad timeStepSize=\"0.1\">\n<lanelet id=\"x\"/>\n</commonRoad>",
+    )
+    .unwrap();
+    let out = d.join("out");
+    let o = navband(&[
+        "commonroad-batch",
+        dir.to_str().unwrap(),
+        "--jobs",
+        "2",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    // Not every file solved: exit 1, each with its row.
+    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    assert_eq!((v["files"].as_u64(), v["solved"].as_u64()), (Some(3), Some(1)), "{v}");
+    let rows = v["rows"].as_array().unwrap();
+    let row = |name: &str| rows.iter().find(|r| r["scenario"] == name).unwrap();
+    let us = row("USA_US101-3_3_T-1");
+    assert_eq!(us["status"], "solved");
+    assert!(us["reason"].is_null());
+    assert!(out.join(us["solution"].as_str().unwrap()).exists());
+    assert!(out.join(us["figure"].as_str().unwrap()).exists());
+    let bay = row("ZAM_Loading_Bay-1_1_T");
+    assert_eq!(bay["status"], "no_route");
+    assert!(
+        bay["reason"]
+            .as_str()
+            .unwrap()
+            .contains("no lane leads from the start to the goal"),
+        "{bay}"
+    );
+    assert!(bay["solution"].is_null());
+    let bad = row("bad");
+    assert_eq!(bad["status"], "unreadable");
+    assert!(
+        bad["reason"]
+            .as_str()
+            .unwrap()
+            .contains("bad.xml:1: <commonRoad>: commonRoadVersion"),
+        "{bad}"
+    );
+    // batch.json holds the same rows.
+    let saved: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("batch.json")).unwrap()).unwrap();
+    assert_eq!(&saved, &v["rows"]);
+    // A folder that is not there: exit 2 naming it.
+    let o = navband(&["commonroad-batch", d.join("nowhere").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("nowhere: cannot read the folder"));
 }
 
 #[test]

@@ -67,6 +67,8 @@ fn the_official_checker_accepts_references_navbands_solutions_and_rejects_a_move
         ("ZAM_Tutorial-1_2_T-1", CrPrediction::Recorded),
         ("DEU_Test-1_1_T-1", CrPrediction::Recorded),
         ("DEU_A9-3_1_T-1", CrPrediction::ConstantVelocity),
+        ("DEU_A9-3_1_T-1", CrPrediction::ConstantAcceleration),
+        ("FRA_Anglet-1_1_T-1", CrPrediction::ConstantAcceleration),
     ] {
         let path = dir.join(format!("{name}.xml"));
         let sc = commonroad::read(&path).unwrap();
@@ -81,7 +83,7 @@ fn the_official_checker_accepts_references_navbands_solutions_and_rejects_a_move
         let (summary, xml) = solve(&sc, &opts);
         assert!(summary.solved, "{name}: {:?}", summary.problems[0].status);
         assert_eq!(summary.status, "solved");
-        let out = tmp.join(format!("{name}.xml"));
+        let out = tmp.join(format!("{name}-{}.xml", prediction.name()));
         std::fs::write(&out, xml.unwrap()).unwrap();
         let v = check(&py, &path, &out);
         assert_eq!(v["valid"], true, "{name}: {v}");

@@ -1,10 +1,11 @@
-//! CommonRoad scenarios as files: every scenario of a folder driven with the recorded and the
-//! constant-velocity prediction (vehicle 2, a deadline that cannot bind, so the same bytes on any
-//! machine), each solution written where every planning problem was solved
-//! (`<scenario>-<prediction>.xml`), and the summaries (summary.json).
+//! CommonRoad scenarios as files: every scenario of a folder driven with each prediction
+//! (vehicle 2, a deadline that cannot bind, so the same bytes on any machine), each solution
+//! written where every planning problem was solved (`<scenario>-<prediction>.xml`), a figure of
+//! each drive (`<scenario>-<prediction>.svg`), and the summaries (summary.json); and the batch of
+//! `navband commonroad-batch` (one row per file, an unreadable file a row with its reason).
 
-use crate::scenario::commonroad::{self, vehicle, CrError};
-use crate::sim::commonroad::{solve, CrOptions, CrPrediction, CrSummary};
+use crate::scenario::commonroad::{self, vehicle, CrError, CrScenario};
+use crate::sim::commonroad::{solve, CrOptions, CrPrediction, CrStatus, CrSummary};
 use std::path::{Path, PathBuf};
 
 /// Why the report could not be made.
@@ -27,6 +28,8 @@ pub struct CommonRoadRow {
     pub prediction: CrPrediction,
     /// The solution file, relative to the report folder, when written.
     pub solution: Option<String>,
+    /// The figure of the drive, relative to the report folder.
+    pub figure: String,
     /// What the drive measured.
     pub summary: CrSummary,
 }
@@ -46,39 +49,175 @@ pub fn scenario_files(dir: &Path) -> Option<Vec<PathBuf>> {
     Some(v)
 }
 
-/// Drives every file of `files` with both predictions and writes the solutions and summary.json
-/// into `out`.
+/// Drives `sc` (the file's stem `stem`) under `opts` and writes its solution (when solved) and
+/// its figure into `out`.
+fn drive_into(
+    out: &Path,
+    sc: &CrScenario,
+    stem: &str,
+    opts: &CrOptions,
+) -> Result<CommonRoadRow, CommonRoadReportError> {
+    let tag = opts.prediction.name();
+    let (summary, xml) = solve(sc, opts);
+    let solution = match xml {
+        Some(x) => {
+            let name = crate::fsio::safe_file_name(&format!("{stem}-{tag}.xml"));
+            crate::fsio::write_file(&out.join(&name), x.as_bytes())?;
+            Some(name)
+        }
+        None => None,
+    };
+    let figure = crate::fsio::safe_file_name(&format!("{stem}-{tag}.svg"));
+    let svg = super::commonroad_svg::commonroad_svg(sc, &opts.vehicle, opts.prediction, &summary);
+    crate::fsio::write_file(&out.join(&figure), svg.as_bytes())?;
+    Ok(CommonRoadRow {
+        scenario: stem.to_string(),
+        prediction: opts.prediction,
+        solution,
+        figure,
+        summary,
+    })
+}
+
+/// A file's stem, or "scenario".
+fn stem_of(f: &Path) -> String {
+    f.file_stem()
+        .map_or_else(|| "scenario".to_string(), |s| s.to_string_lossy().to_string())
+}
+
+/// The options of the report and of the batch's defaults: `vehicle`, `prediction`, a 0.2 m road
+/// raster, a deadline that cannot bind, the homotopy planner.
+pub fn options(vehicle: vehicle::CrVehicle, prediction: CrPrediction) -> CrOptions {
+    CrOptions {
+        vehicle,
+        prediction,
+        resolution: 0.2,
+        deadline_ms: 1e5,
+        planner: crate::nav::LocalPlannerKind::Homotopy,
+    }
+}
+
+/// Drives every file of `files` with every prediction and writes the solutions, figures and
+/// summary.json into `out`.
 pub fn write_report(out: &Path, files: &[PathBuf]) -> Result<Vec<CommonRoadRow>, CommonRoadReportError> {
     crate::fsio::create_dir(out)?;
     let mut rows = Vec::new();
     for f in files {
         let sc = commonroad::read(f)?;
-        let stem = f.file_stem().map_or(String::new(), |s| s.to_string_lossy().to_string());
-        for (tag, prediction) in CrPrediction::ALL {
-            let opts = CrOptions {
-                vehicle: vehicle::VEHICLES[1],
-                prediction,
-                resolution: 0.2,
-                deadline_ms: 1e5,
-                planner: crate::nav::LocalPlannerKind::Homotopy,
-            };
-            let (summary, xml) = solve(&sc, &opts);
-            let solution = match xml {
-                Some(x) => {
-                    let name = crate::fsio::safe_file_name(&format!("{stem}-{tag}.xml"));
-                    crate::fsio::write_file(&out.join(&name), x.as_bytes())?;
-                    Some(name)
-                }
-                None => None,
-            };
-            rows.push(CommonRoadRow {
-                scenario: stem.clone(),
-                prediction,
-                solution,
-                summary,
-            });
+        let stem = stem_of(f);
+        for (_, prediction) in CrPrediction::ALL {
+            rows.push(drive_into(out, &sc, &stem, &options(vehicle::VEHICLES[1], prediction))?);
         }
     }
     crate::fsio::write_json(&out.join("summary.json"), &rows)?;
+    Ok(rows)
+}
+
+/// One file of a batch.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct BatchRow {
+    /// The file.
+    pub file: String,
+    /// Its stem.
+    pub scenario: String,
+    /// `solved`, the first failure's kind, or `unreadable`.
+    pub status: String,
+    /// Why it is not solved: each failed problem's outcome, or the read error; None when solved.
+    pub reason: Option<String>,
+    /// The step each problem reached its goal at.
+    pub goal_reached_step: Vec<Option<i64>>,
+    /// Smallest clearance to another road user (m).
+    pub min_clearance_m: Option<f64>,
+    /// Cycle compute times (ms); None for an unreadable file.
+    pub plan_ms: Option<crate::stats::Summary>,
+    /// The solution file (relative to the output folder), when solved.
+    pub solution: Option<String>,
+    /// The figure (relative to the output folder), when the file was read.
+    pub figure: Option<String>,
+}
+
+/// The failed problems of `s`, those that failed alike together ("problems 100, 101: no lane
+/// leads …"), in the order of their first.
+fn failures(s: &CrSummary) -> Vec<String> {
+    let mut groups: Vec<(String, Vec<i64>)> = Vec::new();
+    for p in s
+        .problems
+        .iter()
+        .filter(|p| !matches!(p.status, CrStatus::Reached { .. }))
+    {
+        let why = p.status.to_string();
+        match groups.iter_mut().find(|g| g.0 == why) {
+            Some(g) => g.1.push(p.problem_id),
+            None => groups.push((why, vec![p.problem_id])),
+        }
+    }
+    groups
+        .into_iter()
+        .map(|(why, ids)| {
+            let ids: Vec<String> = ids.iter().map(ToString::to_string).collect();
+            let word = if ids.len() == 1 { "problem" } else { "problems" };
+            format!("{word} {}: {why}", ids.join(", "))
+        })
+        .collect()
+}
+
+/// Every file of `files` driven under `opts` on `threads` worker threads (0: one per core), the
+/// solutions and figures written into `out` with `batch.json` (the rows, in the order of
+/// `files`); `tick` is called after each file. A file that cannot be read is a row with its
+/// reason, not an error.
+pub fn run_batch(
+    out: &Path,
+    files: &[PathBuf],
+    opts: &CrOptions,
+    threads: usize,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Vec<BatchRow>, CommonRoadReportError> {
+    use rayon::prelude::*;
+    crate::fsio::create_dir(out)?;
+    let work = || {
+        files
+            .par_iter()
+            .map(|f| {
+                let stem = stem_of(f);
+                let row = match commonroad::read(f) {
+                    Err(e) => BatchRow {
+                        file: f.display().to_string(),
+                        scenario: stem,
+                        status: "unreadable".into(),
+                        reason: Some(e.to_string()),
+                        goal_reached_step: Vec::new(),
+                        min_clearance_m: None,
+                        plan_ms: None,
+                        solution: None,
+                        figure: None,
+                    },
+                    Ok(sc) => {
+                        let r = drive_into(out, &sc, &stem, opts)?;
+                        let failed = failures(&r.summary);
+                        BatchRow {
+                            file: f.display().to_string(),
+                            scenario: stem,
+                            status: r.summary.status.clone(),
+                            reason: (!failed.is_empty()).then(|| failed.join("; ")),
+                            goal_reached_step: r.summary.goal_reached_step.clone(),
+                            min_clearance_m: r.summary.min_clearance_m,
+                            plan_ms: Some(r.summary.plan_ms),
+                            solution: r.solution,
+                            figure: Some(r.figure),
+                        }
+                    }
+                };
+                tick();
+                Ok(row)
+            })
+            .collect::<Vec<Result<BatchRow, CommonRoadReportError>>>()
+    };
+    let threads = threads.min(files.len().max(1)).min(crate::sim::batch::MAX_THREADS);
+    let rows = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+        Ok(pool) => pool.install(work),
+        Err(_) => work(),
+    };
+    let rows = rows.into_iter().collect::<Result<Vec<_>, _>>()?;
+    crate::fsio::write_json(&out.join("batch.json"), &rows)?;
     Ok(rows)
 }

@@ -4,6 +4,7 @@
 
 pub mod band_svg;
 pub mod commonroad_report;
+pub mod commonroad_svg;
 pub mod crowd_report;
 pub mod crowd_svg;
 pub mod doc_tables;

@@ -352,8 +352,7 @@ fn markers(
 /// A scale bar of a round length (1, 2 or 5 × 10^k m, about 120 px) at the lower left of a
 /// figure `h` px high drawn at `sc` px per metre.
 pub(crate) fn scale_bar(sc: f64, h: f64) -> Group {
-    let (ticks, _) = super::timeseries::nice_ticks(0.0, 120.0 / sc.max(1e-9), 1);
-    let len_m = ticks.get(1).copied().unwrap_or(1.0);
+    let len_m = scale_length(120.0 / sc.max(1e-9));
     let (x, y) = (12.0, h - 10.0);
     let label = if len_m >= 1.0 {
         format!("{len_m:.0} m")
@@ -371,6 +370,19 @@ pub(crate) fn scale_bar(sc: f64, h: f64) -> Group {
                 .set("stroke-width", 3),
         )
         .add(text(x + len_m * sc + 6.0, y + 4.0, 11.0, &label))
+}
+
+/// The longest round length (1, 2 or 5 × 10^k m) not above `max_m` (m).
+fn scale_length(max_m: f64) -> f64 {
+    if !(max_m.is_finite() && max_m > 0.0) {
+        return 1.0;
+    }
+    let mag = 10f64.powf(max_m.log10().floor());
+    [5.0, 2.0, 1.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|&l| l <= max_m * (1.0 + 1e-9))
+        .unwrap_or(mag)
 }
 
 /// A black arrow of 12 px from (cx, cy) px along heading `theta` (rad), with a filled head.
@@ -437,4 +449,16 @@ pub(crate) fn halo(t: svg::node::element::Text) -> svg::node::element::Text {
     t.set("stroke", "white")
         .set("stroke-width", 3)
         .set("paint-order", "stroke")
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_scale_bar_is_the_longest_round_length_that_fits() {
+        assert_eq!(super::scale_length(25.5), 20.0);
+        assert_eq!(super::scale_length(120.0), 100.0);
+        assert_eq!(super::scale_length(3.0), 2.0);
+        assert_eq!(super::scale_length(0.6), 0.5);
+        assert_eq!(super::scale_length(1.0), 1.0);
+    }
 }

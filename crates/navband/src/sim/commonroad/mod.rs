@@ -38,16 +38,20 @@ pub enum CrPrediction {
     Recorded,
     /// Constant velocity from their present position, heading and speed only.
     ConstantVelocity,
+    /// Constant acceleration (the paper's model) from their present state and the previous
+    /// step's velocity, until they stand.
+    ConstantAcceleration,
 }
 
 impl CrPrediction {
-    /// Every prediction with its name (`recorded`, `cv`).
-    pub const ALL: [(&'static str, CrPrediction); 2] = [
+    /// Every prediction with its name (`recorded`, `cv`, `ca`).
+    pub const ALL: [(&'static str, CrPrediction); 3] = [
         ("recorded", CrPrediction::Recorded),
         ("cv", CrPrediction::ConstantVelocity),
+        ("ca", CrPrediction::ConstantAcceleration),
     ];
 
-    /// The prediction named `s` (`recorded`, `cv`).
+    /// The prediction named `s` (`recorded`, `cv`, `ca`).
     pub fn named(s: &str) -> Result<Self, String> {
         crate::fsio::parse_named(&Self::ALL, s)
     }
@@ -116,6 +120,19 @@ impl CrStatus {
             CrStatus::GoalMissed { .. } => "goal_missed",
             CrStatus::NoRoute => "no_route",
             CrStatus::InfeasibleStart => "infeasible_start",
+        }
+    }
+}
+
+impl std::fmt::Display for CrStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CrStatus::Reached { step } => write!(f, "reached the goal at step {step}"),
+            CrStatus::Collision { step, obstacle } => write!(f, "collision with obstacle {obstacle} at step {step}"),
+            CrStatus::OffRoad { step } => write!(f, "off the road at step {step}"),
+            CrStatus::GoalMissed { step } => write!(f, "missed the goal's time window (last step {step})"),
+            CrStatus::NoRoute => write!(f, "no lane leads from the start to the goal"),
+            CrStatus::InfeasibleStart => write!(f, "no road around the start, or the goal is off the road"),
         }
     }
 }
