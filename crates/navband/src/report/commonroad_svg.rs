@@ -5,7 +5,7 @@
 //! title. The view frames the drives and their goals; what lies beyond is clipped.
 
 use super::run_svg::{halo, metre_grid, scale_bar};
-use super::svg::{bounds, text, white_document};
+use super::svg::{bounds, heading, text, white_document};
 use crate::geom::Vec2;
 use crate::scenario::commonroad::vehicle::CrVehicle;
 use crate::scenario::commonroad::{CrScenario, CrShape, CrState, GoalPosition, Role};
@@ -297,15 +297,12 @@ pub fn commonroad_svg(sc: &CrScenario, v: &CrVehicle, prediction: CrPrediction, 
         .add(grid)
         .add(others(sc, &view, last_step.max(first_step)))
         .add(egos(summary, v, &view));
-    white_document(w, h)
-        .add(text(8.0, 20.0, 15.0, &title).set("font-weight", "bold"))
-        .add(text(
-            8.0,
-            40.0,
-            12.0,
-            "grey: road · dashed green: goal · the others: outlines once a second · ego: rectangles once a second · colour: time",
-        ))
-        .add(
+    heading(
+        white_document(w, h),
+        &title,
+        "grey: road · dashed green: goal · the others: outlines once a second · ego: rectangles once a second · colour: time",
+    )
+    .add(
             Definitions::new().add(
                 ClipPath::new().set("id", "map").add(
                     Rectangle::new()

@@ -4,7 +4,7 @@
 //! and a scale bar, and the counts in the title.
 
 use super::run_svg::{halo, metre_grid, scale_bar};
-use super::svg::{bounds, polyline, text, white_document};
+use super::svg::{bounds, heading, polyline, text, white_document};
 use crate::geom::Vec2;
 use crate::obstacle::recorded::Recording;
 use crate::sim::crowd::{CrowdSummary, Pair};
@@ -43,29 +43,16 @@ pub fn crowd_svg(
     let tx = |x: f64| (x - x0) * sc;
     let ty = |y: f64| 50.0 + (y1 - y) * sc;
     let mut doc = white_document(w, h);
-    doc = doc.add(
-        text(
-            8.0,
-            20.0,
-            15.0,
-            &format!(
-                "{scene}, {}: {} of {} reached, {} robot collisions, {} standing contacts, {} timeouts",
-                summary.variant_name(),
-                summary.reached_goal,
-                summary.runs,
-                summary.robot_collisions,
-                summary.standing_contacts,
-                summary.timeouts
-            ),
-        )
-        .set("font-weight", "bold"),
+    let title = format!(
+        "{scene}, {}: {} of {} reached, {} robot collisions, {} standing contacts, {} timeouts",
+        summary.variant_name(),
+        summary.reached_goal,
+        summary.runs,
+        summary.robot_collisions,
+        summary.standing_contacts,
+        summary.timeouts
     );
-    doc = doc.add(text(
-        8.0,
-        40.0,
-        12.0,
-        "grey: the recorded people · driven paths: green reached, red the robot's collision, orange timed out or gave up · dot: start · ring: goal",
-    ));
+    doc = heading(doc, &title, "grey: the recorded people · driven paths: green reached, red the robot's collision, orange timed out or gave up · dot: start · ring: goal");
     let (grid, labels) = metre_grid((x0, y0, x1, y1), (w, h), (&tx, &ty));
     doc = doc.add(grid);
     for t in &rec.tracks {

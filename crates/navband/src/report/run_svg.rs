@@ -2,7 +2,7 @@
 //! and safety circles, the selected band and its alternatives at chosen moments, the walls; the
 //! x-y-t view; speed, turn rate, acceleration and clearance over time.
 
-use super::svg::{bounds, polyline, text, white_document};
+use super::svg::{bounds, heading, polyline, text, white_document};
 use super::timeseries::{grid_svg, Series, TimePanel};
 use crate::geom::{Pose2, Vec2};
 use crate::map::Costmap;
@@ -130,24 +130,11 @@ pub fn run_svg(log: &RunLog, walls: &[[f64; 4]], safety: f64, moments: &[usize])
     let tx = |x: f64| (x - x0) * sc;
     let ty = |y: f64| 50.0 + (y1 - y) * sc;
     let mut doc = white_document(w, h);
-    doc = doc.add(
-        text(
-            8.0,
-            20.0,
-            15.0,
-            &format!(
-                "{}: {} — {} (path {:.2} m, min clearance {:.3} m)",
-                m.scenario, m.outcome, m.reason, m.path_length_m, m.min_clearance_m
-            ),
-        )
-        .set("font-weight", "bold"),
+    let title = format!(
+        "{}: {} — {} (path {:.2} m, min clearance {:.3} m)",
+        m.scenario, m.outcome, m.reason, m.path_length_m, m.min_clearance_m
     );
-    doc = doc.add(text(
-        8.0,
-        40.0,
-        12.0,
-        "black: driven (heading arrows) · blue: obstacles' paths, safety circles · red: band · grey: alternatives · green: start · ring: goal",
-    ));
+    doc = heading(doc, &title, "black: driven (heading arrows) · blue: obstacles' paths, safety circles · red: band · grey: alternatives · green: start · ring: goal");
     let (grid, grid_labels) = metre_grid((x0, y0, x1, y1), (w, h), (&tx, &ty));
     doc = doc.add(grid);
     doc = doc.add(wall_group(walls, (x0, y0, x1, y1), sc, (&tx, &ty)));

@@ -96,6 +96,12 @@ pub(crate) fn text(x: f64, y: f64, size: f64, s: &str) -> Text {
         .set("font-size", size)
 }
 
+/// A map figure's two header lines: the bold title (15 px) and the legend (12 px) under it.
+pub(crate) fn heading(doc: Document, title: &str, legend: &str) -> Document {
+    doc.add(text(8.0, 20.0, 15.0, title).set("font-weight", "bold"))
+        .add(text(8.0, 40.0, 12.0, legend))
+}
+
 fn draw_panel(p: &Panel, x0: f64) -> (Group, f64) {
     let info = p.costmap.info;
     let scale = PANEL_W / info.width as f64;
