@@ -46,15 +46,14 @@ pub fn run(a: Args) -> Outcome {
     if !(a.deadline_ms.is_finite() && a.deadline_ms > 0.0 && a.deadline_ms <= 1e6) {
         anyhow::bail!("--deadline-ms: expected a number in (0, 1e6] ms, got {}", a.deadline_ms);
     }
+    let v = vehicle::vehicle(a.vehicle).ok_or_else(|| anyhow::anyhow!("--vehicle: 1, 2 or 3"))?;
     let opts = CrOptions {
-        vehicle: vehicle::vehicle(a.vehicle).ok_or_else(|| anyhow::anyhow!("--vehicle: 1, 2 or 3"))?,
-        prediction: a.prediction,
-        resolution: 0.2,
         deadline_ms: a.deadline_ms,
         planner: match a.planner {
             PlannerKind::Teb => LocalPlannerKind::Teb,
             PlannerKind::Homotopy => LocalPlannerKind::Homotopy,
         },
+        ..CrOptions::new(v, a.prediction)
     };
     let (summary, xml) = solve(&sc, &opts);
     if let Some(p) = &a.svg {

@@ -1,9 +1,9 @@
 //! `navband commonroad-batch`: every CommonRoad scenario of a folder driven, one row per file.
 
 use crate::Outcome;
-use navband::report::commonroad_report::{options, run_batch, scenario_files};
+use navband::report::commonroad_report::{run_batch, scenario_files};
 use navband::scenario::commonroad::vehicle;
-use navband::sim::commonroad::CrPrediction;
+use navband::sim::commonroad::{CrOptions, CrPrediction};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -38,7 +38,7 @@ pub fn run(a: Args) -> Outcome {
     navband::sim::batch::check_threads(a.jobs)?;
     let v = vehicle::vehicle(a.vehicle).ok_or_else(|| anyhow::anyhow!("--vehicle: 1, 2 or 3"))?;
     let bar = crate::cli_progress::bar(files.len() as u64, "{bar:40} {pos}/{len} scenarios, {elapsed} elapsed");
-    let rows = run_batch(&a.out, &files, &options(v, a.prediction), a.jobs, &|| bar.inc(1))?;
+    let rows = run_batch(&a.out, &files, &CrOptions::new(v, a.prediction), a.jobs, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let solved = rows.iter().filter(|r| r.status == "solved").count();
     if a.json {

@@ -72,14 +72,8 @@ fn the_official_checker_accepts_references_navbands_solutions_and_rejects_a_move
     ] {
         let path = dir.join(format!("{name}.xml"));
         let sc = commonroad::read(&path).unwrap();
-        let opts = CrOptions {
-            vehicle: vehicle::vehicle(2).unwrap(),
-            prediction,
-            resolution: 0.2,
-            // A deadline that cannot bind: the same run on any machine.
-            deadline_ms: 1e5,
-            planner: navband::nav::LocalPlannerKind::Homotopy,
-        };
+        // A deadline that cannot bind: the same run on any machine.
+        let opts = CrOptions::new(vehicle::vehicle(2).unwrap(), prediction);
         let (summary, xml) = solve(&sc, &opts);
         assert!(summary.solved, "{name}: {:?}", summary.problems[0].status);
         assert_eq!(summary.status, "solved");

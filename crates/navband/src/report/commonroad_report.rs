@@ -85,18 +85,6 @@ fn stem_of(f: &Path) -> String {
         .map_or_else(|| "scenario".to_string(), |s| s.to_string_lossy().to_string())
 }
 
-/// The options of the report and of the batch's defaults: `vehicle`, `prediction`, a 0.2 m road
-/// raster, a deadline that cannot bind, the homotopy planner.
-pub fn options(vehicle: vehicle::CrVehicle, prediction: CrPrediction) -> CrOptions {
-    CrOptions {
-        vehicle,
-        prediction,
-        resolution: 0.2,
-        deadline_ms: 1e5,
-        planner: crate::nav::LocalPlannerKind::Homotopy,
-    }
-}
-
 /// Drives every file of `files` with every prediction and writes the solutions, figures and
 /// summary.json into `out`.
 pub fn write_report(out: &Path, files: &[PathBuf]) -> Result<Vec<CommonRoadRow>, CommonRoadReportError> {
@@ -106,7 +94,12 @@ pub fn write_report(out: &Path, files: &[PathBuf]) -> Result<Vec<CommonRoadRow>,
         let sc = commonroad::read(f)?;
         let stem = stem_of(f);
         for (_, prediction) in CrPrediction::ALL {
-            rows.push(drive_into(out, &sc, &stem, &options(vehicle::VEHICLES[1], prediction))?);
+            rows.push(drive_into(
+                out,
+                &sc,
+                &stem,
+                &CrOptions::new(vehicle::VEHICLES[1], prediction),
+            )?);
         }
     }
     crate::fsio::write_json(&out.join("summary.json"), &rows)?;
@@ -212,11 +205,7 @@ pub fn run_batch(
             })
             .collect::<Vec<Result<BatchRow, CommonRoadReportError>>>()
     };
-    let threads = threads.min(files.len().max(1)).min(crate::sim::batch::MAX_THREADS);
-    let rows = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
-        Ok(pool) => pool.install(work),
-        Err(_) => work(),
-    };
+    let rows = crate::sim::batch::in_pool(threads, files.len(), work);
     let rows = rows.into_iter().collect::<Result<Vec<_>, _>>()?;
     crate::fsio::write_json(&out.join("batch.json"), &rows)?;
     Ok(rows)

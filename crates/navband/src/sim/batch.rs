@@ -288,8 +288,14 @@ pub fn run_all_paths(
             })
             .collect()
     };
-    // More threads than runs would only idle.
-    let threads = threads.min(jobs.len().max(1)).min(MAX_THREADS);
+    in_pool(threads, jobs.len(), work)
+}
+
+/// Runs `work` on a pool of `threads` threads (0: rayon's default), never more than `units`
+/// independent pieces need nor [`MAX_THREADS`]; on the caller's pool if one cannot be made.
+pub fn in_pool<R: Send>(threads: usize, units: usize, work: impl FnOnce() -> R + Send) -> R {
+    // More threads than pieces would only idle.
+    let threads = threads.min(units.max(1)).min(MAX_THREADS);
     match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
         Ok(pool) => pool.install(work),
         Err(_) => work(),

@@ -77,6 +77,20 @@ pub struct CrOptions {
     pub planner: LocalPlannerKind,
 }
 
+impl CrOptions {
+    /// `vehicle` under `prediction` on a 0.2 m road raster, with a deadline that cannot bind (the
+    /// same run on any machine) and the homotopy planner.
+    pub fn new(vehicle: CrVehicle, prediction: CrPrediction) -> Self {
+        Self {
+            vehicle,
+            prediction,
+            resolution: 0.2,
+            deadline_ms: 1e5,
+            planner: LocalPlannerKind::Homotopy,
+        }
+    }
+}
+
 /// How a planning problem ended.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
