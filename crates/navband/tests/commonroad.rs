@@ -2,7 +2,8 @@
 //! files), the solution writer and the KS model judged by the official checker
 //! (commonroad-drivability-checker 2025.4.0 in the CI venv `.venv-commonroad`): the reference solutions accepted
 //! (the harness can say yes), navband's closed-loop solutions of the five scenarios it solves
-//! accepted, and one of them with a state moved rejected (the harness can say no).
+//! accepted and, where a reference solution exists, costing no more than it under the
+//! scenario's cost function, and one of them with a state moved rejected (the harness can say no).
 
 use navband::scenario::commonroad::{self, vehicle, Role};
 use navband::sim::commonroad::{solve, CrOptions, CrPrediction};
@@ -52,12 +53,18 @@ fn the_official_checker_accepts_references_navbands_solutions_and_rejects_a_move
     };
     let Some(py) = common::commonroad_python() else { return };
     let tmp = common::temp_dir("commonroad");
+    // The reference solutions' costs under their cost function (WX1), to hold ours against.
+    let mut reference_cost = std::collections::HashMap::new();
     for (sc, sol) in [
         ("USA_US101-3_3_T-1", "sol_ref_KS3_WX1_USA_US101-3_3_T-1"),
         ("ZAM_Tutorial-1_2_T-1", "sol_ref_KS3_WX1_ZAM_Tutorial-1_2_T-1"),
     ] {
         let v = check(&py, &dir.join(format!("{sc}.xml")), &dir.join(format!("{sol}.xml")));
         assert_eq!(v["valid"], true, "{sc}: {v}");
+        let cost = v["cost"]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{sc}: the cost is not evaluated: {v}"));
+        reference_cost.insert(sc, cost);
     }
     // Every scenario navband solves today, each judged by the checker.
     let mut us101 = None;
@@ -66,9 +73,9 @@ fn the_official_checker_accepts_references_navbands_solutions_and_rejects_a_move
         ("FRA_Anglet-1_1_T-1", CrPrediction::Recorded),
         ("ZAM_Tutorial-1_2_T-1", CrPrediction::Recorded),
         ("DEU_Test-1_1_T-1", CrPrediction::Recorded),
+        ("DEU_A9-3_1_T-1", CrPrediction::Recorded),
         ("DEU_A9-3_1_T-1", CrPrediction::ConstantVelocity),
         ("DEU_A9-3_1_T-1", CrPrediction::ConstantAcceleration),
-        ("FRA_Anglet-1_1_T-1", CrPrediction::ConstantAcceleration),
     ] {
         let path = dir.join(format!("{name}.xml"));
         let sc = commonroad::read(&path).unwrap();
@@ -81,6 +88,14 @@ fn the_official_checker_accepts_references_navbands_solutions_and_rejects_a_move
         std::fs::write(&out, xml.unwrap()).unwrap();
         let v = check(&py, &path, &out);
         assert_eq!(v["valid"], true, "{name}: {v}");
+        // Where a reference solution exists, ours (recorded prediction) costs no more under
+        // the scenario's cost function: a smooth drive, not only a valid one.
+        if let (Some(r), CrPrediction::Recorded) = (reference_cost.get(name), prediction) {
+            let c = v["cost"]
+                .as_f64()
+                .unwrap_or_else(|| panic!("{name}: the cost is not evaluated: {v}"));
+            assert!(c <= *r, "{name}: cost {c} above the reference solution's {r}");
+        }
         if us101.is_none() {
             us101 = Some((path, summary));
         }

@@ -13,7 +13,7 @@
 
 use crate::geom::{Pose2, Vec2};
 use crate::map::{Costmap, CostmapParams};
-use crate::nav::{LocalPlannerKind, NavParams, Navigator, Odometry};
+use crate::nav::{LocalPlannerKind, Mode, NavParams, Navigator, Odometry};
 use crate::scenario::commonroad::road::{block_static_obstacles, centre_line, lane_ahead, lane_route, road_costmap};
 use crate::scenario::commonroad::solution::KsSolutionState;
 use crate::scenario::commonroad::vehicle::{CrVehicle, KsState};
@@ -345,6 +345,7 @@ pub fn drive(sc: &CrScenario, pp: &PlanningProblem, o: &CrOptions) -> ProblemRun
     run.states.push(record(&ks, init.time_step));
     let end_step = last_step.unwrap_or(init.time_step + (60.0 / sc.dt) as i64);
     let mut step = init.time_step;
+    let mut applied_acc: f64 = 0.0;
     loop {
         let obstacles = perceive(sc, step, o.prediction);
         let omega = ks.v * ks.steer.tan() / v.wheelbase();
@@ -361,14 +362,8 @@ pub fn drive(sc: &CrScenario, pp: &PlanningProblem, o: &CrOptions) -> ProblemRun
             Some(left_s) => cmd.v.min(route_left(nav.route(), odom.pose.pos(), goal.pos()) / left_s),
             None => cmd.v,
         };
-        let steer = cmd.steering.unwrap_or_else(|| {
-            if cmd.v.abs() > 1e-3 {
-                (v.wheelbase() * cmd.omega / cmd.v).atan()
-            } else {
-                ks.steer
-            }
-        });
-        let u = v.inputs_toward(&ks, steer, v_cmd.max(0.0), sc.dt);
+        let u = ks_inputs(&v, &ks, (&cmd, v_cmd), applied_acc, nav.planner_params(), sc.dt);
+        applied_acc = u.1;
         ks = v.step(&ks, u, sc.dt);
         step += 1;
         let s = record(&ks, step);
@@ -393,6 +388,49 @@ pub fn drive(sc: &CrScenario, pp: &PlanningProblem, o: &CrOptions) -> ProblemRun
             return run;
         }
     }
+}
+
+/// The KS inputs (steering rate (rad/s), acceleration (m/s²)) for the Navigator's command `cmd`
+/// with the speed `v_cmd` (m/s) it is held to, from `ks`, the acceleration applied the step
+/// before being `previous` (m/s²): toward the command's steering angle and speed within the
+/// vehicle's bounds, and while a band is followed as [`track_acceleration`] has it.
+fn ks_inputs(
+    v: &CrVehicle,
+    ks: &KsState,
+    (cmd, v_cmd): (&crate::nav::Command, f64),
+    previous: f64,
+    p: &TebParams,
+    dt: f64,
+) -> (f64, f64) {
+    let steer = cmd.steering.unwrap_or_else(|| {
+        if cmd.v.abs() > 1e-3 {
+            (v.wheelbase() * cmd.omega / cmd.v).atan()
+        } else {
+            ks.steer
+        }
+    });
+    let mut u = v.inputs_toward(ks, steer, v_cmd.max(0.0), dt);
+    if matches!(cmd.mode, Mode::Follow { .. } | Mode::Evade { .. }) {
+        u.1 = track_acceleration(u.1, previous, p, dt);
+    }
+    u
+}
+
+/// The acceleration (m/s²) applied over a step of `dt` (s) while a band is followed, from the
+/// acceleration `wanted` that reaches the commanded speed within the step and the one applied
+/// the step before, `previous`: within the band's own limit acc_lim_x, and rising by at most
+/// acc_lim_x per band interval (dt_ref) — the band was planned so, and a car that jumps to each
+/// cycle's first-interval speed is jerky (the checker's jerk cost was 90% of our solutions'
+/// cost). It never brakes harder than `wanted` nor turns a wish to speed up into braking, so it
+/// cannot reverse; braking harder than the limit is the safe stop's, which applies the
+/// vehicle's full deceleration at once.
+fn track_acceleration(wanted: f64, previous: f64, p: &TebParams, dt: f64) -> f64 {
+    let lim = p.robot.acc_lim_x;
+    let rise = lim / p.trajectory.dt_ref * dt;
+    wanted
+        .clamp(-lim, lim)
+        .min(previous.clamp(-lim, lim) + rise)
+        .max(wanted.min(0.0))
 }
 
 /// Our check of the state `s`: the rectangle against every other road user at its step
@@ -506,4 +544,30 @@ pub fn solve(sc: &CrScenario, o: &CrOptions) -> (CrSummary, Option<String>) {
         problems: runs,
     };
     (summary, xml)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_followed_band_is_tracked_within_its_acceleration_limit_and_rise() {
+        let v = crate::scenario::commonroad::vehicle::vehicle(2).unwrap();
+        let p = car_params(&v, 30.0);
+        let (lim, dt) = (p.robot.acc_lim_x, 0.1);
+        let rise = lim / p.trajectory.dt_ref * dt;
+        // Speeding up from rest: the acceleration rises by `rise` a step up to the limit.
+        let mut a = 0.0;
+        for k in 1..=10 {
+            a = track_acceleration(11.5, a, &p, dt);
+            assert!((a - (k as f64 * rise).min(lim)).abs() < 1e-12, "step {k}: {a}");
+        }
+        // Asked to brake, it brakes at once (up to the limit), never harder than asked.
+        assert_eq!(track_acceleration(-2.0, lim, &p, dt), -2.0);
+        assert_eq!(track_acceleration(-11.0, lim, &p, dt), -lim);
+        // After a full-deceleration safe stop (-11 m/s²), a wish to speed up is not braking.
+        assert_eq!(track_acceleration(3.0, -11.0, &p, dt), 0.0);
+        assert!((track_acceleration(3.0, -1.0, &p, dt) - 0.0).abs() < 1e-12);
+        assert!((track_acceleration(3.0, 0.5, &p, dt) - (0.5 + rise)).abs() < 1e-12);
+    }
 }
