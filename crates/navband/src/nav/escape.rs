@@ -5,7 +5,7 @@
 
 use crate::map::DistanceField;
 use crate::obstacle::PredictedObstacle;
-use crate::teb::clearance::dense_predicted_clearance;
+use crate::teb::clearance::dense_predicted_clearance_above;
 use crate::vehicle::model::{self as vehicle, Limits, VehicleState};
 
 /// Step of the roll-out (s).
@@ -36,11 +36,18 @@ const AS_CLEAR_M: f64 = 0.1;
 /// The predicted clearance (m) of holding the constant command (v (m/s), ω (rad/s)) from
 /// `state` for `horizon` (s), rolled out through the vehicle model.
 pub(crate) fn rollout_clearance(state: &VehicleState, command: (f64, f64), horizon: f64, scene: &Scene) -> f64 {
-    rollout(state, command, horizon, scene).0
+    rollout(state, command, horizon, scene, f64::NEG_INFINITY).0
 }
 
-/// [`rollout_clearance`], and where the roll-out ends.
-fn rollout(state: &VehicleState, command: (f64, f64), horizon: f64, scene: &Scene) -> (f64, crate::geom::Pose2) {
+/// [`rollout_clearance`] (exact when at or above `floor` (m); some figure below it otherwise:
+/// the sampling stops there), and where the roll-out ends.
+fn rollout(
+    state: &VehicleState,
+    command: (f64, f64),
+    horizon: f64,
+    scene: &Scene,
+    floor: f64,
+) -> (f64, crate::geom::Pose2) {
     let steps = ((horizon / DT).ceil() as usize).clamp(2, 200);
     let mut s = *state;
     let mut poses = Vec::with_capacity(steps + 1);
@@ -53,7 +60,7 @@ fn rollout(state: &VehicleState, command: (f64, f64), horizon: f64, scene: &Scen
         poses,
         dts: vec![DT; steps],
     };
-    let c = dense_predicted_clearance(&band, scene.obstacles, scene.field, scene.footprint, DT);
+    let c = dense_predicted_clearance_above(&band, scene.obstacles, scene.field, scene.footprint, DT, floor);
     (c, s.pose)
 }
 
@@ -66,13 +73,16 @@ pub(crate) fn escape_command(state: &VehicleState, horizon: f64, scene: &Scene) 
     let speeds = [-lim.max_vel_x_backwards, 0.5 * lim.max_vel_x, lim.max_vel_x];
     let turns = [-lim.max_vel_theta, 0.0, lim.max_vel_theta];
     let mut outs = [((0.0, 0.0), f64::NEG_INFINITY, f64::INFINITY); 9];
+    // A roll-out that falls more than AS_CLEAR_M below the clearest so far can never be taken
+    // (the clearest only grows): its sampling stops there, and the pick is the same.
+    let mut clearest = f64::NEG_INFINITY;
     for (i, &v) in speeds.iter().enumerate() {
         for (j, &w) in turns.iter().enumerate() {
-            let (c, end) = rollout(state, (v, w), horizon, scene);
+            let (c, end) = rollout(state, (v, w), horizon, scene, clearest - AS_CLEAR_M);
+            clearest = clearest.max(c);
             outs[3 * i + j] = ((v, w), c, end.pos().dist(scene.goal));
         }
     }
-    let clearest = outs.iter().map(|o| o.1).fold(f64::NEG_INFINITY, f64::max);
     let best = outs
         .iter()
         .filter(|o| o.1 >= clearest - AS_CLEAR_M)
@@ -119,8 +129,26 @@ mod tests {
                 velocity: Vec2::new(-0.3, 0.0),
             },
         )]));
-        let (cmd, c) = escape_command(&state, 3.0, &scene(person, Vec2::new(5.0, 0.0)));
+        let sc = scene(person, Vec2::new(5.0, 0.0));
+        let (cmd, c) = escape_command(&state, 3.0, &sc);
         assert!(cmd != (lim.max_vel_x, 0.0), "{cmd:?}");
         assert!(c > 0.0, "{c}");
+        // The roll-outs cut short below the clearest so far change nothing: the pick and its
+        // clearance are those of every roll-out sampled whole.
+        let whole: Vec<((f64, f64), f64, f64)> = [-lim.max_vel_x_backwards, 0.5 * lim.max_vel_x, lim.max_vel_x]
+            .iter()
+            .flat_map(|&v| [-lim.max_vel_theta, 0.0, lim.max_vel_theta].map(|w| (v, w)))
+            .map(|u| {
+                let (c, end) = rollout(&state, u, 3.0, &sc, f64::NEG_INFINITY);
+                (u, c, end.pos().dist(sc.goal))
+            })
+            .collect();
+        let clearest = whole.iter().map(|o| o.1).fold(f64::NEG_INFINITY, f64::max);
+        let pick = whole
+            .iter()
+            .filter(|o| o.1 >= clearest - AS_CLEAR_M)
+            .min_by(|a, b| a.2.total_cmp(&b.2))
+            .unwrap();
+        assert_eq!((pick.0, pick.1), (cmd, c));
     }
 }

@@ -49,6 +49,19 @@ pub fn sample(
     footprint: &Footprint,
     sampling: Sampling,
 ) -> Clearance {
+    sample_above(b, obstacles, field, footprint, sampling, f64::NEG_INFINITY)
+}
+
+/// [`sample`], stopping as soon as `all` falls below `floor` (m): then the figures are those of
+/// the samples so far (`all` below `floor`, the full figure lower still); otherwise exact.
+pub fn sample_above(
+    b: &Band,
+    obstacles: &[PredictedObstacle],
+    field: Option<&DistanceField>,
+    footprint: &Footprint,
+    sampling: Sampling,
+    floor: f64,
+) -> Clearance {
     let (mut fixed, mut all) = (f64::INFINITY, f64::INFINITY);
     let mut t0 = 0.0;
     let reach = footprint.bounding_radius();
@@ -112,6 +125,9 @@ pub fn sample(
                 fixed = fixed.min(d);
                 all = all.min(d);
             }
+            if all < floor {
+                return Clearance { fixed, all };
+            }
         }
         t0 += b.dts[k];
     }
@@ -139,4 +155,52 @@ pub fn dense_predicted_clearance(
     dt: f64,
 ) -> f64 {
     sample(b, obstacles, field, footprint, Sampling::Time { dt_s: dt }).all
+}
+
+/// [`dense_predicted_clearance`], stopping as soon as it falls below `floor` (m): exact when it
+/// is returned at or above `floor`, else some figure below `floor`.
+pub fn dense_predicted_clearance_above(
+    b: &Band,
+    obstacles: &[PredictedObstacle],
+    field: Option<&DistanceField>,
+    footprint: &Footprint,
+    dt: f64,
+    floor: f64,
+) -> f64 {
+    sample_above(b, obstacles, field, footprint, Sampling::Time { dt_s: dt }, floor).all
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::Vec2;
+    use crate::obstacle::{ObstacleMotion, Shape};
+
+    #[test]
+    fn sampling_above_a_floor_is_exact_above_it_and_stops_below_it() {
+        // A 2 m band along x past a person walking down across it.
+        let poses: Vec<Pose2> = (0..=10).map(|i| Pose2::new(0.2 * f64::from(i), 0.0, 0.0)).collect();
+        let b = Band {
+            dts: vec![0.2; poses.len() - 1],
+            poses,
+        };
+        let person = [PredictedObstacle::moving(
+            Shape::Circle { radius: 0.25 },
+            ObstacleMotion::ConstantVelocity {
+                position: Vec2::new(1.5, 1.5),
+                velocity: Vec2::new(0.0, -0.5),
+            },
+        )];
+        let fp = Footprint::Circular { radius: 0.2 };
+        let full = dense_predicted_clearance(&b, &person, None, &fp, 0.05);
+        assert!(full > 0.0 && full < 1.0, "{full}");
+        for floor in [f64::NEG_INFINITY, full - 0.1, full] {
+            assert_eq!(
+                dense_predicted_clearance_above(&b, &person, None, &fp, 0.05, floor),
+                full
+            );
+        }
+        let cut = dense_predicted_clearance_above(&b, &person, None, &fp, 0.05, full + 0.2);
+        assert!(cut < full + 0.2 && cut >= full, "{cut} {full}");
+    }
 }
