@@ -28,6 +28,10 @@ pub struct Args {
     /// trajectory coloured by time).
     #[arg(long)]
     svg: Option<PathBuf>,
+    /// Write the replay page of the first planning problem's drive here (HTML: the road, the
+    /// others' outlines and the ego's rectangle each step, the followed band and the mode).
+    #[arg(long)]
+    replay: Option<PathBuf>,
     /// The navigator's compute deadline per cycle (ms). The default cannot bind, so the output is
     /// the same on any machine; the scenario step (100) emulates real time.
     #[arg(long, default_value_t = 1e5)]
@@ -59,6 +63,10 @@ pub fn run(a: Args) -> Outcome {
     if let Some(p) = &a.svg {
         let fig = navband::report::commonroad_svg::commonroad_svg(&sc, &opts.vehicle, opts.prediction, &summary);
         navband::fsio::write_file(p, fig.as_bytes())?;
+    }
+    if let (Some(p), Some(run)) = (&a.replay, summary.problems.first()) {
+        let page = navband::report::commonroad_replay::commonroad_replay_html(&sc, &opts.vehicle, opts.prediction, run);
+        navband::fsio::write_file(p, page.as_bytes())?;
     }
     let written = match (&a.out, &xml) {
         (Some(p), Some(x)) => {

@@ -392,6 +392,9 @@ fn commonroad_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
             ("figure".to_string(), format!("commonroad/{}", r.figure)),
             ("summary".to_string(), "commonroad/summary.json".to_string()),
         ];
+        if let Some(page) = &r.replay {
+            links.push(("replay".into(), format!("commonroad/{page}")));
+        }
         if let Some(sol) = &r.solution {
             links.push(("solution".into(), format!("commonroad/{sol}")));
         }

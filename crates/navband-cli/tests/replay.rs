@@ -77,6 +77,51 @@ fn the_replay_plays_in_headless_chromium() {
     }
 }
 
+#[test]
+fn a_commonroad_drive_replays_with_the_cars_outlines() {
+    let Some(chrome) = common::chromium() else { return };
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/commonroad");
+    if !data.exists() {
+        eprintln!("skipped: shared data commonroad not found");
+        return;
+    }
+    let d = std::env::temp_dir().join(format!("navband-cr-replay-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let page = d.join("us101.html");
+    let sc = data.join("USA_US101-3_3_T-1.xml");
+    let o = common::navband(&["commonroad", sc.to_str().unwrap(), "--replay", page.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (result, log) = common::selftest(&chrome, &page);
+    // A frame per scenario step, from the initial state to the goal (step 30).
+    assert_eq!(result["frames"], 31, "{result}");
+    let steps = result["steps"].as_array().unwrap();
+    for s in steps {
+        assert_eq!(s["slider"], s["i"]);
+        // Behind its centre, inside the ego's rectangle: the vehicle's green (or the safe
+        // stop's orange), not the road's grey.
+        let rgb: Vec<u64> = s["vehicle_rgb"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap())
+            .collect();
+        assert!(rgb == [26, 150, 65] || rgb == [253, 174, 97], "{s}");
+    }
+    let mode = |k: usize| steps[k]["mode"].as_str().unwrap().to_string();
+    assert!(mode(1).starts_with("Navigator: following class"), "{}", mode(1));
+    assert!(
+        mode(2).ends_with("end: reached (reached the goal at step 30)"),
+        "{}",
+        mode(2)
+    );
+    common::no_console_errors(&log);
+    common::screenshot(
+        &chrome,
+        &format!("file://{}#at=0.5", page.display()),
+        &screenshot_dir().join("commonroad-replay.png"),
+    );
+}
+
 /// Where the screenshots go: docs/img with NAVBAND_SCREENSHOTS=1, else the target folder.
 fn screenshot_dir() -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");

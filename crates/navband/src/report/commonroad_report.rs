@@ -1,7 +1,8 @@
 //! CommonRoad scenarios as files: every scenario of a folder driven with each prediction
 //! (vehicle 2, a deadline that cannot bind, so the same bytes on any machine), each solution
 //! written where every planning problem was solved (`<scenario>-<prediction>.xml`), a figure of
-//! each drive (`<scenario>-<prediction>.svg`), and the summaries (summary.json); and the batch of
+//! each drive (`<scenario>-<prediction>.svg`), the replay page of its first planning problem
+//! (`<scenario>-<prediction>.html`), and the summaries (summary.json); and the batch of
 //! `navband commonroad-batch` (one row per file, an unreadable file a row with its reason).
 
 use crate::scenario::commonroad::{self, vehicle, CrError, CrScenario};
@@ -30,6 +31,9 @@ pub struct CommonRoadRow {
     pub solution: Option<String>,
     /// The figure of the drive, relative to the report folder.
     pub figure: String,
+    /// The replay page of the first planning problem's drive, relative to the report folder
+    /// (None for a scenario without planning problems).
+    pub replay: Option<String>,
     /// What the drive measured.
     pub summary: CrSummary,
 }
@@ -70,11 +74,21 @@ fn drive_into(
     let figure = crate::fsio::safe_file_name(&format!("{stem}-{tag}.svg"));
     let svg = super::commonroad_svg::commonroad_svg(sc, &opts.vehicle, opts.prediction, &summary);
     crate::fsio::write_file(&out.join(&figure), svg.as_bytes())?;
+    let replay = match summary.problems.first() {
+        Some(run) => {
+            let name = crate::fsio::safe_file_name(&format!("{stem}-{tag}.html"));
+            let page = super::commonroad_replay::commonroad_replay_html(sc, &opts.vehicle, opts.prediction, run);
+            crate::fsio::write_file(&out.join(&name), page.as_bytes())?;
+            Some(name)
+        }
+        None => None,
+    };
     Ok(CommonRoadRow {
         scenario: stem.to_string(),
         prediction: opts.prediction,
         solution,
         figure,
+        replay,
         summary,
     })
 }
@@ -127,6 +141,9 @@ pub struct BatchRow {
     pub solution: Option<String>,
     /// The figure (relative to the output folder), when the file was read.
     pub figure: Option<String>,
+    /// The replay page of its first planning problem (relative to the output folder), when the
+    /// file was read.
+    pub replay: Option<String>,
 }
 
 /// The failed problems of `s`, those that failed alike together ("problems 100, 101: no lane
@@ -183,6 +200,7 @@ pub fn run_batch(
                         plan_ms: None,
                         solution: None,
                         figure: None,
+                        replay: None,
                     },
                     Ok(sc) => {
                         let r = drive_into(out, &sc, &stem, opts)?;
@@ -197,6 +215,7 @@ pub fn run_batch(
                             plan_ms: Some(r.summary.plan_ms),
                             solution: r.solution,
                             figure: Some(r.figure),
+                            replay: r.replay,
                         }
                     }
                 };

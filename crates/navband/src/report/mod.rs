@@ -3,6 +3,7 @@
 //! the pedestrian prediction benchmark's.
 
 pub mod band_svg;
+pub mod commonroad_replay;
 pub mod commonroad_report;
 pub mod commonroad_svg;
 pub mod crowd_report;

@@ -98,6 +98,13 @@ pub fn replay_html(log: &RunLog, walls: &[[f64; 4]], radius: f64, safety: f64) -
         "tolerance": milli(log.limits.xy_goal_tolerance),
         "path": log.steps.iter().step_by(5).map(|r| [milli(r.state.pose.x), milli(r.state.pose.y)]).collect::<Vec<_>>(),
     });
+    page(&data)
+}
+
+/// The replay page of `data` (the JSON [`replay_html`] makes; optionally also `road`: polygons
+/// drawn as the road surface, and per frame `ego`: the vehicle's outline and `outlines`: each
+/// obstacle's, null when absent — world polygons (m) drawn instead of circles).
+pub fn page(data: &serde_json::Value) -> String {
     // `</` cannot appear inside the script element.
     let data = data.to_string().replace("</", "<\\/");
     format!("{HEAD}{}{TAIL}", data, HEAD = HEAD, TAIL = TAIL)
@@ -146,7 +153,7 @@ const grow = (p) => { x0 = Math.min(x0, p[0]); x1 = Math.max(x1, p[0]); y0 = Mat
 D.path.forEach(grow);
 if (D.start) grow(D.start);
 if (D.goal) grow(D.goal);
-D.frames.forEach(f => f.band.forEach(grow));
+D.frames.forEach(f => { f.band.forEach(grow); (f.ego || []).forEach(grow); });
 if (!isFinite(x0)) { x0 = -1; x1 = 1; y0 = -1; y1 = 1; }
 const near = 3 + D.safety, bx = [x0 - near, y0 - near, x1 + near, y1 + near];
 D.frames.forEach(f => (f.obstacles || []).forEach(o => {
@@ -196,6 +203,12 @@ function scaleBar() {
   g.fillStyle = "#222"; g.font = "11px sans-serif"; g.fillText(fmt(len, len) + " m", xr - px, yb + 14);
 }
 // Walls as one path: adjacent cells fill as one shape, with no seams between rows.
+function polygon(pts, fill, stroke) {
+  if (!pts || !pts.length) return;
+  g.beginPath(); pts.forEach((p, i) => i ? g.lineTo(X(p[0]), Y(p[1])) : g.moveTo(X(p[0]), Y(p[1]))); g.closePath();
+  if (fill) { g.fillStyle = fill; g.fill(); }
+  if (stroke) { g.strokeStyle = stroke; g.lineWidth = 1.5; g.stroke(); }
+}
 function walls() {
   const [wx0, wx1, wy0, wy1] = [WX(0), WX(cv.width), WY(cv.height), WY(0)];
   g.fillStyle = "#555"; g.beginPath();
@@ -231,6 +244,7 @@ function draw(i) {
   if (f && f.pose && followBox.checked) { view.cx = f.pose[0]; view.cy = f.pose[1]; }
   g.fillStyle = "#fff"; g.fillRect(0, 0, cv.width, cv.height);
   axes();
+  (D.road || []).forEach(p => polygon(p, "#e6e6e6", null));
   walls();
   line(D.path, "#bbb", 1.5);
   markers();
@@ -241,15 +255,19 @@ function draw(i) {
   f.predictions.forEach(p => line(p, "#2b83ba", 1.2, [2, 3]));
   (f.obstacles || []).forEach((o, j) => {
     if (!o) return;
-    circle(o[0], o[1], D.safety + (D.radii[j] || 0), "rgba(43,131,186,0.12)", "#2b83ba");
-    circle(o[0], o[1], D.radii[j] || 0.05, "#2b83ba", null);
+    if (f.outlines && f.outlines[j]) polygon(f.outlines[j], "rgba(43,131,186,0.55)", "#2b83ba");
+    else {
+      circle(o[0], o[1], D.safety + (D.radii[j] || 0), "rgba(43,131,186,0.12)", "#2b83ba");
+      circle(o[0], o[1], D.radii[j] || 0.05, "#2b83ba", null);
+    }
     if (D.labels && D.labels[j]) {
       g.fillStyle = "#1b4f72"; g.font = "11px sans-serif";
       g.fillText(D.labels[j], X(o[0]) + (D.radii[j] || 0.05) * view.s + 3, Y(o[1]) - 3);
     }
   });
   if (f.pose) {
-    circle(f.pose[0], f.pose[1], Math.max(D.radius, 0.1), f.stop ? "#fdae61" : "#1a9641", "#0b5d1e");
+    if (f.ego) polygon(f.ego, f.stop ? "#fdae61" : "#1a9641", "#0b5d1e");
+    else circle(f.pose[0], f.pose[1], Math.max(D.radius, 0.1), f.stop ? "#fdae61" : "#1a9641", "#0b5d1e");
     g.beginPath(); g.strokeStyle = "#000"; g.lineWidth = 2;
     g.moveTo(X(f.pose[0]), Y(f.pose[1]));
     g.lineTo(X(f.pose[0] + 0.4 * Math.cos(f.pose[2])), Y(f.pose[1] + 0.4 * Math.sin(f.pose[2]))); g.stroke();

@@ -166,6 +166,42 @@ pub struct ProblemRun {
     /// The trajectory, from the initial state.
     #[serde(skip)]
     pub states: Vec<KsSolutionState>,
+    /// What the Navigator planned each step (the replay page's frames), one per state but the last.
+    #[serde(skip)]
+    pub cycles: Vec<CrCycle>,
+}
+
+/// One planning cycle of a drive, for the replay page.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrCycle {
+    /// The followed band's path, as centre-of-gravity positions (m); empty without one.
+    pub band: Vec<[f64; 2]>,
+    /// The Navigator's mode in words.
+    pub mode: String,
+    /// Whether it commanded a safe stop.
+    pub stop: bool,
+}
+
+impl CrCycle {
+    /// The cycle `nav` has just planned, ending in `cmd`, for vehicle `v`.
+    fn of(nav: &Navigator, cmd: &crate::nav::Command, v: &CrVehicle) -> Self {
+        // The band's poses are the rear axle's; the centre of gravity is b ahead.
+        let band = nav
+            .last_cycle()
+            .and_then(|c| c.followed.map(|i| &c.plan.candidates[i].plan.band))
+            .map(|b| {
+                b.poses
+                    .iter()
+                    .map(|q| [q.x + v.b * q.theta.cos(), q.y + v.b * q.theta.sin()])
+                    .collect()
+            })
+            .unwrap_or_default();
+        Self {
+            band,
+            mode: cmd.mode.to_string(),
+            stop: matches!(cmd.mode, Mode::SafeStop(_)),
+        }
+    }
 }
 
 /// Rear-axle frame rectangle of the vehicle (the navigator's footprint).
@@ -302,6 +338,7 @@ pub fn drive(sc: &CrScenario, pp: &PlanningProblem, o: &CrOptions) -> ProblemRun
         min_clearance_m: None,
         plan_ms: vec![],
         states: vec![],
+        cycles: vec![],
     };
     let Some(d) = drive_of(sc, pp, &v) else {
         run.status = CrStatus::NoRoute;
@@ -362,6 +399,7 @@ pub fn drive(sc: &CrScenario, pp: &PlanningProblem, o: &CrOptions) -> ProblemRun
             Some(left_s) => cmd.v.min(route_left(nav.route(), odom.pose.pos(), goal.pos()) / left_s),
             None => cmd.v,
         };
+        run.cycles.push(CrCycle::of(&nav, &cmd, &v));
         let u = ks_inputs(&v, &ks, (&cmd, v_cmd), applied_acc, nav.planner_params(), sc.dt);
         applied_acc = u.1;
         ks = v.step(&ks, u, sc.dt);
