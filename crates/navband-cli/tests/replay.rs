@@ -6,6 +6,11 @@ use std::process::Command;
 
 mod common;
 
+/// A colour the self-test read back, as [r, g, b].
+fn rgb(v: &serde_json::Value) -> Vec<u64> {
+    v.as_array().unwrap().iter().map(|c| c.as_u64().unwrap()).collect()
+}
+
 #[test]
 fn the_replay_plays_in_headless_chromium() {
     let Some(chrome) = common::chromium() else { return };
@@ -28,13 +33,7 @@ fn the_replay_plays_in_headless_chromium() {
         // drawn in the vehicle's green (#1a9641) at the vehicle's position.
         assert_eq!(s["slider"], s["i"]);
         assert!(s["label"].as_str().unwrap().starts_with("t = "), "{s}");
-        let rgb: Vec<u64> = s["vehicle_rgb"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|v| v.as_u64().unwrap())
-            .collect();
-        assert_eq!(rgb, vec![26, 150, 65], "{s}");
+        assert_eq!(rgb(&s["vehicle_rgb"]), vec![26, 150, 65], "{s}");
     }
     assert_ne!(steps[0]["label"], steps[2]["label"]);
     // The Navigator's mode in words below the canvas: following a class while driving.
@@ -47,12 +46,7 @@ fn the_replay_plays_in_headless_chromium() {
         mode(2)
     );
     // The goal ring is drawn in its red (#d7191c, anti-aliased) on the xy_goal_tolerance circle.
-    let ring: Vec<u64> = result["goal_ring_rgb"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_u64().unwrap())
-        .collect();
+    let ring = rgb(&result["goal_ring_rgb"]);
     assert!(ring[0] > 180 && ring[1] < 110 && ring[2] < 110, "{ring:?}");
     // Space plays and pauses, play at the end starts again, four playback speeds.
     let c = &result["controls"];
@@ -99,13 +93,8 @@ fn a_commonroad_drive_replays_with_the_cars_outlines() {
         assert_eq!(s["slider"], s["i"]);
         // Behind its centre, inside the ego's rectangle: the vehicle's green (or the safe
         // stop's orange), not the road's grey.
-        let rgb: Vec<u64> = s["vehicle_rgb"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|v| v.as_u64().unwrap())
-            .collect();
-        assert!(rgb == [26, 150, 65] || rgb == [253, 174, 97], "{s}");
+        let px = rgb(&s["vehicle_rgb"]);
+        assert!(px == [26, 150, 65] || px == [253, 174, 97], "{s}");
     }
     let mode = |k: usize| steps[k]["mode"].as_str().unwrap().to_string();
     assert!(mode(1).starts_with("Navigator: following class"), "{}", mode(1));
