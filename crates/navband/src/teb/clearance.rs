@@ -38,6 +38,9 @@ pub struct Clearance {
 const TURN_STEP_RAD: f64 = 0.05;
 /// Largest distance between samples over time (m).
 const TIME_STEP_M: f64 = 0.05;
+/// How much the walls' clearance can change per metre the footprint's outline moves: √2 for the
+/// bilinear interpolation of a 1-Lipschitz distance, 1% more for its f32 rounding.
+const WALL_LIPSCHITZ: f64 = std::f64::consts::SQRT_2 * 1.01;
 /// Most samples per interval, whatever its length or duration (bounds the work on absurd bands).
 const MAX_SAMPLES_PER_INTERVAL: f64 = 10_000.0;
 
@@ -69,6 +72,8 @@ pub fn sample_above(
     let at = |o: &PredictedObstacle, t: f64| if over_time { o.at(t) } else { o.position };
     let moving = |o: &PredictedObstacle| over_time && o.is_dynamic();
     let mut skip: Vec<bool> = Vec::with_capacity(obstacles.len());
+    // The last exact wall clearance (m) and where it was taken.
+    let mut wall_ref: Option<(f64, Pose2)> = None;
     for k in 0..b.dts.len() {
         let (a, c) = (b.poses[k], b.poses[k + 1]);
         let dth = normalize_angle(c.theta - a.theta);
@@ -116,14 +121,21 @@ pub fn sample_above(
                 }
             }
             if let Some(fl) = field {
-                // The outline's samples only where a cheap lower bound could lower `fixed`
-                // (and so `all`, which is never above it): the figures are exactly the same.
-                if !footprint.is_round() && footprint.field_clearance_lower_bound(pose, fl) >= fixed {
-                    continue;
+                // The walls are sampled only where they could lower `fixed` (and so `all`, which
+                // is never above it), so the figures are exactly the same: not while the last
+                // exact clearance, less how far the outline can have moved since (the bilinear
+                // field of a 1-Lipschitz distance changes by at most √2 per metre; 1% more for
+                // its f32 rounding), stays at or above it, nor where a cheap lower bound does.
+                let near = wall_ref.is_none_or(|(d, q): (f64, Pose2)| {
+                    let moved = q.pos().dist(pose.pos()) + reach * normalize_angle(pose.theta - q.theta).abs();
+                    d - WALL_LIPSCHITZ * moved < fixed
+                });
+                if near && (footprint.is_round() || footprint.field_clearance_lower_bound(pose, fl) < fixed) {
+                    let d = footprint.field_clearance(pose, fl).0;
+                    wall_ref = Some((d, pose));
+                    fixed = fixed.min(d);
+                    all = all.min(d);
                 }
-                let d = footprint.field_clearance(pose, fl).0;
-                fixed = fixed.min(d);
-                all = all.min(d);
             }
             if all < floor {
                 return Clearance { fixed, all };
@@ -202,5 +214,44 @@ mod tests {
         }
         let cut = dense_predicted_clearance_above(&b, &person, None, &fp, 0.05, full + 0.2);
         assert!(cut < full + 0.2 && cut >= full, "{cut} {full}");
+    }
+
+    #[test]
+    fn the_walls_skipped_samples_could_not_have_lowered_the_clearance() {
+        // A 4.5 m rectangle driving 20 m and turning beside a wall along y = -2 (a 0.2 m grid).
+        let info = crate::map::GridInfo {
+            width: 150,
+            height: 60,
+            resolution: 0.2,
+            origin: Vec2::new(-5.0, -6.0),
+            origin_yaw: 0.0,
+        };
+        let wall: Vec<bool> = (0..info.width * info.height).map(|k| k / info.width < 20).collect();
+        let field = DistanceField::from_mask(info, &wall);
+        let fp = Footprint::Polygon {
+            vertices: vec![[-1.0, -0.8], [3.5, -0.8], [3.5, 0.8], [-1.0, 0.8]],
+        };
+        let (a, c) = (Pose2::new(0.0, 0.0, 0.0), Pose2::new(20.0, 0.5, -0.3));
+        let b = Band {
+            poses: vec![a, c],
+            dts: vec![2.0],
+        };
+        let step = 0.05;
+        let got = sample(&b, &[], Some(&field), &fp, Sampling::Path { step_m: step }).fixed;
+        // Every sample the sampler takes, each evaluated exactly.
+        let m = (a.pos().dist(c.pos()) / step).max(0.3 / TURN_STEP_RAD).ceil() as usize;
+        let exact = (0..=m)
+            .map(|i| {
+                let f = i as f64 / m as f64;
+                let q = a.pos() + (c.pos() - a.pos()) * f;
+                fp.field_clearance(
+                    Pose2::new(q.x, q.y, a.theta + normalize_angle(c.theta - a.theta) * f),
+                    &field,
+                )
+                .0
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(got, exact);
+        assert!(exact > 0.0 && exact < 2.0, "{exact}");
     }
 }
