@@ -2,17 +2,12 @@
 //! rectangle at every scenario step, the band the Navigator followed and its mode, on the same
 //! player as a closed-loop run's replay (play, slider, zoom, pan, follow).
 
-use super::replay::page;
+use super::replay::{milli, page};
 use crate::geom::Vec2;
 use crate::scenario::commonroad::vehicle::CrVehicle;
 use crate::scenario::commonroad::{CrScenario, CrShape, GoalPosition};
 use crate::sim::commonroad::{CrPrediction, ProblemRun};
 use serde_json::{json, Value};
-
-/// Millimetres: what the page draws needs no more.
-fn milli(v: f64) -> f64 {
-    (v * 1000.0).round() / 1000.0
-}
 
 /// A world polygon (m) as page points.
 fn points(poly: &[Vec2]) -> Vec<[f64; 2]> {

@@ -12,7 +12,7 @@ use serde_json::json;
 
 /// A coordinate (m), angle (rad) or speed (m/s) rounded to a thousandth: millimetres are finer
 /// than anything the page draws, and 17-digit floats made the page several times larger.
-fn milli(v: f64) -> f64 {
+pub(crate) fn milli(v: f64) -> f64 {
     (v * 1000.0).round() / 1000.0
 }
 
@@ -202,13 +202,14 @@ function scaleBar() {
   g.strokeStyle = "#222"; g.lineWidth = 3; g.beginPath(); g.moveTo(xr - px, yb); g.lineTo(xr, yb); g.stroke();
   g.fillStyle = "#222"; g.font = "11px sans-serif"; g.fillText(fmt(len, len) + " m", xr - px, yb + 14);
 }
-// Walls as one path: adjacent cells fill as one shape, with no seams between rows.
+// A closed polygon of world points (a car's outline, a lanelet).
 function polygon(pts, fill, stroke) {
   if (!pts || !pts.length) return;
   g.beginPath(); pts.forEach((p, i) => i ? g.lineTo(X(p[0]), Y(p[1])) : g.moveTo(X(p[0]), Y(p[1]))); g.closePath();
   if (fill) { g.fillStyle = fill; g.fill(); }
   if (stroke) { g.strokeStyle = stroke; g.lineWidth = 1.5; g.stroke(); }
 }
+// Walls as one path: adjacent cells fill as one shape, with no seams between rows.
 function walls() {
   const [wx0, wx1, wy0, wy1] = [WX(0), WX(cv.width), WY(cv.height), WY(0)];
   g.fillStyle = "#555"; g.beginPath();

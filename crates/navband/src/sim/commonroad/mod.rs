@@ -1,10 +1,11 @@
 //! A CommonRoad planning problem driven closed-loop: every scenario step (dt) the other road
 //! users where they are recorded now -> their predicted motion (the recorded future, or constant
-//! velocity from the present state alone) -> the [`Navigator`] on the road raster, with the
-//! car-like kinematics and the vehicle's rectangle -> its command as KS inputs (steering rate,
-//! acceleration within the bounds and the friction circle) -> the KS model. Each step is checked
-//! (our own check; the official checker judges the written solution): the rectangle against every
-//! other road user's rectangle, and inside the road raster.
+//! velocity or acceleration from the present state) -> the [`Navigator`] on the road raster, with
+//! the car-like kinematics and the vehicle's rectangle -> its command as KS inputs (steering rate,
+//! acceleration within the bounds and the friction circle, and while a band is followed within
+//! its acceleration limit and rising at most that limit per band interval) -> the KS model. Each
+//! step is checked (our own check; the official checker judges the written solution): the
+//! rectangle against every other road user's rectangle, and inside the road raster.
 //!
 //! The goal's time window: the TEB is time-optimal and would arrive early, so the speed is
 //! capped at the speed that arrives at the window's middle along the remaining route (the arrival
