@@ -86,7 +86,12 @@ pub fn selftest(chrome: &std::path::Path, page: &std::path::Path) -> (serde_json
 /// A screenshot of `url` (a `file://` page with its fragment) into `png`, 1200 x 900.
 pub fn screenshot(chrome: &std::path::Path, url: &str, png: &std::path::Path) {
     std::fs::create_dir_all(png.parent().unwrap()).unwrap();
-    let profile = std::env::temp_dir().join(format!("navband-shot-{}", std::process::id()));
+    // A profile of its own per screenshot: tests of one binary run in parallel, and two
+    // Chromiums on one profile refuse to start.
+    let stem = png
+        .file_stem()
+        .map_or_else(String::new, |s| s.to_string_lossy().to_string());
+    let profile = std::env::temp_dir().join(format!("navband-shot-{}-{stem}", std::process::id()));
     let o = Command::new(chrome)
         .args(chromium_args(&profile))
         .args([
