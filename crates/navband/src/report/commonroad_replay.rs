@@ -18,12 +18,6 @@ fn points(poly: &[Vec2]) -> Vec<[f64; 2]> {
 /// `prediction`).
 pub fn commonroad_replay_html(sc: &CrScenario, v: &CrVehicle, prediction: CrPrediction, run: &ProblemRun) -> String {
     let others: Vec<_> = sc.obstacles.iter().filter(|o| o.kind != "roadBoundary").collect();
-    let ego_shape = CrShape::Rectangle {
-        length: v.length,
-        width: v.width,
-        center: Vec2::default(),
-        orientation: 0.0,
-    };
     let mut modes: Vec<String> = Vec::new();
     let frames: Vec<Value> = run
         .states
@@ -46,7 +40,7 @@ pub fn commonroad_replay_html(sc: &CrScenario, v: &CrVehicle, prediction: CrPred
                 "v": milli(s.velocity),
                 "obstacles": at.iter().map(|st| st.map(|st| [milli(st.position.x), milli(st.position.y)])).collect::<Vec<_>>(),
                 "outlines": others.iter().zip(&at).map(|(o, st)| st.map(|st| points(&o.shape.placed(st.position, st.orientation, 0.0)))).collect::<Vec<_>>(),
-                "ego": points(&ego_shape.placed(Vec2::new(s.x, s.y), s.orientation, 0.0)),
+                "ego": points(&v.outline(Vec2::new(s.x, s.y), s.orientation)),
                 "band": cycle.map(|c| c.band.iter().map(|p| p.map(milli)).collect::<Vec<_>>()).unwrap_or_default(),
                 "candidates": Vec::<Value>::new(),
                 "predictions": Vec::<Value>::new(),

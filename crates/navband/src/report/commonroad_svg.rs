@@ -178,14 +178,8 @@ fn egos(summary: &CrSummary, v: &CrVehicle, view: &View) -> Group {
     let mut g = Group::new();
     for r in &summary.problems {
         for st in r.states.iter().filter(|st| view.on_second(st.time_step)) {
-            let rect = CrShape::Rectangle {
-                length: v.length,
-                width: v.width,
-                center: Vec2::new(st.x, st.y),
-                orientation: st.orientation,
-            };
             g = g.add(
-                view.outline(rect.outline())
+                view.outline(v.outline(Vec2::new(st.x, st.y), st.orientation))
                     .set("fill", view.color_at(st.time_step))
                     .set("fill-opacity", 0.75)
                     .set("stroke", "#222")

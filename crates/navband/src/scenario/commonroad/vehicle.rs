@@ -130,6 +130,18 @@ impl CrVehicle {
         }
     }
 
+    /// The corners (m) of the vehicle's rectangle about its centre `center` (m), heading
+    /// `orientation` (rad).
+    pub fn outline(&self, center: Vec2, orientation: f64) -> Vec<Vec2> {
+        super::CrShape::Rectangle {
+            length: self.length,
+            width: self.width,
+            center: Vec2::default(),
+            orientation: 0.0,
+        }
+        .placed(center, orientation, 0.0)
+    }
+
     /// The centre (m) of the vehicle in state `s`.
     pub fn center(&self, s: &KsState) -> Vec2 {
         Vec2::new(s.x + self.b * s.psi.cos(), s.y + self.b * s.psi.sin())

@@ -1,9 +1,13 @@
 //! Our own per-step check of a CommonRoad drive: the ego's rectangle against the others' outlines
 //! and inside the road raster (the official checker judges the written solution).
 
+use super::CrStatus;
 use crate::geom::Vec2;
 use crate::map::Costmap;
 use crate::obstacle::shape::polygon_distance;
+use crate::scenario::commonroad::solution::KsSolutionState;
+use crate::scenario::commonroad::vehicle::CrVehicle;
+use crate::scenario::commonroad::CrScenario;
 
 /// Distance between two convex polygons (m), 0 when they overlap.
 pub(super) fn polygon_gap(a: &[Vec2], b: &[Vec2]) -> f64 {
@@ -40,4 +44,29 @@ pub(super) fn on_road(cm: &Costmap, corners: &[Vec2]) -> bool {
                 .is_some_and(|(x, y)| cm.get(x, y) != crate::map::cost::LETHAL)
         })
     })
+}
+
+/// Our check of the state `s`: the rectangle against every other road user at its step
+/// (lowering `min_clearance`) and inside the road; the failure, if any.
+pub(super) fn collided(
+    sc: &CrScenario,
+    cm: &Costmap,
+    v: &CrVehicle,
+    s: &KsSolutionState,
+    min_clearance: &mut Option<f64>,
+) -> Option<CrStatus> {
+    let step = s.time_step;
+    let ego = v.outline(Vec2::new(s.x, s.y), s.orientation);
+    for ob in sc.obstacles.iter().filter(|x| x.kind != "roadBoundary") {
+        let Some(st) = ob.state_at(step) else { continue };
+        let d = polygon_gap(&ego, &ob.shape.placed(st.position, st.orientation, 0.0));
+        *min_clearance = Some(min_clearance.map_or(d, |m: f64| m.min(d)));
+        if d <= 0.0 {
+            return Some(CrStatus::Collision { step, obstacle: ob.id });
+        }
+    }
+    if !on_road(cm, &ego) {
+        return Some(CrStatus::OffRoad { step });
+    }
+    None
 }
