@@ -1,6 +1,7 @@
 //! The choice of a cycle: follow the selected band when it is feasible; otherwise the cheapest
 //! candidate whose first feasibility_check_no_poses poses keep the limits and the predicted
-//! clearance (a conflict far ahead is re-planned in later cycles, as teb does); otherwise stop —
+//! clearance (a conflict or an exceeded limit far ahead is re-planned in later cycles, as teb
+//! does); otherwise stop —
 //! unless standing still would itself lose the clearance to an obstacle coming at the robot,
 //! when it follows the candidate that stays farthest away or, if it keeps more, a constant escape
 //! command rolled out through the vehicle model.
@@ -9,7 +10,7 @@ use super::escape::{escape_command, rollout_clearance, Scene};
 use crate::map::DistanceField;
 use crate::obstacle::PredictedObstacle;
 use crate::teb::clearance::dense_predicted_clearance;
-use crate::teb::{Band, LocalPlan, Plan, Status, TebParams};
+use crate::teb::{head_limit_violation, Band, LocalPlan, Plan, Status, TebParams};
 use crate::vehicle::{Footprint, Kinematics, Limits, VehicleState};
 
 /// Samples of the dense clearance checks (s).
@@ -64,9 +65,9 @@ pub(crate) struct Situation<'a> {
 }
 
 impl Situation<'_> {
-    /// Predicted clearance of a band's first feasibility_check_no_poses poses (m), and the time
-    /// they span (s).
-    fn head_clearance(&self, pl: &Plan) -> (f64, f64) {
+    /// Predicted clearance of a band's first feasibility_check_no_poses poses (m), the time
+    /// they span (s), and whether they keep the limits (the whole band's, when it keeps them).
+    fn head_clearance(&self, pl: &Plan) -> Head {
         let k = self
             .params
             .trajectory
@@ -77,7 +78,13 @@ impl Situation<'_> {
             dts: pl.band.dts[..k].to_vec(),
         };
         let c = dense_predicted_clearance(&head, self.obstacles, self.field, self.footprint, CHECK_DT);
-        (c, head.duration())
+        let limits_ok = pl.figures.limit_violation <= LIMIT_TOLERANCE
+            || head_limit_violation(&pl.band, self.params, (self.state.v, self.state.omega), k) <= LIMIT_TOLERANCE;
+        Head {
+            clearance: c,
+            duration: head.duration(),
+            limits_ok,
+        }
     }
 
     /// Predicted clearance of standing still for `horizon` (s) (m).
@@ -90,8 +97,16 @@ impl Situation<'_> {
     }
 }
 
-fn limits_ok(pl: &Plan) -> bool {
-    pl.figures.limit_violation <= LIMIT_TOLERANCE
+/// What a band's first feasibility_check_no_poses poses keep.
+#[derive(Debug, Clone, Copy)]
+struct Head {
+    /// Predicted clearance (m).
+    clearance: f64,
+    /// Time they span (s).
+    duration: f64,
+    /// Whether they keep the limits: a limit exceeded only farther along the band is re-planned
+    /// in later cycles, as a conflict far ahead is (teb checks no limit at all).
+    limits_ok: bool,
 }
 
 /// The choice of the cycle for `out` in situation `s`.
@@ -106,12 +121,12 @@ pub(crate) fn choose(out: &LocalPlan, s: &Situation) -> Choice {
     let mut order: Vec<usize> = (0..out.candidates.len()).collect();
     order.sort_by(|&a, &b| out.candidates[a].cost.total_cmp(&out.candidates[b].cost));
     // Each candidate's head clearance, computed once when first asked for.
-    let mut heads: Vec<Option<(f64, f64)>> = vec![None; out.candidates.len()];
+    let mut heads: Vec<Option<Head>> = vec![None; out.candidates.len()];
     let mut head = |k: usize| *heads[k].get_or_insert_with(|| s.head_clearance(&out.candidates[k].plan));
-    let head_ok = order
-        .iter()
-        .copied()
-        .find(|&k| limits_ok(&out.candidates[k].plan) && head(k).0 >= needed);
+    let head_ok = order.iter().copied().find(|&k| {
+        let h = head(k);
+        h.limits_ok && h.clearance >= needed
+    });
     // While an escape is held, a band that is feasible only at its start does not interrupt it
     // unless it keeps more clearance: no flip-flop between the two from cycle to cycle.
     if let (Some(k), None) = (head_ok, s.held) {
@@ -121,13 +136,14 @@ pub(crate) fn choose(out: &LocalPlan, s: &Situation) -> Choice {
     // the safe stop unless an obstacle is coming at the robot: then the candidate that stays
     // farthest from everything over the same horizon, or an escape command when no band gets
     // away.
-    let horizon = (0..out.candidates.len()).map(|k| head(k).1).fold(0.5, f64::max);
+    let horizon = (0..out.candidates.len()).map(|k| head(k).duration).fold(0.5, f64::max);
     let stay = s.standing_clearance(horizon);
     let evade = order
         .iter()
         .copied()
-        .filter(|&k| limits_ok(&out.candidates[k].plan))
-        .map(|k| (k, head(k).0))
+        .map(|k| (k, head(k)))
+        .filter(|(_, h)| h.limits_ok)
+        .map(|(k, h)| (k, h.clearance))
         .max_by(|a, b| a.1.total_cmp(&b.1));
     let threat = stay < needed;
     let scene = Scene {

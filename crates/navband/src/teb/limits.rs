@@ -69,8 +69,26 @@ pub(crate) struct Limits {
 }
 
 pub(crate) fn limits(b: &Band, p: &TebParams, v0: (f64, f64)) -> Limits {
+    limits_to(b, p, v0, p.goal_tolerance.free_goal_vel)
+}
+
+/// The largest relative excess over a limit of the band's first `k` intervals, starting at
+/// `v0` (m/s, rad/s) and free to move on at their end.
+pub fn head_limit_violation(b: &Band, p: &TebParams, v0: (f64, f64), k: usize) -> f64 {
+    let k = k.clamp(1, b.dts.len().max(1));
+    if b.dts.len() <= k {
+        return limits_to(b, p, v0, true).violation;
+    }
+    let head = Band {
+        poses: b.poses[..=k].to_vec(),
+        dts: b.dts[..k].to_vec(),
+    };
+    limits_to(&head, p, v0, true).violation
+}
+
+fn limits_to(b: &Band, p: &TebParams, v0: (f64, f64), free_goal_vel: bool) -> Limits {
     let vw = speeds(b);
-    let acc = accelerations(b, &vw, v0, p.goal_tolerance.free_goal_vel);
+    let acc = accelerations(b, &vw, v0, free_goal_vel);
     let max_speed = vw.iter().map(|v| v.0.abs()).fold(0.0, f64::max);
     let max_fwd = vw.iter().map(|v| v.0).fold(0.0, f64::max);
     let max_back = vw.iter().map(|v| -v.0).fold(0.0, f64::max);
@@ -132,5 +150,31 @@ pub fn figures(
         limit_violation: lim.violation,
         min_clearance_m,
         min_predicted_clearance_m,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::Pose2;
+
+    #[test]
+    fn the_head_keeps_the_limits_that_the_band_exceeds_farther_along() {
+        let p = TebParams::default();
+        let v = p.robot.max_vel_x;
+        // Straight along x at 0.9 max_vel_x for four intervals of 0.3 s, then one at twice it.
+        let mut poses: Vec<Pose2> = (0..=4).map(|k| Pose2::new(0.27 * v * k as f64, 0.0, 0.0)).collect();
+        let last = poses[4].x;
+        poses.push(Pose2::new(last + 0.6 * v, 0.0, 0.0));
+        let band = Band {
+            poses,
+            dts: vec![0.3; 5],
+        };
+        let start = (0.9 * v, 0.0);
+        assert!(limits(&band, &p, start).violation > 0.5);
+        // The first three intervals keep every limit, and their end is not asked to stop there.
+        assert_eq!(head_limit_violation(&band, &p, start, 3), 0.0);
+        // Reaching the fast interval, the head exceeds them too.
+        assert!(head_limit_violation(&band, &p, start, 5) > 0.5);
     }
 }
