@@ -1,7 +1,7 @@
 //! CommonRoad: the reader on every shared scenario (what commonroad-io 2024.3 reads from the same
 //! files), the solution writer and the KS model judged by the official checker
 //! (commonroad-drivability-checker 2025.4.0 in the CI venv `.venv-commonroad`): the reference solutions accepted
-//! (the harness can say yes), navband's closed-loop solutions of the five scenarios it solves
+//! (the harness can say yes), navband's closed-loop solutions of the six scenarios it solves
 //! accepted and, where a reference solution exists, costing no more than it under the
 //! scenario's cost function, and one of them with a state moved rejected (the harness can say no).
 
@@ -44,6 +44,18 @@ fn every_shared_scenario_reads_as_commonroad_io_reads_it() {
     assert_eq!(a9.dt, 0.2);
     // Uncertain positions (2018b rectangles) are read as their centre and half their extent.
     assert!(a9.obstacles[0].states[1].position_spread > 0.0);
+    // The occupancy of an uncertain state is the rectangle commonroad-io encloses it in: car
+    // 3582 at step 10 (uncertain position and orientation), as commonroad-io 2024.3's
+    // occupancy_at_time(10) gives it — 4.151145 x 2.692248 m about (372.068465, -5866.674175).
+    let car = a9.obstacles.iter().find(|o| o.id == 3582).unwrap();
+    let occ = car.occupancy(car.state_at(10).unwrap());
+    let (l, w) = (occ[0].dist(occ[1]), occ[1].dist(occ[2]));
+    let c = occ.iter().fold(navband::geom::Vec2::default(), |a, &v| a + v) * 0.25;
+    assert!((l - 4.151145).abs() < 1e-5 && (w - 2.692248).abs() < 1e-5, "{l} x {w}");
+    assert!(
+        c.dist(navband::geom::Vec2::new(372.068465, -5866.674175)) < 1e-5,
+        "{c:?}"
+    );
 }
 
 #[test]
@@ -74,6 +86,7 @@ fn the_official_checker_accepts_references_navbands_solutions_and_rejects_a_move
         ("ZAM_Tutorial-1_2_T-1", CrPrediction::Recorded),
         ("DEU_Test-1_1_T-1", CrPrediction::Recorded),
         ("DEU_A9-3_1_T-1", CrPrediction::Recorded),
+        ("ZAM_Over-1_1", CrPrediction::Recorded),
         ("DEU_A9-3_1_T-1", CrPrediction::ConstantVelocity),
         ("DEU_A9-3_1_T-1", CrPrediction::ConstantAcceleration),
     ] {

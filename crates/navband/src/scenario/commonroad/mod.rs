@@ -162,6 +162,9 @@ pub struct CrState {
     pub position: Vec2,
     /// Half the extent of the position's uncertainty region (m); 0 when exact.
     pub position_spread: f64,
+    /// Length and width (m) of the uncertainty region's bounding box along and across the
+    /// state's orientation; 0 when exact.
+    pub position_extent: [f64; 2],
     /// Orientation (rad): the exact value or the interval's middle.
     pub orientation: f64,
     /// Half the orientation interval (rad); 0 when exact.
@@ -192,6 +195,41 @@ impl CrObstacle {
             return self.states.first();
         }
         self.states.iter().find(|s| s.time_step == time_step)
+    }
+
+    /// The region the obstacle occupies in state `st` (m): its shape placed at the state; for an
+    /// uncertain position or orientation the rectangle that encloses every placement, as the
+    /// official checker (commonroad-io's occupancy of a state) and Althoff and Dolan (2014, IEEE
+    /// T-RO 30(4), Sec. IV.C) compute it: the shape's bounding box lengthened by the region's
+    /// extent and by what the orientation interval's half-width sweeps at the ends.
+    pub fn occupancy(&self, st: &CrState) -> Vec<Vec2> {
+        if st.position_spread == 0.0 && st.orientation_spread == 0.0 {
+            return self.shape.placed(st.position, st.orientation, 0.0);
+        }
+        let (lo, hi) = self.shape.outline().iter().fold(
+            (
+                Vec2::new(f64::INFINITY, f64::INFINITY),
+                Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+            ),
+            |(lo, hi), v| {
+                (
+                    Vec2::new(lo.x.min(v.x), lo.y.min(v.y)),
+                    Vec2::new(hi.x.max(v.x), hi.y.max(v.y)),
+                )
+            },
+        );
+        let (l_v, w_v) = (hi.x - lo.x, hi.y - lo.y);
+        let dpsi = st.orientation_spread;
+        let (dl, dw) = (dpsi.min((w_v / l_v).atan()), dpsi.min((l_v / w_v).atan()));
+        let l_psi = ((1.0 - dl.cos()) * l_v - dl.sin() * w_v).abs();
+        let w_psi = ((1.0 - dw.cos()) * w_v - dw.sin() * l_v).abs();
+        let rect = CrShape::Rectangle {
+            length: st.position_extent[0] + l_v + l_psi,
+            width: st.position_extent[1] + w_v + w_psi,
+            center: Vec2::default(),
+            orientation: 0.0,
+        };
+        rect.placed(st.position, st.orientation, 0.0)
     }
 }
 

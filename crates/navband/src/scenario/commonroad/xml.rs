@@ -279,8 +279,9 @@ impl<'i> Reader<'_, 'i> {
     /// extent), orientation exact or an interval.
     fn state(&self, n: Node) -> R<CrState> {
         let pos = self.need(n, "position")?;
-        let (position, position_spread) = match self.child(pos, "point") {
-            Some(p) => (self.point(p)?, 0.0),
+        let o = self.interval(self.need(n, "orientation")?)?;
+        let (position, position_spread, position_extent) = match self.child(pos, "point") {
+            Some(p) => (self.point(p)?, 0.0, [0.0, 0.0]),
             None => {
                 let shapes = self.shapes(pos)?;
                 let Some(s) = shapes.first() else {
@@ -288,10 +289,29 @@ impl<'i> Reader<'_, 'i> {
                 };
                 let c = s.center();
                 let spread = s.outline().iter().map(|v| v.dist(c)).fold(0.0, f64::max);
-                (c, spread)
+                // The region's extent along and across the orientation (a circle's: its diameter).
+                let extent = match s {
+                    CrShape::Circle { radius, .. } => [2.0 * radius, 2.0 * radius],
+                    _ => {
+                        let (sn, cs) = (-o.mid()).sin_cos();
+                        let turned: Vec<Vec2> = s
+                            .outline()
+                            .iter()
+                            .map(|v| Vec2::new(cs * v.x - sn * v.y, sn * v.x + cs * v.y))
+                            .collect();
+                        let span = |f: fn(&Vec2) -> f64| {
+                            let (a, b) = turned
+                                .iter()
+                                .map(f)
+                                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+                            b - a
+                        };
+                        [span(|v| v.x), span(|v| v.y)]
+                    }
+                };
+                (c, spread, extent)
             }
         };
-        let o = self.interval(self.need(n, "orientation")?)?;
         let time = self.need(n, "time")?;
         let time_step = self.int(self.need(time, "exact")?)?;
         let velocity = match self.child(n, "velocity") {
@@ -302,6 +322,7 @@ impl<'i> Reader<'_, 'i> {
             time_step,
             position,
             position_spread,
+            position_extent,
             orientation: o.mid(),
             orientation_spread: 0.5 * (o.end - o.start),
             velocity,

@@ -46,8 +46,9 @@ pub(super) fn on_road(cm: &Costmap, corners: &[Vec2]) -> bool {
     })
 }
 
-/// Our check of the state `s`: the rectangle against every other road user at its step
-/// (lowering `min_clearance`) and inside the road; the failure, if any.
+/// Our check of the state `s`: the rectangle against every other road user's occupancy at its
+/// step (as the checker encloses an uncertain state; lowering `min_clearance`) and inside the
+/// road; the failure, if any.
 pub(super) fn collided(
     sc: &CrScenario,
     cm: &Costmap,
@@ -59,7 +60,7 @@ pub(super) fn collided(
     let ego = v.outline(Vec2::new(s.x, s.y), s.orientation);
     for ob in sc.obstacles.iter().filter(|x| x.kind != "roadBoundary") {
         let Some(st) = ob.state_at(step) else { continue };
-        let d = polygon_gap(&ego, &ob.shape.placed(st.position, st.orientation, 0.0));
+        let d = polygon_gap(&ego, &ob.occupancy(st));
         *min_clearance = Some(min_clearance.map_or(d, |m: f64| m.min(d)));
         if d <= 0.0 {
             return Some(CrStatus::Collision { step, obstacle: ob.id });

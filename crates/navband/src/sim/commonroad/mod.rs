@@ -5,7 +5,12 @@
 //! acceleration within the bounds and the friction circle, and while a band is followed within
 //! its acceleration limit and rising at most that limit per band interval) -> the KS model. Each
 //! step is checked (our own check; the official checker judges the written solution): the
-//! rectangle against every other road user's rectangle, and inside the road raster.
+//! rectangle against every other road user's occupancy (an uncertain state enclosed as the
+//! checker encloses it), and inside the road raster.
+//!
+//! The route is the lane route over the lanelet graph; where every lane route passes a static
+//! obstacle, it moves aside onto the neighbouring lane past it
+//! ([`pass_static_obstacles`]), with the band sampled finer along the move.
 //!
 //! The goal's time window: the TEB is time-optimal and would arrive early, so the speed is
 //! capped at the speed that arrives at the window's middle along the remaining route (the arrival
@@ -15,7 +20,9 @@
 use crate::geom::{Pose2, Vec2};
 use crate::map::{Costmap, CostmapParams};
 use crate::nav::{LocalPlannerKind, Mode, NavParams, Navigator, Odometry};
-use crate::scenario::commonroad::road::{block_static_obstacles, centre_line, lane_ahead, lane_route, road_costmap};
+use crate::scenario::commonroad::road::{
+    block_static_obstacles, centre_line, lane_ahead, lane_route, pass_static_obstacles, road_costmap, Passing,
+};
 use crate::scenario::commonroad::solution::KsSolutionState;
 use crate::scenario::commonroad::vehicle::{CrVehicle, KsState};
 use crate::scenario::commonroad::{CrScenario, EgoState, GoalPosition, PlanningProblem};
@@ -227,6 +234,8 @@ struct Drive {
     last_step: Option<i64>,
     /// Whether the goal has a position.
     positional: bool,
+    /// The band's dt_ref (s) where the route moves aside past a static obstacle.
+    dt_ref: Option<f64>,
 }
 
 /// The drive of `pp`: the lane route to its goal (or along the lane for a goal without a
@@ -243,7 +252,7 @@ fn drive_of(sc: &CrScenario, pp: &PlanningProblem, v: &CrVehicle) -> Option<Driv
         .filter(|o| o.role == crate::scenario::commonroad::Role::Static && o.kind != "roadBoundary")
         .filter_map(|o| o.states.first().map(|s| s.position))
         .collect();
-    let (mut route, blocked) = match &g.position {
+    let (route, blocked) = match &g.position {
         Some(GoalPosition::Shapes(s)) => {
             let c = s.iter().fold(Vec2::default(), |a, x| a + x.center()) * (1.0 / s.len().max(1) as f64);
             lane_route(sc, rear, init.orientation, c, change_m, &blocks)?
@@ -259,6 +268,27 @@ fn drive_of(sc: &CrScenario, pp: &PlanningProblem, v: &CrVehicle) -> Option<Driv
             (lane_ahead(sc, rear, init.orientation, ahead)?, false)
         }
     };
+    // A lane blocked by a parked car or a road works is passed on the neighbouring lane (the
+    // oncoming one where there is no other), moving over within 1.5 s of the start speed.
+    let pass = Passing {
+        half_width: 0.5 * v.width + CLEARANCE_M + 0.2,
+        front_m: v.b + 0.5 * v.length + 1.0,
+        back_m: 0.5 * v.length - v.b + 1.0,
+        ramp_m: (1.5 * init.velocity).max(15.0),
+        min_ramp_m: 0.5 * init.velocity,
+    };
+    let (mut route, blocked, dt_ref) = match blocked.then(|| pass_static_obstacles(sc, &route, &pass)).flatten() {
+        // The band gets at least PASS_INTERVALS intervals along the move aside.
+        Some((passing, ramp_m)) => {
+            let dt = ramp_m / init.velocity.max(1.0) / PASS_INTERVALS;
+            (
+                passing,
+                false,
+                Some(dt.clamp(0.1, car_params(v, 1.0).trajectory.dt_ref)),
+            )
+        }
+        None => (route, blocked, None),
+    };
     let n = route.len();
     let (a, b) = (route[n - 2], route[n - 1]);
     let heading = g.orientation.map_or((b - a).angle(), |o| o.mid());
@@ -271,8 +301,16 @@ fn drive_of(sc: &CrScenario, pp: &PlanningProblem, v: &CrVehicle) -> Option<Driv
         goal: Pose2::new(end.x, end.y, heading),
         last_step,
         positional: g.position.is_some(),
+        dt_ref,
     })
 }
+
+/// The clearance (m) the car's band keeps from other road users and the road's edge.
+const CLEARANCE_M: f64 = 0.3;
+
+/// The fewest band intervals along a move aside past a static obstacle: with the 0.5 s
+/// intervals of a free road, a car at 20 m/s would have two poses on it and cut the corner.
+const PASS_INTERVALS: f64 = 6.0;
 
 /// The teb parameters for a car of `v` on a road: speed and acceleration within the vehicle's
 /// limits, a band sampled every 0.5 s, 0.3 m clearance from other road users and the road edge.
@@ -287,7 +325,7 @@ pub fn car_params(v: &CrVehicle, max_speed: f64) -> TebParams {
     p.robot.min_turning_radius = v.wheelbase() / v.steer_max.tan();
     p.trajectory.dt_ref = 0.5;
     p.trajectory.max_samples = 200;
-    p.obstacles.min_obstacle_dist = 0.3;
+    p.obstacles.min_obstacle_dist = CLEARANCE_M;
     p.obstacles.inflation_dist = 0.6;
     p.obstacles.dynamic_obstacle_inflation_dist = 0.6;
     p.goal_tolerance.xy_goal_tolerance = 0.3;
@@ -327,7 +365,19 @@ fn navigator_for(sc: &CrScenario, pp: &PlanningProblem, o: &CrOptions, d: &Drive
         braking_guard: false,
         ..NavParams::default()
     };
-    let nav = Navigator::new(car_params(&v, top), params, kin, footprint(&v), Some(cm.clone())).ok()?;
+    let mut tp = car_params(&v, top);
+    // A car's turn rate ω = v tan(δ) / l can change as fast as its steering allows: at the start
+    // speed, v δ̇_max / l (rad/s²), above the 2 rad/s² of a slow car (passing a block at 20 m/s
+    // needs 2.1).
+    tp.robot.acc_lim_theta = tp
+        .robot
+        .acc_lim_theta
+        .max(init.velocity * v.steer_rate_max / v.wheelbase());
+    if let Some(dt) = d.dt_ref {
+        tp.trajectory.dt_ref = dt;
+        tp.trajectory.dt_hysteresis = 0.2 * dt;
+    }
+    let nav = Navigator::new(tp, params, kin, footprint(&v), Some(cm.clone())).ok()?;
     Some((nav, cm))
 }
 
@@ -359,6 +409,7 @@ pub fn drive(sc: &CrScenario, pp: &PlanningProblem, o: &CrOptions) -> ProblemRun
         goal,
         last_step,
         positional,
+        ..
     } = d;
     if !blocked {
         nav.set_route(route, init.time_step as f64 * sc.dt);
