@@ -1,16 +1,15 @@
 //! The choice of a cycle: follow the selected band when it is feasible; otherwise the cheapest
 //! candidate whose first feasibility_check_no_poses poses keep the limits and the predicted
 //! clearance (a conflict or an exceeded limit far ahead is re-planned in later cycles, as teb
-//! does); otherwise stop —
-//! unless standing still would itself lose the clearance to an obstacle coming at the robot,
-//! when it follows the candidate that stays farthest away or, if it keeps more, a constant escape
-//! command rolled out through the vehicle model.
+//! does); otherwise stop — unless standing still would itself lose the clearance to an obstacle
+//! coming at the robot, when it follows the candidate that stays farthest away or, if it keeps
+//! more, a constant escape command rolled out through the vehicle model.
 
 use super::escape::{escape_command, rollout_clearance, Scene};
 use crate::map::DistanceField;
 use crate::obstacle::PredictedObstacle;
 use crate::teb::clearance::dense_predicted_clearance;
-use crate::teb::{head_limit_violation, Band, LocalPlan, Plan, Status, TebParams};
+use crate::teb::{open_end_limit_violation, Band, LocalPlan, Plan, Status, TebParams};
 use crate::vehicle::{Footprint, Kinematics, Limits, VehicleState};
 
 /// Samples of the dense clearance checks (s).
@@ -67,7 +66,7 @@ pub(crate) struct Situation<'a> {
 impl Situation<'_> {
     /// Predicted clearance of a band's first feasibility_check_no_poses poses (m), the time
     /// they span (s), and whether they keep the limits (the whole band's, when it keeps them).
-    fn head_clearance(&self, pl: &Plan) -> Head {
+    fn head(&self, pl: &Plan) -> Head {
         let k = self
             .params
             .trajectory
@@ -79,7 +78,7 @@ impl Situation<'_> {
         };
         let c = dense_predicted_clearance(&head, self.obstacles, self.field, self.footprint, CHECK_DT);
         let limits_ok = pl.figures.limit_violation <= LIMIT_TOLERANCE
-            || head_limit_violation(&pl.band, self.params, (self.state.v, self.state.omega), k) <= LIMIT_TOLERANCE;
+            || open_end_limit_violation(&head, self.params, (self.state.v, self.state.omega)) <= LIMIT_TOLERANCE;
         Head {
             clearance: c,
             duration: head.duration(),
@@ -120,9 +119,9 @@ pub(crate) fn choose(out: &LocalPlan, s: &Situation) -> Choice {
     let needed = 0.99 * s.params.obstacles.min_obstacle_dist;
     let mut order: Vec<usize> = (0..out.candidates.len()).collect();
     order.sort_by(|&a, &b| out.candidates[a].cost.total_cmp(&out.candidates[b].cost));
-    // Each candidate's head clearance, computed once when first asked for.
+    // Each candidate's head figures, computed once when first asked for.
     let mut heads: Vec<Option<Head>> = vec![None; out.candidates.len()];
-    let mut head = |k: usize| *heads[k].get_or_insert_with(|| s.head_clearance(&out.candidates[k].plan));
+    let mut head = |k: usize| *heads[k].get_or_insert_with(|| s.head(&out.candidates[k].plan));
     let head_ok = order.iter().copied().find(|&k| {
         let h = head(k);
         h.limits_ok && h.clearance >= needed

@@ -72,18 +72,11 @@ pub(crate) fn limits(b: &Band, p: &TebParams, v0: (f64, f64)) -> Limits {
     limits_to(b, p, v0, p.goal_tolerance.free_goal_vel)
 }
 
-/// The largest relative excess over a limit of the band's first `k` intervals, starting at
-/// `v0` (m/s, rad/s) and free to move on at their end.
-pub fn head_limit_violation(b: &Band, p: &TebParams, v0: (f64, f64), k: usize) -> f64 {
-    let k = k.clamp(1, b.dts.len().max(1));
-    if b.dts.len() <= k {
-        return limits_to(b, p, v0, true).violation;
-    }
-    let head = Band {
-        poses: b.poses[..=k].to_vec(),
-        dts: b.dts[..k].to_vec(),
-    };
-    limits_to(&head, p, v0, true).violation
+/// The largest relative excess over a limit of `b` (relative; 0 when none) starting at `v0`
+/// (m/s, rad/s) and free to move on at its end: the figure of a band's head, which the robot
+/// follows while the rest is re-planned.
+pub fn open_end_limit_violation(b: &Band, p: &TebParams, v0: (f64, f64)) -> f64 {
+    limits_to(b, p, v0, true).violation
 }
 
 fn limits_to(b: &Band, p: &TebParams, v0: (f64, f64), free_goal_vel: bool) -> Limits {
@@ -172,9 +165,13 @@ mod tests {
         };
         let start = (0.9 * v, 0.0);
         assert!(limits(&band, &p, start).violation > 0.5);
+        let head = |k: usize| Band {
+            poses: band.poses[..=k].to_vec(),
+            dts: band.dts[..k].to_vec(),
+        };
         // The first three intervals keep every limit, and their end is not asked to stop there.
-        assert_eq!(head_limit_violation(&band, &p, start, 3), 0.0);
+        assert_eq!(open_end_limit_violation(&head(3), &p, start), 0.0);
         // Reaching the fast interval, the head exceeds them too.
-        assert!(head_limit_violation(&band, &p, start, 5) > 0.5);
+        assert!(open_end_limit_violation(&head(5), &p, start) > 0.5);
     }
 }

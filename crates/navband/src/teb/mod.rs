@@ -24,7 +24,7 @@ mod solver;
 mod terms;
 
 pub use band::Band;
-pub use limits::{head_limit_violation, Figures};
+pub use limits::{open_end_limit_violation, Figures};
 pub use optimizer::OptStats;
 
 pub(crate) use local::INFEASIBLE_COST;

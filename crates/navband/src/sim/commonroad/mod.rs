@@ -269,7 +269,10 @@ fn drive_of(sc: &CrScenario, pp: &PlanningProblem, v: &CrVehicle) -> Option<Driv
         }
     };
     // A lane blocked by a parked car or a road works is passed on the neighbouring lane (the
-    // oncoming one where there is no other), moving over within 1.5 s of the start speed.
+    // oncoming one where there is no other), moving over within 1.5 s of the start speed: an
+    // obstacle within half the car's width, the band's clearance and 0.2 m of the route blocks
+    // it; the move aside ends with the car's front 1 m short of the block and the way back
+    // begins with its back 1 m past it; a block less than half a second ahead is not passed.
     let pass = Passing {
         half_width: 0.5 * v.width + CLEARANCE_M + 0.2,
         front_m: v.b + 0.5 * v.length + 1.0,
