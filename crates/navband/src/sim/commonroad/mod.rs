@@ -20,9 +20,7 @@
 use crate::geom::{Pose2, Vec2};
 use crate::map::{Costmap, CostmapParams};
 use crate::nav::{LocalPlannerKind, Mode, NavParams, Navigator, Odometry};
-use crate::scenario::commonroad::road::{
-    block_static_obstacles, centre_line, lane_ahead, lane_route, pass_static_obstacles, road_costmap, Passing,
-};
+use crate::scenario::commonroad::road::{block_static_obstacles, centre_line, lane_ahead, lane_route, road_costmap};
 use crate::scenario::commonroad::solution::KsSolutionState;
 use crate::scenario::commonroad::vehicle::{CrVehicle, KsState};
 use crate::scenario::commonroad::{CrScenario, EgoState, GoalPosition, PlanningProblem};
@@ -33,10 +31,12 @@ use std::time::Instant;
 
 mod check;
 mod control;
+pub mod passing;
 mod perceive;
 
 use check::collided;
 use control::ks_inputs;
+use passing::{pass_static_obstacles, Passing};
 use perceive::perceive;
 
 /// How the other road users' motion is predicted.
