@@ -8,6 +8,10 @@
 use super::{cost, squared_edt, Costmap, GridInfo};
 use crate::geom::Vec2;
 
+/// How much [`DistanceField::query`]'s value can change per metre the point moves: √2 for the
+/// bilinear interpolation of a 1-Lipschitz distance, 1% more for its f32 rounding.
+pub const FIELD_LIPSCHITZ: f64 = std::f64::consts::SQRT_2 * 1.01;
+
 /// A signed distance field over a grid (m).
 #[derive(Debug, Clone)]
 pub struct DistanceField {
@@ -78,13 +82,26 @@ impl DistanceField {
         } else {
             ((d01 - d00) * (1.0 - fx) + (d11 - d10) * fx) / self.info.resolution
         };
+        if self.info.origin_yaw == 0.0 {
+            return (d, Vec2::new(gu, gv));
+        }
         let (s, c) = self.info.origin_yaw.sin_cos();
         (d, Vec2::new(c * gu - s * gv, s * gu + c * gv))
     }
 
-    /// Signed distance (m) at a world point.
+    /// Signed distance (m) at a world point: [`Self::query`]'s value, without the gradient (the
+    /// clearance samplers' many queries).
+    #[inline]
     pub fn distance(&self, p: Vec2) -> f64 {
-        self.query(p).0
+        let (w, h) = (self.info.width, self.info.height);
+        let (mx, my) = self.info.world_to_map_f(p);
+        let (i0, fx) = split(mx - 0.5, w);
+        let (j0, fy) = split(my - 0.5, h);
+        let i1 = (i0 + 1).min(w - 1);
+        let j1 = (j0 + 1).min(h - 1);
+        let at = |i: usize, j: usize| self.dist[j * w + i] as f64;
+        let (d00, d10, d01, d11) = (at(i0, j0), at(i1, j0), at(i0, j1), at(i1, j1));
+        d00 * (1.0 - fx) * (1.0 - fy) + d10 * fx * (1.0 - fy) + d01 * (1.0 - fx) * fy + d11 * fx * fy
     }
 }
 
@@ -97,8 +114,9 @@ fn split(u: f64, n: usize) -> (usize, f64) {
     if u >= max {
         return (n - 2, 1.0);
     }
-    let i = u.floor();
-    (i as usize, u - i)
+    // u is positive here, so truncation is the floor (and no libm call without SSE4.1).
+    let i = u as usize;
+    (i, u - i as f64)
 }
 
 #[cfg(test)]
@@ -137,6 +155,27 @@ mod tests {
                 assert!((got - want).abs() < 1e-5, "({x},{y}) {got} vs {want}");
                 let c = f.info.cell_center(x, y);
                 assert!((f.distance(c) - want).abs() < 1e-5);
+            }
+        }
+    }
+
+    #[test]
+    fn the_value_alone_is_the_querys_value() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(23);
+        let (w, h) = (30, 20);
+        let mask: Vec<bool> = (0..w * h).map(|_| rng.random_bool(0.05)).collect();
+        for yaw in [0.0, 0.7] {
+            let f = DistanceField::from_mask(
+                GridInfo {
+                    origin_yaw: yaw,
+                    ..info(w, h)
+                },
+                &mask,
+            );
+            // Inside and outside the grid, where the border value holds.
+            for _ in 0..500 {
+                let p = Vec2::new(rng.random_range(-2.0..4.0), rng.random_range(-2.0..4.0));
+                assert_eq!(f.distance(p), f.query(p).0, "{p:?} yaw {yaw}");
             }
         }
     }

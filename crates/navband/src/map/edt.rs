@@ -6,20 +6,26 @@
 pub fn squared_edt(width: usize, height: usize, sources: &[bool]) -> Vec<f64> {
     assert_eq!(sources.len(), width * height, "source mask has the wrong size");
     let mut d: Vec<f64> = sources.iter().map(|&s| if s { 0.0 } else { f64::INFINITY }).collect();
-    let n = width.max(height);
-    let mut f = vec![0.0; n];
-    let mut out = vec![0.0; n];
-    let mut v = vec![0usize; n];
-    let mut z = vec![0.0; n + 1];
-    for x in 0..width {
-        for y in 0..height {
-            f[y] = d[y * width + x];
-        }
-        transform_1d(&f[..height], &mut out[..height], &mut v, &mut z);
-        for y in 0..height {
-            d[y * width + x] = out[y];
+    // Along the columns the function is 0 at a source and ∞ elsewhere, so its transform is the
+    // square of the distance (cells) to the column's nearest source: a sweep up and one down,
+    // row by row, instead of the envelope of parabolas (the same values, exactly).
+    for y in 1..height {
+        for x in 0..width {
+            let i = y * width + x;
+            d[i] = d[i].min(d[i - width] + 1.0);
         }
     }
+    for y in (0..height.saturating_sub(1)).rev() {
+        for x in 0..width {
+            let i = y * width + x;
+            d[i] = d[i].min(d[i + width] + 1.0);
+        }
+    }
+    d.iter_mut().for_each(|v| *v *= *v);
+    let n = width.max(height);
+    let mut f = vec![0.0; n];
+    let mut v = vec![0usize; n];
+    let mut z = vec![0.0; n + 1];
     for y in 0..height {
         let row = &mut d[y * width..(y + 1) * width];
         f[..width].copy_from_slice(row);
@@ -81,7 +87,15 @@ mod tests {
     #[test]
     fn matches_brute_force_on_random_masks() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-        for &(w, h, p) in &[(17usize, 13usize, 0.05), (30, 4, 0.2), (9, 25, 0.01), (5, 5, 0.0)] {
+        for &(w, h, p) in &[
+            (17usize, 13usize, 0.05),
+            (30, 4, 0.2),
+            (9, 25, 0.01),
+            (5, 5, 0.0),
+            (1, 12, 0.2),
+            (12, 1, 0.2),
+            (40, 30, 0.9),
+        ] {
             let mask: Vec<bool> = (0..w * h).map(|_| rng.random_bool(p)).collect();
             let d = squared_edt(w, h, &mask);
             for y in 0..h {

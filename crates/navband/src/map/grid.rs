@@ -40,8 +40,12 @@ impl GridInfo {
         (i % self.width, i / self.width)
     }
     /// World point (m) to continuous map coordinates in cells (cell (i, j) spans [i, i+1) x [j, j+1)).
+    #[inline]
     pub fn world_to_map_f(&self, p: Vec2) -> (f64, f64) {
         let d = p - self.origin;
+        if self.origin_yaw == 0.0 {
+            return (d.x / self.resolution, d.y / self.resolution);
+        }
         let (s, c) = (-self.origin_yaw).sin_cos();
         let (lx, ly) = (c * d.x - s * d.y, s * d.x + c * d.y);
         (lx / self.resolution, ly / self.resolution)

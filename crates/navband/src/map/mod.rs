@@ -14,7 +14,7 @@ mod ros;
 mod user;
 
 pub use costmap::{cost, Costmap, CostmapParams};
-pub use distance::DistanceField;
+pub use distance::{DistanceField, FIELD_LIPSCHITZ};
 pub use edt::squared_edt;
 pub use error::MapError;
 pub use grid::{GridInfo, OccupancyGrid};

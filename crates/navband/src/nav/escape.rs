@@ -34,9 +34,16 @@ pub(crate) struct Scene<'a> {
 const AS_CLEAR_M: f64 = 0.1;
 
 /// The predicted clearance (m) of holding the constant command (v (m/s), ω (rad/s)) from
-/// `state` for `horizon` (s), rolled out through the vehicle model.
-pub(crate) fn rollout_clearance(state: &VehicleState, command: (f64, f64), horizon: f64, scene: &Scene) -> f64 {
-    rollout(state, command, horizon, scene, f64::NEG_INFINITY).0
+/// `state` for `horizon` (s), rolled out through the vehicle model: exact when at or above
+/// `floor` (m), some figure below it otherwise.
+pub(crate) fn rollout_clearance(
+    state: &VehicleState,
+    command: (f64, f64),
+    horizon: f64,
+    scene: &Scene,
+    floor: f64,
+) -> f64 {
+    rollout(state, command, horizon, scene, floor).0
 }
 
 /// [`rollout_clearance`] (exact when at or above `floor` (m); some figure below it otherwise:
@@ -67,18 +74,23 @@ fn rollout(
 /// The constant command (v (m/s), ω (rad/s)) out of backing at max_vel_x_backwards, half and
 /// full speed ahead, each straight or turning at ±max_vel_theta, whose roll-out over `horizon`
 /// (s) keeps the largest predicted clearance (m) from the perceived obstacles — or, of those
-/// within 0.1 m of it, ends nearest to the goal — with its clearance.
-pub(crate) fn escape_command(state: &VehicleState, horizon: f64, scene: &Scene) -> ((f64, f64), f64) {
+/// within 0.1 m of it, ends nearest to the goal — with its clearance. The caller takes an
+/// escape only if it keeps more than `needed` (m): when the clearest keeps that much, the pick
+/// and its clearance are exact; otherwise the returned clearance is below `needed`.
+pub(crate) fn escape_command(state: &VehicleState, horizon: f64, scene: &Scene, needed: f64) -> ((f64, f64), f64) {
     let lim = scene.limits;
     let speeds = [-lim.max_vel_x_backwards, 0.5 * lim.max_vel_x, lim.max_vel_x];
     let turns = [-lim.max_vel_theta, 0.0, lim.max_vel_theta];
     let mut outs = [((0.0, 0.0), f64::NEG_INFINITY, f64::INFINITY); 9];
     // A roll-out that falls more than AS_CLEAR_M below the clearest so far can never be taken
-    // (the clearest only grows): its sampling stops there, and the pick is the same.
+    // (the clearest only grows), nor one more than AS_CLEAR_M below `needed` (if the clearest
+    // keeps `needed`, it is out of the pick's reach; if not, nothing is taken): its sampling
+    // stops there, and the pick is the same.
     let mut clearest = f64::NEG_INFINITY;
     for (i, &v) in speeds.iter().enumerate() {
         for (j, &w) in turns.iter().enumerate() {
-            let (c, end) = rollout(state, (v, w), horizon, scene, clearest - AS_CLEAR_M);
+            let floor = clearest.max(needed) - AS_CLEAR_M;
+            let (c, end) = rollout(state, (v, w), horizon, scene, floor);
             clearest = clearest.max(c);
             outs[3 * i + j] = ((v, w), c, end.pos().dist(scene.goal));
         }
@@ -117,9 +129,9 @@ mod tests {
         };
         let lim = &limits;
         // Nothing near: every escape is as clear; ahead or behind, the goal decides.
-        let ahead = escape_command(&state, 3.0, &scene(&[], Vec2::new(5.0, 0.0))).0;
+        let ahead = escape_command(&state, 3.0, &scene(&[], Vec2::new(5.0, 0.0)), f64::NEG_INFINITY).0;
         assert_eq!(ahead, (lim.max_vel_x, 0.0));
-        let behind = escape_command(&state, 3.0, &scene(&[], Vec2::new(-2.0, 0.0))).0;
+        let behind = escape_command(&state, 3.0, &scene(&[], Vec2::new(-2.0, 0.0)), f64::NEG_INFINITY).0;
         assert_eq!(behind, (-lim.max_vel_x_backwards, 0.0));
         // A person walking at the robot from ahead: the clearest escape wins over the goal ahead.
         let person: &'static [PredictedObstacle] = Box::leak(Box::new([PredictedObstacle::moving(
@@ -130,7 +142,7 @@ mod tests {
             },
         )]));
         let sc = scene(person, Vec2::new(5.0, 0.0));
-        let (cmd, c) = escape_command(&state, 3.0, &sc);
+        let (cmd, c) = escape_command(&state, 3.0, &sc, f64::NEG_INFINITY);
         assert!(cmd != (lim.max_vel_x, 0.0), "{cmd:?}");
         assert!(c > 0.0, "{c}");
         // The roll-outs cut short below the clearest so far change nothing: the pick and its
@@ -150,5 +162,10 @@ mod tests {
             .min_by(|a, b| a.2.total_cmp(&b.2))
             .unwrap();
         assert_eq!((pick.0, pick.1), (cmd, c));
+        // Asked for less than the pick keeps, the pick is the same; asked for more than any
+        // keeps, the clearance returned is below what was asked.
+        assert_eq!(escape_command(&state, 3.0, &sc, c - 0.05), (cmd, c));
+        let (_, short) = escape_command(&state, 3.0, &sc, clearest + 0.5);
+        assert!(short < clearest + 0.5, "{short}");
     }
 }

@@ -154,11 +154,20 @@ pub(crate) fn choose(out: &LocalPlan, s: &Situation) -> Choice {
         goal: s.goal,
     };
     let long = horizon.max(ESCAPE_HORIZON_S);
-    let escape = (threat || s.held.is_some()).then(|| {
-        let (command, c) = escape_command(&s.state, long, &scene);
+    let escaping = threat || s.held.is_some();
+    let stay_long = if escaping { s.standing_clearance(long) } else { stay };
+    // A held escape goes on while it keeps more than standing still; a new one must gain more.
+    let gain = if s.held.is_some() { 0.0 } else { EVADE_GAIN_M };
+    let c_band = evade.map_or(f64::NEG_INFINITY, |e| e.1);
+    // An escape is taken only when it keeps more than both: roll-outs that cannot stop early.
+    let needed_escape = c_band.max(stay_long + gain);
+    let escape = escaping.then(|| {
+        let (command, c) = escape_command(&s.state, long, &scene, needed_escape);
         match s.held.or(s.last_escape) {
             Some(h) if h != command => {
-                let c_held = rollout_clearance(&s.state, h, long, &scene);
+                // Below c − ESCAPE_SWITCH_GAIN_M the held command loses whatever its figure.
+                let floor = c - ESCAPE_SWITCH_GAIN_M;
+                let c_held = rollout_clearance(&s.state, h, long, &scene, floor);
                 if c > c_held + ESCAPE_SWITCH_GAIN_M {
                     (command, c)
                 } else {
@@ -168,14 +177,6 @@ pub(crate) fn choose(out: &LocalPlan, s: &Situation) -> Choice {
             _ => (command, c),
         }
     });
-    let stay_long = if escape.is_some() {
-        s.standing_clearance(long)
-    } else {
-        stay
-    };
-    // A held escape goes on while it keeps more than standing still; a new one must gain more.
-    let gain = if s.held.is_some() { 0.0 } else { EVADE_GAIN_M };
-    let c_band = evade.map_or(f64::NEG_INFINITY, |e| e.1);
     match (evade, escape) {
         (_, Some((command, c))) if c > c_band && c > stay_long + gain => Choice::Escape(command),
         (Some((k, c)), _) if threat && c > stay + EVADE_GAIN_M => Choice::Evade(k),

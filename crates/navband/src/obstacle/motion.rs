@@ -71,14 +71,55 @@ impl ObstacleMotion {
                 if t <= first.0 {
                     return first.1;
                 }
-                for w in samples.windows(2) {
-                    let ((t0, p0), (t1, p1)) = (w[0], w[1]);
-                    if t <= t1 {
-                        let f = if t1 > t0 { (t - t0) / (t1 - t0) } else { 1.0 };
-                        return p0 + (p1 - p0) * f;
+                // The first sample at or after t (the times increase; t is after the first).
+                let j = samples.partition_point(|s| s.0 < t);
+                let (Some(&(t1, p1)), Some(i)) = (samples.get(j), j.checked_sub(1)) else {
+                    return samples[samples.len() - 1].1;
+                };
+                let (t0, p0) = samples[i];
+                let f = if t1 > t0 { (t - t0) / (t1 - t0) } else { 1.0 };
+                p0 + (p1 - p0) * f
+            }
+        }
+    }
+
+    /// An upper bound on the speed over [t0, t1] (s) (m/s): ∞ where the position jumps.
+    pub fn max_speed(&self, t0: f64, t1: f64) -> f64 {
+        match self {
+            Self::Static { .. } => 0.0,
+            Self::ConstantVelocity { velocity, .. } => velocity.norm(),
+            // |v + a t| is convex in t: its largest value is at an end.
+            Self::ConstantAcceleration {
+                velocity, acceleration, ..
+            } => (*velocity + *acceleration * t0)
+                .norm()
+                .max((*velocity + *acceleration * t1).norm()),
+            // The speed decays as |v| e^(−diffusion t / 2): largest at t0.
+            Self::DiffusingHeading {
+                velocity, diffusion, ..
+            } => velocity.norm() * (-0.5 * diffusion * t0).exp(),
+            Self::Samples { samples } => {
+                let start = samples.partition_point(|s| s.0 < t0).max(1);
+                let mut top: f64 = 0.0;
+                for w in samples.get(start - 1..).unwrap_or(&[]).windows(2) {
+                    let ((ta, pa), (tb, pb)) = (w[0], w[1]);
+                    if ta > t1 {
+                        break;
                     }
+                    let step = pa.dist(pb);
+                    top = top.max(if tb > ta {
+                        step / (tb - ta)
+                    } else if step > 0.0 {
+                        f64::INFINITY
+                    } else {
+                        0.0
+                    });
                 }
-                samples[samples.len() - 1].1
+                if top.is_nan() {
+                    f64::INFINITY
+                } else {
+                    top
+                }
             }
         }
     }
@@ -154,6 +195,56 @@ impl std::str::FromStr for MotionPrediction {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_speed_bound_holds_over_any_interval() {
+        let (p, v) = (Vec2::new(1.0, -2.0), Vec2::new(0.8, 0.3));
+        let samples: Vec<(f64, Vec2)> = (0..30)
+            .map(|k| {
+                let t = 0.1 * k as f64;
+                (t, p + v * t + Vec2::new(0.0, (4.0 * t).sin()))
+            })
+            .collect();
+        let motions = [
+            ObstacleMotion::Static { position: p },
+            ObstacleMotion::ConstantVelocity {
+                position: p,
+                velocity: v,
+            },
+            ObstacleMotion::ConstantAcceleration {
+                position: p,
+                velocity: v,
+                acceleration: Vec2::new(-0.5, 0.2),
+            },
+            ObstacleMotion::DiffusingHeading {
+                position: p,
+                velocity: v,
+                diffusion: 0.3,
+            },
+            ObstacleMotion::Samples { samples },
+        ];
+        for m in &motions {
+            for (t0, t1) in [(0.0, 0.5), (0.33, 0.47), (1.2, 2.9), (2.5, 4.0), (-1.0, 0.05)] {
+                let bound = m.max_speed(t0, t1);
+                // Every step of 1 ms within [t0, t1] moves no faster than the bound.
+                let n = ((t1 - t0) / 1e-3).ceil() as usize;
+                for i in 0..n {
+                    let (a, b) = (
+                        t0 + (t1 - t0) * i as f64 / n as f64,
+                        t0 + (t1 - t0) * (i + 1) as f64 / n as f64,
+                    );
+                    let speed = m.position_at(a).dist(m.position_at(b)) / (b - a);
+                    assert!(speed <= bound + 1e-9, "{m:?} [{t0}, {t1}]: {speed} above {bound}");
+                }
+            }
+        }
+        // A jump (two samples at the same time, apart) has no finite bound.
+        let jump = ObstacleMotion::Samples {
+            samples: vec![(0.0, p), (1.0, p), (1.0, p + v), (2.0, p + v)],
+        };
+        assert_eq!(jump.max_speed(0.5, 1.5), f64::INFINITY);
+        assert_eq!(jump.max_speed(1.5, 1.9), 0.0);
+    }
 
     #[test]
     fn models_follow_their_equations() {

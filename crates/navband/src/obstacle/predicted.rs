@@ -104,6 +104,11 @@ impl PredictedObstacle {
         }
     }
 
+    /// An upper bound on the predicted speed over [t0, t1] (s) (m/s); 0 when static.
+    pub fn max_speed(&self, t0: f64, t1: f64) -> f64 {
+        self.motion.as_ref().map_or(0.0, |m| m.max_speed(t0, t1))
+    }
+
     /// Predicted velocity at time `t` (m/s).
     pub fn velocity(&self, t: f64) -> Vec2 {
         self.motion.as_ref().map_or(Vec2::default(), |m| m.velocity_at(t))

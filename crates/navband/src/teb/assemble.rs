@@ -8,11 +8,14 @@ use super::problem::Context;
 use super::solver::BandMatrix;
 use super::terms::{self, pdt, px, Sink};
 
-/// Per-evaluation buffers: each pose's (sin θ, cos θ) and each interval's rates.
+/// Per-evaluation buffers: each pose's (sin θ, cos θ) and each interval's rates; across the
+/// evaluations of one optimisation, per pose index a lower bound on the wall clearance (m) and
+/// the pose it holds at.
 #[derive(Debug, Default)]
 pub(crate) struct Scratch {
     trig: Vec<(f64, f64)>,
     rates: Vec<terms::velocity::Rates>,
+    walls: Vec<Option<(f64, crate::geom::Pose2)>>,
 }
 
 /// The weights and margins in force during one outer iteration.
@@ -108,14 +111,22 @@ pub(crate) fn evaluate(
     let mut sink = Sink { cost: 0.0, lin };
     scratch.fill(band);
     motion_pass(&mut sink, band, ctx, weights, &specs, scratch);
-    clearance_pass(&mut sink, band, ctx, &specs, frozen_t);
+    clearance_pass(&mut sink, band, ctx, &specs, frozen_t, &mut scratch.walls);
     path_pass(&mut sink, band, ctx);
     sink.cost
 }
 
 impl Scratch {
+    /// Forgets the wall-clearance bounds (the field may differ from the last optimisation's).
+    pub(crate) fn forget_walls(&mut self) {
+        self.walls.clear();
+    }
+
     /// Each pose's sin/cos and each interval's speed and turn rate, once per evaluation.
     fn fill(&mut self, band: &Band) {
+        if self.walls.len() < band.len() {
+            self.walls.resize(band.len(), None);
+        }
         self.trig.clear();
         self.trig.extend(band.poses.iter().map(|q| q.theta.sin_cos()));
         self.rates.clear();
@@ -190,7 +201,14 @@ fn motion_pass(sink: &mut Sink, band: &Band, ctx: &Context, weights: &[f64], spe
 
 /// Clearance of every interior pose from the obstacles it is associated with (moving ones at the
 /// pose's time, or the frozen time) and from the walls.
-fn clearance_pass(sink: &mut Sink, band: &Band, ctx: &Context, specs: &Specs, frozen_t: Option<&[f64]>) {
+fn clearance_pass(
+    sink: &mut Sink,
+    band: &Band,
+    ctx: &Context,
+    specs: &Specs,
+    frozen_t: Option<&[f64]>,
+    walls: &mut [Option<(f64, crate::geom::Pose2)>],
+) {
     let p = ctx.params;
     let n = band.len();
     let reach = p.obstacles.obstacle_association_cutoff_factor * p.obstacles.min_obstacle_dist
@@ -213,7 +231,7 @@ fn clearance_pass(sink: &mut Sink, band: &Band, ctx: &Context, specs: &Specs, fr
             }
         }
         if let Some(f) = ctx.field {
-            terms::costmap::add(sink, ctx.footprint, f, q, idx, &specs.clearance);
+            terms::costmap::add(sink, ctx.footprint, f, q, idx, &specs.clearance, &mut walls[k]);
         }
     }
 }

@@ -12,18 +12,35 @@ use crate::obstacle::PredictedObstacle;
 /// `clears` (m), with the obstacle and segment.
 fn worst(path: &[Vec2], obstacles: &[PredictedObstacle], radius: f64, clears: &[f64]) -> Option<(f64, usize, usize)> {
     let mut best: Option<(f64, usize, usize)> = None;
+    // Per obstacle, the distance along the polyline (m) up to which it cannot change the answer:
+    // its clearance is 1-Lipschitz in the point, and the point moves no farther than along the
+    // polyline, so its shortfall stays at or below the worst so far (which only grows) while
+    // the clearance taken less the way gone since (1% more for rounding) keeps it there.
+    let mut until: Vec<f64> = vec![f64::NEG_INFINITY; obstacles.len()];
+    let mut gone = 0.0;
     for s in 0..path.len() - 1 {
         let (a, b) = (path[s], path[s + 1]);
-        let m = ((a.dist(b) / 0.05).ceil() as usize).max(1);
+        let len = a.dist(b);
+        let m = ((len / 0.05).ceil() as usize).max(1);
         for i in 0..=m {
-            let q = a + (b - a) * (i as f64 / m as f64);
+            let f = i as f64 / m as f64;
+            let q = a + (b - a) * f;
+            let at = gone + len * f;
             for (j, o) in obstacles.iter().enumerate() {
+                if at <= until[j] {
+                    continue;
+                }
                 let short = clears[j] - clearance(&o.shape, o.position, q, radius).0;
                 if best.is_none_or(|(bs, _, _)| short > bs) {
                     best = Some((short, j, s));
                 }
+                if let Some((bs, _, _)) = best {
+                    // 1 nm less: shortfalls a few ulps apart are all taken.
+                    until[j] = at + (bs - short - 1e-9) / 1.01;
+                }
             }
         }
+        gone += len;
     }
     best
 }
@@ -130,5 +147,44 @@ mod tests {
         // Already clear: unchanged.
         let q = detour(Vec2::new(-4.0, 2.0), Vec2::new(4.0, 2.0), &obs, 0.0, &[0.6]);
         assert_eq!(q.len(), 2);
+    }
+
+    #[test]
+    fn the_worst_shortfall_is_that_of_every_sample_and_obstacle() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..50 {
+            let path: Vec<Vec2> = (0..rng.random_range(2..6))
+                .map(|_| Vec2::new(rng.random_range(-10.0..10.0), rng.random_range(-10.0..10.0)))
+                .collect();
+            let obs: Vec<PredictedObstacle> = (0..15)
+                .map(|k| {
+                    let at = Vec2::new(rng.random_range(-12.0..12.0), rng.random_range(-12.0..12.0));
+                    let shape = if k % 2 == 0 {
+                        Shape::Point
+                    } else {
+                        Shape::Circle { radius: 0.7 }
+                    };
+                    PredictedObstacle::fixed(shape, at)
+                })
+                .collect();
+            let clears: Vec<f64> = (0..obs.len()).map(|_| rng.random_range(0.2..2.0)).collect();
+            // Brute force: the first largest shortfall over segments, samples and obstacles.
+            let mut want: Option<(f64, usize, usize)> = None;
+            for s in 0..path.len() - 1 {
+                let (a, b) = (path[s], path[s + 1]);
+                let m = ((a.dist(b) / 0.05).ceil() as usize).max(1);
+                for i in 0..=m {
+                    let q = a + (b - a) * (i as f64 / m as f64);
+                    for (j, o) in obs.iter().enumerate() {
+                        let short = clears[j] - clearance(&o.shape, o.position, q, 0.3).0;
+                        if want.is_none_or(|(w, _, _)| short > w) {
+                            want = Some((short, j, s));
+                        }
+                    }
+                }
+            }
+            assert_eq!(worst(&path, &obs, 0.3, &clears), want);
+        }
     }
 }

@@ -105,6 +105,7 @@ const TURN_WEIGHT_MAX: f64 = 1e6;
 pub fn optimize(band: &mut Band, ctx: &Context, ws: &mut Workspace) -> OptStats {
     let p = ctx.params;
     let mut stats = OptStats::default();
+    ws.scratch.forget_walls();
     let mut stage = Stage::teb(p);
     // A warm band keeps the turning-radius weight its predecessor needed.
     stage.w_turn = stage.w_turn.max(ws.w_turn);

@@ -309,6 +309,87 @@ impl Footprint {
         best
     }
 
+    /// [`Self::field_clearance`] where it is below `ceiling` (m) — the same value and gradient —
+    /// else some lower bound on it at or above `ceiling` (with a zero gradient). The outline is
+    /// cut into the pieces of [`Self::field_clearance_lower_bound`]; a piece whose bound is at or
+    /// above `ceiling` cannot hold the minimum and is not sampled. Every sample that is taken is
+    /// one `field_clearance` takes, in its order, so the first least one is the same.
+    pub fn field_clearance_below(&self, pose: Pose2, field: &DistanceField, ceiling: f64) -> (f64, [f64; 3]) {
+        let (s, c) = pose.theta.sin_cos();
+        let mut best = (f64::INFINITY, [0.0; 3]);
+        let bound = self.pruned_outline(pose, field, ceiling, |o, q| {
+            let (d, g) = field.query(q);
+            if d < best.0 {
+                best = (d, [g.x, g.y, g.dot(Vec2::new(-s * o.x - c * o.y, c * o.x - s * o.y))]);
+            }
+        });
+        match bound {
+            Some(lb) if lb < best.0 => (lb, [0.0; 3]),
+            Some(_) => best,
+            None => self.field_clearance(pose, field),
+        }
+    }
+
+    /// [`Self::field_clearance_below`]'s value alone (m): exact below `ceiling`, else a lower
+    /// bound at or above it.
+    pub fn field_distance_below(&self, pose: Pose2, field: &DistanceField, ceiling: f64) -> f64 {
+        let mut best = f64::INFINITY;
+        match self.pruned_outline(pose, field, ceiling, |_, q| best = best.min(field.distance(q))) {
+            Some(lb) => best.min(lb),
+            None => self.field_clearance(pose, field).0,
+        }
+    }
+
+    /// Calls `f(offset, world point)` at each outline sample of [`Self::field_clearance`] that
+    /// lies on a piece whose lower bound is below `ceiling`, and returns the least bound of the
+    /// pieces skipped (∞ when none); None for a footprint of circles (no outline).
+    fn pruned_outline(
+        &self,
+        pose: Pose2,
+        field: &DistanceField,
+        ceiling: f64,
+        mut f: impl FnMut(Vec2, Vec2),
+    ) -> Option<f64> {
+        let pts: &[[f64; 2]] = match self {
+            Self::Line { line_start, line_end } => &[*line_start, *line_end],
+            Self::Polygon { vertices } => vertices,
+            _ => return None,
+        };
+        let p = pose.pos();
+        let (s, c) = pose.theta.sin_cos();
+        let world = |o: Vec2| p + Vec2::new(c * o.x - s * o.y, s * o.x + c * o.y);
+        let spacing = (0.5 * field.info.resolution).max(0.05);
+        let n = if pts.len() == 2 { 1 } else { pts.len() };
+        let mut skipped = f64::INFINITY;
+        for i in 0..n {
+            let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
+            let (a, b) = (Vec2::new(a[0], a[1]), Vec2::new(b[0], b[1]));
+            let len = a.dist(b);
+            let pieces = ((len / LOWER_BOUND_PIECE_M).ceil() as usize).max(1);
+            let half = 0.5 * len / pieces as f64;
+            let samples = ((len / spacing).ceil() as usize).max(1);
+            let mut piece = usize::MAX;
+            let mut open = false;
+            for j in 0..=samples {
+                let k = (j * pieces / samples).min(pieces - 1);
+                if k != piece {
+                    piece = k;
+                    let mid = a + (b - a) * ((k as f64 + 0.5) / pieces as f64);
+                    let lb = field.distance(world(mid)) - std::f64::consts::SQRT_2 * half;
+                    open = lb < ceiling;
+                    if !open {
+                        skipped = skipped.min(lb);
+                    }
+                }
+                if open {
+                    let o = a + (b - a) * (j as f64 / samples as f64);
+                    f(o, world(o));
+                }
+            }
+        }
+        Some(skipped)
+    }
+
     /// Whether the clearance is independent of the heading (a point or a circle about the pose).
     pub fn is_round(&self) -> bool {
         matches!(self, Self::Point | Self::Circular { .. })
@@ -491,6 +572,32 @@ mod tests {
             }
             // No looser than √2 × a quarter metre plus the sampling of the outline.
             assert!(worst_gap < 0.6, "res {res}: bound {worst_gap} m below");
+            // Below a ceiling the pruned outline gives the exact value and gradient; at or
+            // above it, a lower bound no lower than the ceiling.
+            for k in 0..400 {
+                let f = k as f64;
+                let pose = Pose2::new(-3.0 + (f * 0.37) % 5.0, -2.5 + (f * 0.23) % 5.0, f * 0.61);
+                let exact = car.field_clearance(pose, &field);
+                for ceiling in [
+                    f64::INFINITY,
+                    exact.0 + 0.01,
+                    exact.0 - 0.01,
+                    0.3,
+                    1.0,
+                    f64::NEG_INFINITY,
+                ] {
+                    let below = car.field_clearance_below(pose, &field, ceiling);
+                    let value = car.field_distance_below(pose, &field, ceiling);
+                    if exact.0 < ceiling {
+                        assert_eq!(below, exact, "res {res} {pose:?} ceiling {ceiling}");
+                        assert_eq!(value, exact.0);
+                    } else {
+                        for r in [below.0, value] {
+                            assert!(ceiling <= r && r <= exact.0, "{r} not in [{ceiling}, {}]", exact.0);
+                        }
+                    }
+                }
+            }
         }
     }
 }
