@@ -203,7 +203,7 @@ pub fn dense_predicted_clearance_above(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::geom::Vec2;
     use crate::obstacle::{ObstacleMotion, Shape};
@@ -236,9 +236,8 @@ mod tests {
         assert!(cut < full + 0.2 && cut >= full, "{cut} {full}");
     }
 
-    #[test]
-    fn the_walls_skipped_samples_could_not_have_lowered_the_clearance() {
-        // A 4.5 m rectangle driving 20 m and turning beside a wall along y = -2 (a 0.2 m grid).
+    /// A wall along y = -2 on a 0.2 m grid, and a car's 4.5 x 1.6 m rectangle.
+    pub(crate) fn car_beside_a_wall() -> (DistanceField, Footprint) {
         let info = crate::map::GridInfo {
             width: 150,
             height: 60,
@@ -247,10 +246,16 @@ mod tests {
             origin_yaw: 0.0,
         };
         let wall: Vec<bool> = (0..info.width * info.height).map(|k| k / info.width < 20).collect();
-        let field = DistanceField::from_mask(info, &wall);
-        let fp = Footprint::Polygon {
+        let car = Footprint::Polygon {
             vertices: vec![[-1.0, -0.8], [3.5, -0.8], [3.5, 0.8], [-1.0, 0.8]],
         };
+        (DistanceField::from_mask(info, &wall), car)
+    }
+
+    #[test]
+    fn the_walls_skipped_samples_could_not_have_lowered_the_clearance() {
+        // The rectangle driving 20 m and turning beside the wall.
+        let (field, fp) = car_beside_a_wall();
         let (a, c) = (Pose2::new(0.0, 0.0, 0.0), Pose2::new(20.0, 0.5, -0.3));
         let b = Band {
             poses: vec![a, c],

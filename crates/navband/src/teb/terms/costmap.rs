@@ -42,8 +42,6 @@ pub fn add(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geom::Vec2;
-    use crate::map::GridInfo;
     use crate::teb::solver::BandMatrix;
 
     /// Cost, gradient and normal matrix of the residuals at `pose`.
@@ -72,19 +70,8 @@ mod tests {
 
     #[test]
     fn a_remembered_bound_gives_the_residuals_of_a_fresh_query() {
-        // A car's rectangle wandering beside a wall along y = -2 (a 0.2 m grid).
-        let info = GridInfo {
-            width: 150,
-            height: 60,
-            resolution: 0.2,
-            origin: Vec2::new(-5.0, -6.0),
-            origin_yaw: 0.0,
-        };
-        let wall: Vec<bool> = (0..info.width * info.height).map(|k| k / info.width < 20).collect();
-        let field = DistanceField::from_mask(info, &wall);
-        let car = Footprint::Polygon {
-            vertices: vec![[-1.0, -0.8], [3.5, -0.8], [3.5, 0.8], [-1.0, 0.8]],
-        };
+        // A car's rectangle wandering beside a wall.
+        let (field, car) = crate::teb::clearance::tests::car_beside_a_wall();
         let spec = ClearanceSpec {
             min_dist: 0.3,
             inflation: 0.6,
