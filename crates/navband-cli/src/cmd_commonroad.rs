@@ -39,7 +39,7 @@ pub struct Args {
     /// Local planner: teb (one band) or homotopy (several classes, the cheapest followed).
     #[arg(long, value_enum, default_value = "homotopy")]
     planner: PlannerKind,
-    /// Print JSON: {"status", "benchmark_id", "goal_reached_step", "min_clearance_m", "plan_ms", "solution", ...}.
+    /// Print JSON: {"status", "benchmark_id", "goal_reached_step", "min_clearance_m", "plan_ms", "plan_s", "driven_s", "realtime_factor", "solution", ...}.
     #[arg(long)]
     json: bool,
 }
@@ -81,14 +81,15 @@ pub fn run(a: Args) -> Outcome {
         outln!("{}", serde_json::to_string(&v)?);
     } else {
         outln!(
-            "{}: {} ({} planning problem(s)), goal steps {:?}, min clearance {}, cycle median {:.2} ms p99 {:.2} ms",
+            "{}: {} ({} planning problem(s)), goal steps {:?}, min clearance {}, cycle median {:.2} ms p99 {:.2} ms, {} real time",
             sc.benchmark_id,
             summary.status,
             summary.problems.len(),
             summary.goal_reached_step,
             summary.min_clearance_m.map_or("-".into(), |m| format!("{m:.2} m")),
             summary.plan_ms.median,
-            summary.plan_ms.p99
+            summary.plan_ms.p99,
+            summary.realtime_factor.map_or("-".into(), |f| format!("{f:.0}x"))
         );
         for (name, n) in &summary.ignored {
             outln!("  not used: {n} x <{name}>");

@@ -365,12 +365,13 @@ fn commonroad_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
     eprintln!("navband: commonroad ({} scenarios)", files.len());
     let rows = write_report(&out.join("commonroad"), &files)?;
     outln!(
-        "{:<24} {:>10} {:>18} {:>11} {:>16}",
+        "{:<24} {:>10} {:>18} {:>11} {:>16} {:>10}",
         "scenario",
         "prediction",
         "status",
         "clearance",
-        "cycle med/p99"
+        "cycle med/p99",
+        "real time"
     );
     let mut entries = Vec::new();
     for r in &rows {
@@ -380,13 +381,18 @@ fn commonroad_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
             .min_clearance_m
             .map_or("-".to_string(), |m| format!("{m:.2} m"));
         let cycle = format!("{:.1}/{:.1} ms", r.summary.plan_ms.median, r.summary.plan_ms.p99);
+        let fast = r
+            .summary
+            .realtime_factor
+            .map_or("-".to_string(), |f| format!("{f:.0}x"));
         outln!(
-            "{:<24} {:>10} {:>18} {:>11} {:>16}",
+            "{:<24} {:>10} {:>18} {:>11} {:>16} {:>10}",
             r.scenario,
             pred,
             r.summary.status,
             clear,
-            cycle
+            cycle,
+            fast
         );
         let mut links = vec![
             ("figure".to_string(), format!("commonroad/{}", r.figure)),
@@ -400,7 +406,10 @@ fn commonroad_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
         }
         entries.push(Entry {
             title: format!("{} ({pred})", r.scenario),
-            summary: format!("{}, min clearance {clear}, cycle median/p99 {cycle}", r.summary.status),
+            summary: format!(
+                "{}, min clearance {clear}, cycle median/p99 {cycle}, {fast} real time",
+                r.summary.status
+            ),
             links,
         });
     }

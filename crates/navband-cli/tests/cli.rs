@@ -588,6 +588,17 @@ fn commonroad_prints_the_documented_json_writes_the_solution_and_names_a_bad_ele
         for k in ["median", "p99", "max"] {
             assert!(v["plan_ms"][k].as_f64().is_some_and(f64::is_finite), "{k}: {v}");
         }
+        // 30 steps of 0.1 s driven; the planning time is the cycles' sum, the factor their ratio.
+        assert!((v["driven_s"].as_f64().unwrap() - 3.0).abs() < 1e-9, "{v}");
+        let plan_s = v["plan_s"].as_f64().unwrap();
+        assert!(
+            plan_s > 0.0 && plan_s >= v["plan_ms"]["max"].as_f64().unwrap() / 1e3,
+            "{v}"
+        );
+        assert!(
+            (v["realtime_factor"].as_f64().unwrap() * plan_s - 3.0).abs() < 1e-6,
+            "{v}"
+        );
         assert_eq!(v["solution"], out.to_str().unwrap());
         let xml = std::fs::read_to_string(&out).unwrap();
         assert!(xml.contains("<ksTrajectory planningProblem=\"396\">"), "{xml}");

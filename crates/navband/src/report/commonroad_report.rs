@@ -137,6 +137,8 @@ pub struct BatchRow {
     pub min_clearance_m: Option<f64>,
     /// Cycle compute times (ms); None for an unreadable file.
     pub plan_ms: Option<crate::stats::Summary>,
+    /// Scenario time driven over the planning time summed ([`CrSummary::realtime_factor`]).
+    pub realtime_factor: Option<f64>,
     /// The solution file (relative to the output folder), when solved.
     pub solution: Option<String>,
     /// The figure (relative to the output folder), when the file was read.
@@ -198,6 +200,7 @@ pub fn run_batch(
                         goal_reached_step: Vec::new(),
                         min_clearance_m: None,
                         plan_ms: None,
+                        realtime_factor: None,
                         solution: None,
                         figure: None,
                         replay: None,
@@ -213,6 +216,7 @@ pub fn run_batch(
                             goal_reached_step: r.summary.goal_reached_step.clone(),
                             min_clearance_m: r.summary.min_clearance_m,
                             plan_ms: Some(r.summary.plan_ms),
+                            realtime_factor: r.summary.realtime_factor,
                             solution: r.solution,
                             figure: Some(r.figure),
                             replay: r.replay,

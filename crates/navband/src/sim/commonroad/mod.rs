@@ -520,6 +520,13 @@ pub struct CrSummary {
     pub min_clearance_m: Option<f64>,
     /// Cycle compute times over all problems (ms).
     pub plan_ms: crate::stats::Summary,
+    /// Compute time of every cycle of every problem, summed (s).
+    pub plan_s: f64,
+    /// The scenario time driven: the longest problem's steps times the scenario's dt (s).
+    pub driven_s: f64,
+    /// How many times faster than real time the planning ran: `driven_s` / `plan_s` (None when
+    /// nothing was planned).
+    pub realtime_factor: Option<f64>,
     /// Elements of the file the planner did not use, with their counts.
     pub ignored: Vec<(String, usize)>,
     /// Each problem's run.
@@ -554,6 +561,8 @@ pub fn solve(sc: &CrScenario, o: &CrOptions) -> (CrSummary, Option<String>) {
     });
     let mut ms: Vec<f64> = runs.iter().flat_map(|r| r.plan_ms.iter().copied()).collect();
     ms.sort_by(f64::total_cmp);
+    let plan_s = ms.iter().sum::<f64>() / 1e3;
+    let driven_s = runs.iter().map(|r| r.states.len().saturating_sub(1)).max().unwrap_or(0) as f64 * sc.dt;
     let summary = CrSummary {
         solved,
         status,
@@ -561,6 +570,9 @@ pub fn solve(sc: &CrScenario, o: &CrOptions) -> (CrSummary, Option<String>) {
         goal_reached_step: steps,
         min_clearance_m: runs.iter().filter_map(|r| r.min_clearance_m).reduce(f64::min),
         plan_ms: crate::stats::Summary::of(&ms),
+        plan_s,
+        driven_s,
+        realtime_factor: (plan_s > 0.0).then(|| driven_s / plan_s),
         ignored: sc.ignored.clone(),
         problems: runs,
     };
