@@ -159,7 +159,7 @@ pub(crate) fn choose(out: &LocalPlan, s: &Situation) -> Choice {
     // A held escape goes on while it keeps more than standing still; a new one must gain more.
     let gain = if s.held.is_some() { 0.0 } else { EVADE_GAIN_M };
     let c_band = evade.map_or(f64::NEG_INFINITY, |e| e.1);
-    // An escape is taken only when it keeps more than both: roll-outs that cannot stop early.
+    // An escape is taken only when it keeps more than both, so each roll-out stops once it cannot.
     let needed_escape = c_band.max(stay_long + gain);
     let escape = escaping.then(|| {
         let (command, c) = escape_command(&s.state, long, &scene, needed_escape);
