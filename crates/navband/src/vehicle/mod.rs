@@ -101,5 +101,6 @@ impl Footprint {
 
 mod footprint;
 pub mod model;
+mod walls;
 
 pub use model::{Limits, VehicleState};
