@@ -120,6 +120,10 @@ fn defined_outcomes_for_bad_requests() {
     assert_eq!(e.status(), "goal_blocked");
     let e = planner.plan(&cm, Pose2::new(2.05, 0.5, 0.0), start).unwrap_err();
     assert_eq!(e.status(), "start_blocked");
+    // A free start on the outlined border says so rather than reporting its cost as the reason.
+    let e = planner.plan(&cm, Pose2::new(0.05, 0.5, 0.0), start).unwrap_err();
+    assert!(matches!(e, PlanError::StartOnBorder(0, 5)), "{e}");
+    assert!(e.to_string().contains("border"), "{e}");
     let e = planner.plan(&cm, start, Pose2::new(3.35, 0.65, 0.0)).unwrap_err();
     assert!(matches!(e, PlanError::NoPath { .. }), "{e}");
     let e = planner.plan(&cm, Pose2::new(-1.0, 0.5, 0.0), start).unwrap_err();

@@ -31,6 +31,9 @@ pub enum PlanError {
     /// The start cell is lethal, on the map's outlined border, or unknown with `allow_unknown: false`.
     #[error("start cell ({0}, {1}) is blocked (cost {2})")]
     StartBlocked(usize, usize, u8),
+    /// The start cell is on the map's border, which is outlined as an obstacle (`outline_map`).
+    #[error("start cell ({0}, {1}) is on the map's border, which is outlined as an obstacle (outline_map)")]
+    StartOnBorder(usize, usize),
     /// The goal cell may not be entered and no free cell lies within `default_tolerance`.
     #[error("goal cell ({0}, {1}) is blocked (cost {2}) and no free cell lies within default_tolerance")]
     GoalBlocked(usize, usize, u8),
@@ -52,7 +55,7 @@ impl PlanError {
         match self {
             Self::StartOutside(..) => "start_outside",
             Self::GoalOutside(..) => "goal_outside",
-            Self::StartBlocked(..) => "start_blocked",
+            Self::StartBlocked(..) | Self::StartOnBorder(..) => "start_blocked",
             Self::GoalBlocked(..) => "goal_blocked",
             Self::NoPath { .. } => "no_path",
             Self::Traceback(_) => "traceback_failed",
@@ -287,8 +290,11 @@ impl GlobalPlanner {
             .ok_or(PlanError::GoalOutside(goal.x, goal.y))?;
         let sc = cm.get(s.0, s.1);
         let on_border = s.0 == 0 || s.1 == 0 || s.0 + 1 == info.width || s.1 + 1 == info.height;
-        if sc == cost::LETHAL || (sc == cost::NO_INFORMATION && !self.params.allow_unknown) || on_border {
+        if sc == cost::LETHAL || (sc == cost::NO_INFORMATION && !self.params.allow_unknown) {
             return Err(PlanError::StartBlocked(s.0, s.1, sc));
+        }
+        if on_border {
+            return Err(PlanError::StartOnBorder(s.0, s.1));
         }
         Ok((s, g))
     }
