@@ -41,9 +41,6 @@ pub struct Args {
     max_classes: Option<usize>,
 }
 
-/// Most cycles `optimize` runs (at about a millisecond each, a quarter of an hour).
-const MAX_CYCLES: usize = 1_000_000;
-
 /// Which local planner `optimize` runs.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PlannerKind {
@@ -58,10 +55,13 @@ pub fn run(a: Args) -> Outcome {
     let mut sc = Scenario::load(&a.scenario)?;
     let unknown = a.params.apply(&mut sc, true)?;
     let mut params = sc.planner.clone();
+    let max = navband::limits::Limit::Cycles;
     anyhow::ensure!(
-        (1..=MAX_CYCLES).contains(&a.cycles),
-        "--cycles: expected 1 to {MAX_CYCLES}, found {}",
-        a.cycles
+        (1..=max.get_usize()).contains(&a.cycles),
+        "--cycles: expected 1 to {}, found {} ({})",
+        max.get(),
+        a.cycles,
+        max.hint()
     );
     if let Some(n) = a.max_classes {
         params.homotopy.max_number_classes = n;

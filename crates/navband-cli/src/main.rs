@@ -22,6 +22,7 @@ mod cmd_costmap;
 mod cmd_crowd;
 mod cmd_demo;
 mod cmd_density;
+mod cmd_limits;
 mod cmd_maps;
 mod cmd_movingai;
 mod cmd_optimize;
@@ -46,6 +47,10 @@ use std::process::ExitCode;
     long_about = None
 )]
 struct Cli {
+    /// Sets a resource limit for this command, e.g. `--limit map-cells=1e8` (repeatable; `navband
+    /// limits` lists them; NAVBAND_LIMIT_<NAME> variables set them too, the option wins).
+    #[arg(long = "limit", global = true, value_name = "NAME=VALUE")]
+    limits: Vec<String>,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -82,6 +87,8 @@ enum Command {
     Schema(cmd_schema::Args),
     /// Write a built-in map as ROS map_server YAML + PGM.
     Maps(cmd_maps::Args),
+    /// The resource limits (input bytes, map cells, steps, runs, threads) and how to raise them.
+    Limits(cmd_limits::Args),
     /// The main job (what `cargo run --release` runs): the paper's closed loops and Table 2, Fig. 1,
     /// the filter experiments, random batches, the navigator on the shared maps, ETH/UCY prediction
     /// and crowds, CommonRoad, the ROS 2 node over DDS -> navband-out/index.html.
@@ -93,6 +100,10 @@ pub type Outcome = anyhow::Result<ExitCode>;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = set_limits(&cli.limits) {
+        eprintln!("navband: error: {e}");
+        return ExitCode::from(2);
+    }
     let result = match cli.command {
         Some(Command::Plan(a)) => cmd_plan::run(a),
         Some(Command::Movingai(a)) => cmd_movingai::run(a),
@@ -103,6 +114,7 @@ fn main() -> ExitCode {
         Some(Command::Batch(a)) => cmd_batch::run(a),
         Some(Command::Costmap(a)) => cmd_costmap::run(a),
         Some(Command::Maps(a)) => cmd_maps::run(a),
+        Some(Command::Limits(a)) => cmd_limits::run(a),
         Some(Command::Schema(a)) => cmd_schema::run(a),
         Some(Command::Track(a)) => cmd_track::run(a),
         Some(Command::Commonroad(a)) => cmd_commonroad::run(a),
@@ -124,6 +136,16 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+/// Sets the limits from the environment, then from `--limit` settings.
+fn set_limits(settings: &[String]) -> Result<(), navband::limits::LimitError> {
+    navband::limits::apply_env()?;
+    for s in settings {
+        let (limit, value) = navband::limits::parse_setting("--limit", s)?;
+        limit.set(value);
+    }
+    Ok(())
 }
 
 /// The usage, and how to run the main job.

@@ -353,3 +353,106 @@ fn a_movingai_query_outside_its_map_is_bad_input_not_unsolved() {
     std::fs::write(&scen, "version 1\n0\tarena.map\t600\t600\t1\t11\t500\t12\t1\n").unwrap();
     refused(&navband(&["movingai", scen.to_str().unwrap()]), "query 0 goal");
 }
+
+/// A small map image: `w` x `h` free pixels as a binary PGM.
+fn free_pgm(w: usize, h: usize) -> Vec<u8> {
+    let mut b = format!("P5\n{w} {h}\n255\n").into_bytes();
+    b.extend(std::iter::repeat_n(254u8, w * h));
+    b
+}
+
+#[test]
+fn limits_are_named_parameters_the_command_line_and_the_environment_set() {
+    let d = tmp("limits");
+    let map = d.join("free.pgm");
+    std::fs::write(&map, free_pgm(40, 40)).unwrap();
+    let map = map.to_str().unwrap();
+    let plan = [
+        "plan",
+        "--map",
+        map,
+        "--start",
+        "10.5,10.5",
+        "--goal",
+        "30.5,20.5",
+        "--json",
+    ];
+    // Within the default the map plans; below a lowered limit it is refused naming the limit and
+    // how to raise it, from either the option or the variable.
+    let ok = navband(&plan);
+    assert_eq!(ok.status.code(), Some(0), "{}", String::from_utf8_lossy(&ok.stderr));
+    let low: Vec<&str> = ["--limit", "map-cells=1000"].into_iter().chain(plan).collect();
+    refused(&navband(&low), "--limit map-cells=N");
+    let o = Command::new(env!("CARGO_BIN_EXE_navband"))
+        .args(plan)
+        .env("NAVBAND_LIMIT_MAP_CELLS", "1e3")
+        .output()
+        .unwrap();
+    refused(&o, "the map-cells limit is 1000");
+    // A raised limit lets through what the default refuses.
+    let sc = scenario("paper-static.toml");
+    let sc = sc.to_str().unwrap();
+    let out = d.join("b");
+    let out = out.to_str().unwrap();
+    refused(
+        &navband(&["--limit", "runs=2", "batch", "--random", "3", "--out", out]),
+        "the runs limit is 2",
+    );
+    refused(
+        &navband(&["--limit", "cycles=5", "optimize", sc, "--cycles", "6"]),
+        "--cycles",
+    );
+    let o = navband(&["--limit", "cycles=5", "optimize", sc, "--cycles", "5", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    // Bad settings name what was wrong.
+    refused(
+        &navband(&["--limit", "map-cell=5", "limits"]),
+        "did you mean 'map-cells'",
+    );
+    refused(&navband(&["--limit", "map-cells=-5", "limits"]), "expected NAME=VALUE");
+    let o = Command::new(env!("CARGO_BIN_EXE_navband"))
+        .arg("limits")
+        .env("NAVBAND_LIMIT_RUNS", "many")
+        .output()
+        .unwrap();
+    refused(&o, "NAVBAND_LIMIT_RUNS");
+    // `navband limits --json` lists each with its value in force.
+    let o = navband(&["--limit", "sim-steps=64Ki", "limits", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let steps = v.as_array().unwrap().iter().find(|r| r["name"] == "sim-steps").unwrap();
+    assert_eq!(steps["value"], 65536);
+    assert_eq!(steps["default"], 1_000_000);
+}
+
+#[test]
+fn an_output_path_that_is_not_a_regular_file_is_refused_not_replaced() {
+    let d = tmp("outputs");
+    // A socket stands in for a device such as /dev/zero, which this once replaced when run as root.
+    let sock = d.join("sock.png");
+    let _ = std::fs::remove_file(&sock);
+    let _listener = std::os::unix::net::UnixListener::bind(&sock).unwrap();
+    let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/maps/parking.yaml");
+    let o = navband(&[
+        "costmap",
+        "--map",
+        map.to_str().unwrap(),
+        "--out",
+        sock.to_str().unwrap(),
+    ]);
+    refused(&o, "not a regular file");
+    assert!(
+        !std::fs::metadata(&sock).unwrap().is_file(),
+        "the socket is still a socket"
+    );
+    let folder = d.join("folder.png");
+    std::fs::create_dir_all(&folder).unwrap();
+    let o = navband(&[
+        "costmap",
+        "--map",
+        map.to_str().unwrap(),
+        "--out",
+        folder.to_str().unwrap(),
+    ]);
+    refused(&o, "not a regular file");
+    assert!(folder.is_dir());
+}

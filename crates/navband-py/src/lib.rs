@@ -17,6 +17,8 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _navband(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
+    // The resource limits from NAVBAND_LIMIT_<NAME>, as the CLI takes them.
+    navband::limits::apply_env().map_err(err::bad_input)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("NavbandError", py.get_type::<err::NavbandError>())?;
     m.add("PlanningError", py.get_type::<err::PlanningError>())?;
@@ -45,5 +47,27 @@ fn _navband(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim::scenario_files, m)?)?;
     m.add_function(wrap_pyfunction!(sim::scenario_toml, m)?)?;
     m.add_function(wrap_pyfunction!(sim::bench_teb_cycles, m)?)?;
+    m.add_function(wrap_pyfunction!(set_limit, m)?)?;
+    m.add_function(wrap_pyfunction!(limits, m)?)?;
     Ok(())
+}
+
+/// Sets a resource limit for the rest of the process, e.g. `set_limit("map-cells", "1e8")`
+/// (what `navband --limit NAME=VALUE` does; `limits()` lists the names). ValueError names what
+/// was wrong.
+#[pyfunction]
+fn set_limit(name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    let value = value.str()?.to_string();
+    let (limit, v) = navband::limits::parse_setting("set_limit", &format!("{name}={value}")).map_err(err::bad_input)?;
+    limit.set(v);
+    Ok(())
+}
+
+/// Every resource limit's value in force, by name.
+#[pyfunction]
+fn limits() -> std::collections::BTreeMap<&'static str, u64> {
+    navband::limits::Limit::ALL
+        .iter()
+        .map(|l| (l.name(), l.get()))
+        .collect()
 }

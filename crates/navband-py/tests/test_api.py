@@ -299,3 +299,22 @@ def test_scenario_inputs_and_errors(tmp_path):
     assert m["reached_goal"] and m["time_to_goal_s"] > 20.6
     with pytest.raises(ValueError, match="random=N"):
         navband.batch()
+
+
+def test_limits_are_settable_and_named_in_errors():
+    default = navband.limits()["map-cells"]
+    assert default == 1 << 26 and "text-bytes" in navband.limits()
+    parking = SCENARIOS / "maps" / "parking.yaml"
+    navband.Map.load(parking)
+    try:
+        navband.set_limit("map-cells", "1e3")
+        assert navband.limits()["map-cells"] == 1000
+        with pytest.raises(ValueError, match="map-cells limit is 1000"):
+            navband.Map.load(parking)
+    finally:
+        navband.set_limit("map-cells", default)
+    navband.Map.load(parking)
+    with pytest.raises(ValueError, match="did you mean 'map-cells'"):
+        navband.set_limit("map-cell", 5)
+    with pytest.raises(ValueError, match="expected NAME=VALUE"):
+        navband.set_limit("map-cells", -5)

@@ -6,8 +6,6 @@ use navband::geom::{Pose2, Vec2};
 use navband::map::{GridInfo, OccupancyGrid};
 use navband::obstacle::{ObstacleMotion, PredictedObstacle, Shape};
 
-/// Most cells a map or costmap message may have (64 Mi cells: a 410 m square at 0.05 m).
-pub const MAX_GRID_CELLS: usize = 1 << 26;
 /// Most obstacles an ObstacleArrayMsg may carry, and most vertices per obstacle.
 pub const MAX_OBSTACLES: usize = 10_000;
 /// Most rays a scan may have.
@@ -72,8 +70,14 @@ pub fn grid(m: &msg::OccupancyGrid) -> Result<OccupancyGrid, String> {
     let (w, h) = (m.info.width as usize, m.info.height as usize);
     let cells = w
         .checked_mul(h)
-        .filter(|&n| n > 0 && n <= MAX_GRID_CELLS)
-        .ok_or_else(|| format!("info.width x info.height: expected 1 to {MAX_GRID_CELLS} cells, found {w} x {h}"))?;
+        .filter(|&n| n > 0 && n <= navband::limits::Limit::MapCells.get_usize())
+        .ok_or_else(|| {
+            format!(
+                "info.width x info.height: expected 1 to {} cells, found {w} x {h} ({})",
+                navband::limits::Limit::MapCells.get(),
+                navband::limits::Limit::MapCells.hint()
+            )
+        })?;
     if m.data.len() != cells {
         return Err(format!(
             "data: expected width x height = {cells} cells, found {}",

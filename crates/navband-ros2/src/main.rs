@@ -53,6 +53,11 @@ fn env_flag(name: &str, value: &str) -> bool {
 
 fn main() -> ExitCode {
     let args = Args::parse();
+    // The resource limits (map-cells for incoming maps, ...) from NAVBAND_LIMIT_<NAME>.
+    if let Err(e) = navband::limits::apply_env() {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
     let cfg = match config(&args) {
         Ok(c) => c,
         Err(e) => {

@@ -4,10 +4,7 @@
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
-/// The largest text input navband reads (scenario TOML, parameter YAML, MovingAI files): 64 MiB.
-pub const MAX_TEXT_BYTES: u64 = 64 << 20;
-/// The largest binary input navband reads (map images): 256 MiB.
-pub const MAX_BINARY_BYTES: u64 = 256 << 20;
+use crate::limits::Limit;
 
 /// The first entry of `map` that `T` cannot take, each entry tried alone over `T::default()`
 /// (so the error names the key, not only the type): its name, the value as found, and what the
@@ -64,11 +61,12 @@ pub fn show(v: f64) -> String {
     }
 }
 
-/// Reads a whole regular file of at most `limit` bytes. A FIFO, a device (`/dev/zero`), a folder
+/// Reads a whole regular file of at most `limit`'s bytes. A FIFO, a device (`/dev/zero`), a folder
 /// or a larger file is refused at once with an error that says which and names the limit, so that
 /// no input can block the reader or make it read without bound.
-pub fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+pub fn read_bounded(path: &Path, which: Limit) -> std::io::Result<Vec<u8>> {
     use std::io::{Error, ErrorKind};
+    let limit = which.get();
     let not_regular = || {
         Error::new(
             ErrorKind::InvalidInput,
@@ -78,7 +76,7 @@ pub fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
     let too_large = |n: u64| {
         Error::new(
             ErrorKind::InvalidInput,
-            format!("{n} bytes or more, above the input limit of {} MiB", limit >> 20),
+            format!("{n} bytes or more, above the input limit ({})", which.hint()),
         )
     };
     // Checked before opening: opening a FIFO for reading blocks until a writer appears.
@@ -101,9 +99,9 @@ pub fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
     Ok(bytes)
 }
 
-/// [`read_bounded`] at [`MAX_TEXT_BYTES`], as UTF-8 text.
+/// [`read_bounded`] at [`Limit::TextBytes`], as UTF-8 text.
 pub fn read_text_bounded(path: &Path) -> std::io::Result<String> {
-    let bytes = read_bounded(path, MAX_TEXT_BYTES)?;
+    let bytes = read_bounded(path, Limit::TextBytes)?;
     String::from_utf8(bytes).map_err(|e| {
         std::io::Error::new(
             std::io::ErrorKind::InvalidData,
@@ -183,8 +181,19 @@ pub fn safe_file_name(name: &str) -> String {
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so that a
-/// reader never sees a half-written file and a failed write leaves no file behind.
+/// reader never sees a half-written file and a failed write leaves no file behind. A `path` that
+/// exists and is not a regular file (a device such as `/dev/zero`, a FIFO, a socket, a folder) is
+/// refused, not replaced.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    if let Ok(meta) = std::fs::symlink_metadata(path) {
+        let t = meta.file_type();
+        if !(t.is_file() || t.is_symlink()) {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "exists and is not a regular file (a device, FIFO, socket or folder is not replaced by an output)",
+            ));
+        }
+    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -286,6 +295,27 @@ mod tests {
         let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
         assert_eq!(left.len(), 1);
         assert!(write_atomic(&dir.join("missing/b.txt"), b"x").is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn an_output_path_that_is_a_device_or_folder_is_refused_not_replaced() {
+        let dir = std::env::temp_dir().join(format!("navband-fsio-dev-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("sub")).unwrap();
+        // A socket stands in for a device (`/dev/zero` once was replaced by a PNG this way).
+        let sock = dir.join("sock");
+        let _listener = std::os::unix::net::UnixListener::bind(&sock).unwrap();
+        for p in [&sock, &dir.join("sub")] {
+            let e = write_atomic(p, b"x").unwrap_err();
+            assert!(e.to_string().contains("not a regular file"), "{}: {e}", p.display());
+        }
+        assert!(dir.join("sub").is_dir());
+        assert!(
+            !std::fs::metadata(&sock).unwrap().is_file(),
+            "the socket is still a socket"
+        );
+        // No temporary left beside them.
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 2);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -1,7 +1,8 @@
 //! navband: motion planning for vehicles and mobile robots among moving obstacles.
 //!
 //! Layers, lowest first (a layer never imports a higher one):
-//! - [`geom`]: points, poses and angles; [`stats`]: percentiles of measured samples.
+//! - [`geom`]: points, poses and angles; [`stats`]: percentiles of measured samples;
+//!   [`limits`]: the resource limits every reader checks, raisable per process.
 //! - [`map`]: occupancy grids, map loaders (ROS map_server, MovingAI, PNG), costmaps with
 //!   inflation, the exact Euclidean distance field.
 //! - [`obstacle`]: obstacle motion models and extraction from costmaps.
@@ -77,6 +78,7 @@ pub mod fsio;
 pub mod geom;
 pub mod global;
 pub mod homotopy;
+pub mod limits;
 pub mod map;
 pub mod nav;
 pub mod obstacle;

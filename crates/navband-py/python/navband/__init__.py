@@ -34,6 +34,8 @@ from ._navband import (
     run,
     scenario_files,
     scenario_toml,
+    set_limit,
+    limits,
     summarize,
     teb_defaults,
 )
@@ -64,6 +66,8 @@ __all__ = [
     "run",
     "scenario_files",
     "scenario_toml",
+    "set_limit",
+    "limits",
     "summarize",
     "teb_defaults",
 ]

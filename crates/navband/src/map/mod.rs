@@ -19,14 +19,10 @@ pub use edt::squared_edt;
 pub use error::MapError;
 pub use grid::{GridInfo, OccupancyGrid};
 pub use pgm::{parse_pgm, GrayImage, PgmError};
-pub use ros::{load_ros_map, parse_ros_yaml, MapMode, RosMapMeta};
+pub use ros::{decode_image, image_to_grid, load_ros_map, parse_ros_yaml, MapMode, RosMapMeta};
 pub use user::MapFile;
 
 use std::path::Path;
-
-/// The most cells a map may have (2^26, e.g. 8192 x 8192; 410 m square at 0.05 m): larger images
-/// are refused from their header, before they are decoded.
-pub const MAX_MAP_CELLS: usize = 1 << 26;
 
 /// Loads any supported map by its file name: `.yaml`/`.yml` (ROS map_server), `.map`
 /// (MovingAI, resolution 1 m per cell, origin 0), `.pgm`/`.png` (an image read as a trinary

@@ -56,8 +56,8 @@ pub enum PgmError {
     /// maxval outside 1..=65535.
     #[error("bad PGM maxval {0}: expected 1..=65535")]
     Maxval(u32),
-    /// More than [`super::MAX_MAP_CELLS`] pixels.
-    #[error("PGM size {width}x{height} is above the limit of {} cells", super::MAX_MAP_CELLS)]
+    /// More than [`crate::limits::Limit::MapCells`] pixels.
+    #[error("PGM size {width}x{height} is above the limit ({})", crate::limits::Limit::MapCells.hint())]
     TooLarge {
         /// Width (pixels).
         width: usize,
@@ -149,7 +149,7 @@ pub fn parse_pgm(bytes: &[u8]) -> Result<GrayImage, PgmError> {
     }
     let n = width
         .checked_mul(height)
-        .filter(|&n| n <= super::MAX_MAP_CELLS)
+        .filter(|&n| n <= crate::limits::Limit::MapCells.get_usize())
         .ok_or(PgmError::TooLarge { width, height })?;
     let scale = 1.0 / maxval as f64;
     let mut gray = Vec::with_capacity(n);

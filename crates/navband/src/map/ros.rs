@@ -168,54 +168,122 @@ pub fn load_ros_map(path: &Path) -> Result<(OccupancyGrid, RosMapMeta), MapError
 }
 
 fn read_image(path: &Path) -> Result<GrayImage, MapError> {
-    let bytes = crate::fsio::read_bounded(path, crate::fsio::MAX_BINARY_BYTES).map_err(|source| MapError::Io {
+    let bytes = crate::fsio::read_bounded(path, crate::limits::Limit::BinaryBytes).map_err(|source| MapError::Io {
         path: path.to_path_buf(),
         source,
     })?;
+    decode_image(path, &bytes)
+}
+
+/// Decodes a map image held in memory (PGM, PNG or any format the image crate reads), its size
+/// checked against [`crate::limits::Limit::MapCells`] from the header before decoding; `path`
+/// only names it in errors.
+pub fn decode_image(path: &Path, bytes: &[u8]) -> Result<GrayImage, MapError> {
     let img_err = |msg: String| MapError::Image {
         path: path.to_path_buf(),
         msg,
     };
     if bytes.starts_with(b"P2") || bytes.starts_with(b"P5") {
-        return parse_pgm(&bytes).map_err(|e| img_err(e.to_string()));
+        return parse_pgm(bytes).map_err(|e| img_err(e.to_string()));
     }
     // The header's size is checked before decoding: a small compressed file can decode to
     // gigabytes.
     let reader = || {
-        image::ImageReader::new(std::io::Cursor::new(&bytes[..]))
+        image::ImageReader::new(std::io::Cursor::new(bytes))
             .with_guessed_format()
             .map_err(|e| img_err(e.to_string()))
     };
     let (w, h) = reader()?.into_dimensions().map_err(|e| img_err(e.to_string()))?;
-    if (w as u64) * (h as u64) > super::MAX_MAP_CELLS as u64 {
+    let max_cells = crate::limits::Limit::MapCells;
+    if (w as u64) * (h as u64) > max_cells.get() {
         return Err(img_err(format!(
-            "image size {w}x{h} is above the limit of {} cells",
-            super::MAX_MAP_CELLS
+            "image size {w}x{h} is above the limit ({})",
+            max_cells.hint()
         )));
     }
     let mut limits = image::Limits::default();
     limits.max_image_width = Some(w);
     limits.max_image_height = Some(h);
-    limits.max_alloc = Some(16 * super::MAX_MAP_CELLS as u64);
+    limits.max_alloc = Some(max_cells.get().saturating_mul(16));
     let mut decoder = reader()?;
     decoder.limits(limits);
     let img = decoder.decode().map_err(|e| img_err(e.to_string()))?;
-    let has_alpha = img.color().has_alpha();
-    let rgba = img.to_rgba32f();
-    let (width, height) = (rgba.width() as usize, rgba.height() as usize);
-    let mut gray = Vec::with_capacity(width * height);
-    let mut alpha = Vec::with_capacity(width * height);
-    for p in rgba.pixels() {
-        let [r, g, b, a] = p.0;
-        gray.push((r as f64 + g as f64 + b as f64) / 3.0);
-        alpha.push(if has_alpha { a as f64 } else { 1.0 });
-    }
-    Ok(GrayImage {
+    Ok(gray_alpha(&img))
+}
+
+/// Intensity (the mean of the channels) and alpha of every pixel, each in [0, 1]. The 8-bit
+/// formats maps come in are read pixel by pixel through tables of what the float conversion makes
+/// of each value (so both paths give the same grid bit for bit); others go through a float RGBA
+/// copy (16 bytes a pixel: 1 GB at the map-cells limit, which the 8-bit path does not need).
+fn gray_alpha(img: &image::DynamicImage) -> GrayImage {
+    use image::DynamicImage as D;
+    let (width, height) = (img.width() as usize, img.height() as usize);
+    let n = width * height;
+    // Channel value -> what the float path makes of it, from a 256 x 1 image of each value.
+    let table = |probe: image::DynamicImage, channel: usize| -> Vec<f64> {
+        probe.to_rgba32f().pixels().map(|p| p.0[channel] as f64).collect()
+    };
+    let ramp: Vec<u8> = (0..=255).collect();
+    let luma = || D::ImageLuma8(image::GrayImage::from_raw(256, 1, ramp.clone()).expect("256 pixels"));
+    let rgb = || {
+        let px: Vec<u8> = ramp.iter().flat_map(|&v| [v, v, v, v]).collect();
+        D::ImageRgba8(image::RgbaImage::from_raw(256, 1, px).expect("256 pixels"))
+    };
+    let (gray, alpha): (Vec<f64>, Vec<f64>) = match img {
+        D::ImageLuma8(b) => {
+            let l = table(luma(), 0);
+            (
+                b.pixels().map(|p| 3.0 * l[p.0[0] as usize] / 3.0).collect(),
+                vec![1.0; n],
+            )
+        }
+        D::ImageLumaA8(b) => {
+            let la = |f: fn(u8) -> [u8; 2]| {
+                let px: Vec<u8> = ramp.iter().flat_map(|&v| f(v)).collect();
+                D::ImageLumaA8(image::GrayAlphaImage::from_raw(256, 1, px).expect("256 pixels"))
+            };
+            let (l, a) = (table(la(|v| [v, 255]), 0), table(la(|v| [0, v]), 3));
+            b.pixels()
+                .map(|p| (3.0 * l[p.0[0] as usize] / 3.0, a[p.0[1] as usize]))
+                .unzip()
+        }
+        D::ImageRgb8(b) => {
+            let c = table(rgb(), 0);
+            let g = |p: &image::Rgb<u8>| (c[p.0[0] as usize] + c[p.0[1] as usize] + c[p.0[2] as usize]) / 3.0;
+            (b.pixels().map(g).collect(), vec![1.0; n])
+        }
+        D::ImageRgba8(b) => {
+            let (c, a) = (table(rgb(), 0), table(rgb(), 3));
+            b.pixels()
+                .map(|p| {
+                    let g = (c[p.0[0] as usize] + c[p.0[1] as usize] + c[p.0[2] as usize]) / 3.0;
+                    (g, a[p.0[3] as usize])
+                })
+                .unzip()
+        }
+        _ => gray_alpha_float(img),
+    };
+    GrayImage {
         width,
         height,
         gray,
         alpha,
-    })
+    }
+}
+
+/// [`gray_alpha`]'s channels through a float RGBA copy of `img` (any format).
+fn gray_alpha_float(img: &image::DynamicImage) -> (Vec<f64>, Vec<f64>) {
+    let has_alpha = img.color().has_alpha();
+    img.to_rgba32f()
+        .pixels()
+        .map(|p| {
+            let [r, g, b, a] = p.0;
+            (
+                (r as f64 + g as f64 + b as f64) / 3.0,
+                if has_alpha { a as f64 } else { 1.0 },
+            )
+        })
+        .unzip()
 }
 
 /// Reads the image named by `meta` and converts it with map_server's rules.
@@ -263,5 +331,49 @@ pub fn image_to_grid(img: &GrayImage, meta: &RosMapMeta) -> OccupancyGrid {
             origin_yaw: meta.origin[2],
         },
         data,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eight_bit_images_read_pixel_by_pixel_give_the_float_conversion_bit_for_bit() {
+        let v: Vec<u8> = (0..=255u8).collect();
+        let shuffled: Vec<u8> = v.iter().map(|&x| x.wrapping_mul(97).wrapping_add(31)).collect();
+        let rgb: Vec<u8> = (0..256).flat_map(|i| [v[i], shuffled[i], v[255 - i]]).collect();
+        let rgba: Vec<u8> = (0..256)
+            .flat_map(|i| [v[i], shuffled[i], v[255 - i], shuffled[255 - i]])
+            .collect();
+        let la: Vec<u8> = (0..256).flat_map(|i| [v[i], shuffled[i]]).collect();
+        let images = [
+            image::DynamicImage::ImageLuma8(image::GrayImage::from_raw(16, 16, v.clone()).unwrap()),
+            image::DynamicImage::ImageLumaA8(image::GrayAlphaImage::from_raw(16, 16, la).unwrap()),
+            image::DynamicImage::ImageRgb8(image::RgbImage::from_raw(16, 16, rgb).unwrap()),
+            image::DynamicImage::ImageRgba8(image::RgbaImage::from_raw(16, 16, rgba).unwrap()),
+        ];
+        for img in &images {
+            let fast = gray_alpha(img);
+            let (gray, alpha) = gray_alpha_float(img);
+            assert_eq!((fast.width, fast.height), (16, 16));
+            let bad = fast
+                .gray
+                .iter()
+                .zip(&gray)
+                .position(|(a, b)| a.to_bits() != b.to_bits());
+            assert!(
+                bad.is_none(),
+                "{:?} at {bad:?}: {:?} vs {:?}",
+                img.color(),
+                bad.map(|k| fast.gray[k]),
+                bad.map(|k| gray[k])
+            );
+            assert!(
+                fast.alpha.iter().zip(&alpha).all(|(a, b)| a.to_bits() == b.to_bits()),
+                "{:?}",
+                img.color()
+            );
+        }
     }
 }

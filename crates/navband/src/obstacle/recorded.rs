@@ -82,7 +82,7 @@ fn coordinate(field: &str, name: &str) -> Result<f64, String> {
 }
 
 impl Recording {
-    /// Reads a recording (at most [`crate::fsio::MAX_TEXT_BYTES`]).
+    /// Reads a recording (at most [`crate::limits::Limit::TextBytes`]).
     pub fn load(path: &Path) -> Result<Self, RecordingError> {
         let text = crate::fsio::read_text_bounded(path).map_err(|source| RecordingError::Io {
             path: path.to_path_buf(),

@@ -3,6 +3,7 @@
 
 use super::file::{Scenario, ScenarioError, SimSpec, TruthMotion, VehicleSpec};
 use crate::fsio::FileError;
+use crate::limits::Limit;
 use crate::obstacle::Shape;
 use crate::vehicle::Kinematics;
 use std::path::Path;
@@ -168,8 +169,12 @@ fn validate_truth(path: &Path, i: usize, o: &super::file::ObstacleSpec) -> Resul
         }
         Some(TruthMotion::Recorded { samples }) => {
             let field = format!("obstacles[{i}].truth.samples");
-            if samples.is_empty() || samples.len() > MAX_RECORDED_SAMPLES {
-                return Err(bad(&field, &format!("1 to {MAX_RECORDED_SAMPLES} samples [t, x, y]")));
+            let max = Limit::RecordedSamples;
+            if samples.is_empty() || samples.len() > max.get_usize() {
+                return Err(bad(
+                    &field,
+                    &format!("1 to {} samples [t, x, y] ({})", max.get(), max.hint()),
+                ));
             }
             if !samples.iter().all(|s| within(s, 1e6)) {
                 return Err(bad(&field, "finite [t s, x m, y m] within ±1e6"));
@@ -191,10 +196,11 @@ fn validate_truth(path: &Path, i: usize, o: &super::file::ObstacleSpec) -> Resul
                     "no velocity or acceleration beside a walk (the walk sets them)",
                 ));
             }
-            if points.is_empty() || points.len() > MAX_WALK_POINTS {
+            let max = Limit::WalkPoints;
+            if points.is_empty() || points.len() > max.get_usize() {
                 return Err(bad(
                     &format!("{field}.points"),
-                    &format!("1 to {MAX_WALK_POINTS} waypoints [x, y]"),
+                    &format!("1 to {} waypoints [x, y] ({})", max.get(), max.hint()),
                 ));
             }
             if let Some(k) = points.iter().position(|p| !within(p, MAX_COORDINATE_M)) {
@@ -229,15 +235,8 @@ fn walk_points(o: &super::file::ObstacleSpec) -> usize {
     }
 }
 
-/// The most waypoints a walking obstacle may have.
-pub const MAX_WALK_POINTS: usize = 1_000;
-
-/// The most samples a recorded obstacle may have.
-pub const MAX_RECORDED_SAMPLES: usize = 100_000;
 /// The shortest simulation step (s).
 pub const MIN_STEP_S: f64 = 1e-4;
-/// The most simulation steps a run takes (`max_time_s / step_s`): the log holds one row each.
-pub const MAX_SIM_STEPS: f64 = 1e6;
 
 /// Every entry of a scenario's `[planner]` table has its parameter's type, and every name is one navband uses: a misspelt name (with the
 /// closest known one), a teb name navband ignores or `footprint_model` (the vehicle's footprint
@@ -398,13 +397,17 @@ impl SimSpec {
             f.validate(path)?;
         }
         let steps = sim.max_time_s / sim.step_s;
-        if steps > MAX_SIM_STEPS {
+        // The log holds a row per step.
+        let max = Limit::SimSteps;
+        if !(steps <= max.get() as f64) {
             return Err(bad(
                 "sim.max_time_s",
                 &format!(
-                    "at most {MAX_SIM_STEPS} simulation steps (max_time_s / step_s), found {} / {} = {steps:.0}",
+                    "at most {} simulation steps (max_time_s / step_s), found {} / {} = {steps:.0} ({})",
+                    max.get(),
                     crate::fsio::show(sim.max_time_s),
-                    crate::fsio::show(sim.step_s)
+                    crate::fsio::show(sim.step_s),
+                    max.hint()
                 ),
             ));
         }

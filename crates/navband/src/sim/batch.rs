@@ -5,6 +5,7 @@ use super::log::Metrics;
 use super::outcome::Outcome;
 use super::run::run;
 use crate::fsio::{self, WriteError};
+use crate::limits::Limit;
 use crate::map::Costmap;
 use crate::scenario::file::Scenario;
 use crate::scenario::file::ScenarioError;
@@ -71,14 +72,14 @@ pub enum BatchError {
     #[error("deadline_ms: expected a positive number of milliseconds, found {0}")]
     Deadline(f64),
     /// More runs or worker threads than a batch takes.
-    #[error("expected at most {limit} {what}, found {found}")]
+    #[error("expected at most {} {what}, found {found} ({})", limit.get(), limit.hint())]
     TooMany {
         /// What is counted (runs, worker threads).
         what: &'static str,
         /// The request.
         found: u64,
         /// The limit.
-        limit: u64,
+        limit: crate::limits::Limit,
     },
     /// A scenario could not be written back as TOML.
     #[error("{name}: cannot write the scenario as TOML: {msg}")]
@@ -134,28 +135,23 @@ pub fn random_jobs(seed: u64, n: u64) -> Result<Vec<Job>, BatchError> {
 
 /// `n` seeded random scenarios of `generator` (i = 0 .. n), without maps.
 pub fn generated_jobs(generator: super::random::Generator, seed: u64, n: u64) -> Result<Vec<Job>, BatchError> {
-    if n > MAX_RUNS {
+    if n > Limit::Runs.get() {
         return Err(BatchError::TooMany {
             what: "runs",
             found: n,
-            limit: MAX_RUNS,
+            limit: Limit::Runs,
         });
     }
     Ok((0..n).map(|i| (generator.scenario(seed, i), None)).collect())
 }
 
-/// The most runs one batch holds (its scenarios are kept in memory; split larger sweeps).
-pub const MAX_RUNS: u64 = 100_000;
-/// The most worker threads a batch starts.
-pub const MAX_THREADS: usize = 1024;
-
-/// Checks a worker-thread count (0: one per core) against [`MAX_THREADS`].
+/// Checks a worker-thread count (0: one per core) against [`Limit::Threads`].
 pub fn check_threads(threads: usize) -> Result<usize, BatchError> {
-    if threads > MAX_THREADS {
+    if threads as u64 > Limit::Threads.get() {
         return Err(BatchError::TooMany {
             what: "worker threads",
             found: threads as u64,
-            limit: MAX_THREADS as u64,
+            limit: Limit::Threads,
         });
     }
     Ok(threads)
@@ -292,10 +288,10 @@ pub fn run_all_paths(
 }
 
 /// Runs `work` on a pool of `threads` threads (0: rayon's default), never more than `units`
-/// independent pieces need nor [`MAX_THREADS`]; on the caller's pool if one cannot be made.
+/// independent pieces need nor [`Limit::Threads`]; on the caller's pool if one cannot be made.
 pub fn in_pool<R: Send>(threads: usize, units: usize, work: impl FnOnce() -> R + Send) -> R {
     // More threads than pieces would only idle.
-    let threads = threads.min(units.max(1)).min(MAX_THREADS);
+    let threads = threads.min(units.max(1)).min(Limit::Threads.get_usize());
     match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
         Ok(pool) => pool.install(work),
         Err(_) => work(),

@@ -78,7 +78,7 @@ pub enum SimError {
     Navigator(#[from] NavError),
     /// The costmap perception would cover more cells than it may.
     #[error(
-        "sim.perception: the costmap perception covers start, goal and every obstacle with a 6 m margin: {width} x {height} cells at 0.05 m, above the limit of {limit} cells; keep the obstacles within a few hundred metres or use perception = \"centroids\""
+        "sim.perception: the costmap perception covers start, goal and every obstacle with a 6 m margin: {width} x {height} cells at 0.05 m, above the limit of {limit} cells; keep the obstacles within a few hundred metres, use perception = \"centroids\", or raise the limit with --limit perception-cells=N"
     )]
     PerceptionTooLarge {
         /// Cells across.
@@ -86,7 +86,7 @@ pub enum SimError {
         /// Cells up.
         height: usize,
         /// The limit (cells).
-        limit: usize,
+        limit: u64,
     },
 }
 

@@ -30,12 +30,9 @@ pub enum Perceiver {
     Costmap(Costmap, CostmapSensor, Box<CostmapPerception>),
 }
 
-/// Most cells the costmap perception may cover (64 Mi: 410 m square at 0.05 m, 64 MB).
-pub const MAX_PERCEPTION_CELLS: usize = 1 << 26;
-
 impl Perceiver {
     /// The perception of `sim`; a costmap covers `area` and the obstacles with a 6 m margin,
-    /// refused above [`MAX_PERCEPTION_CELLS`].
+    /// refused above [`crate::limits::Limit::PerceptionCells`].
     pub fn new(sim: &SimSpec, area: &[Vec2], truth: &[TrueObstacle]) -> Result<Self, SimError> {
         Ok(match sim.perception {
             PerceptionKind::GroundTruth => Self::Truth,
@@ -56,11 +53,12 @@ impl Perceiver {
                 let y1 = pts.iter().map(|p| p.y).fold(f64::NEG_INFINITY, f64::max);
                 let res = COSTMAP_RESOLUTION;
                 let (w, h) = (((x1 - x0 + 12.0) / res).ceil(), ((y1 - y0 + 12.0) / res).ceil());
-                if !(w * h <= MAX_PERCEPTION_CELLS as f64) {
+                let limit = crate::limits::Limit::PerceptionCells.get();
+                if !(w * h <= limit as f64) {
                     return Err(SimError::PerceptionTooLarge {
                         width: w.min(usize::MAX as f64) as usize,
                         height: h.min(usize::MAX as f64) as usize,
-                        limit: MAX_PERCEPTION_CELLS,
+                        limit,
                     });
                 }
                 let info = GridInfo {

@@ -63,8 +63,6 @@ fn invalid(source_name: &str, name: &'static str, expected: &'static str, found:
     }
 }
 
-/// The most poses a band may have (`max_samples`).
-pub const MAX_SAMPLES: usize = 10_000;
 /// The most inner or outer iterations per cycle (`no_inner_iterations`, `no_outer_iterations`).
 pub const MAX_ITERATIONS: usize = 1000;
 
@@ -158,8 +156,12 @@ impl TebParams {
                 return bad(name, expected, v);
             }
         }
-        if self.trajectory.max_samples > MAX_SAMPLES {
-            return bad("max_samples", "at most 10000", self.trajectory.max_samples as f64);
+        if self.trajectory.max_samples > crate::limits::Limit::BandPoses.get_usize() {
+            return bad(
+                "max_samples",
+                "at most the band-poses limit (10000 unless raised with --limit band-poses=N)",
+                self.trajectory.max_samples as f64,
+            );
         }
         for (name, v) in [
             ("no_inner_iterations", self.optim.no_inner_iterations),

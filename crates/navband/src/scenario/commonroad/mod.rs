@@ -12,7 +12,7 @@ pub mod road;
 pub mod solution;
 pub mod vehicle;
 
-pub use xml::{parse, read, CrError, MAX_FILE_BYTES};
+pub use xml::{parse, read, CrError};
 
 use crate::geom::{normalize_angle, Vec2};
 

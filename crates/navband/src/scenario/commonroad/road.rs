@@ -6,9 +6,6 @@ use super::{CrScenario, Lanelet, Role};
 use crate::geom::{normalize_angle, Vec2};
 use crate::map::{cost, Costmap, GridInfo};
 
-/// Largest raster the road map takes (cells).
-pub const MAX_ROAD_CELLS: usize = 20_000_000;
-
 /// Why the road could not be rasterised.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RoadError {
@@ -21,7 +18,7 @@ pub enum RoadError {
         y: f64,
     },
     /// The raster would be too large.
-    #[error("the road raster would have {cells} cells, more than {max} (raise the resolution)")]
+    #[error("the road raster would have {cells} cells, more than {max} (use coarser cells, or raise the limit with --limit road-cells=N)")]
     TooLarge {
         /// Cells it would have.
         cells: usize,
@@ -97,10 +94,11 @@ pub fn road_costmap(sc: &CrScenario, center: Vec2, half_extent: f64, resolution:
         ((hi.x - lo.x + 2.0 * margin) / resolution).ceil() as usize,
         ((hi.y - lo.y + 2.0 * margin) / resolution).ceil() as usize,
     );
-    if w.saturating_mul(h) > MAX_ROAD_CELLS {
+    let max = crate::limits::Limit::RoadCells.get_usize();
+    if w.saturating_mul(h) > max {
         return Err(RoadError::TooLarge {
             cells: w.saturating_mul(h),
-            max: MAX_ROAD_CELLS,
+            max,
         });
     }
     let info = GridInfo {

@@ -11,8 +11,6 @@ use roxmltree::Node;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// Largest file the reader takes (bytes).
-pub const MAX_FILE_BYTES: u64 = 64 << 20;
 /// Largest coordinate or length (m).
 const MAX_COORD_M: f64 = 1e7;
 
@@ -53,13 +51,13 @@ pub enum CrError {
     },
 }
 
-/// Reads a scenario file (a regular file of at most [`MAX_FILE_BYTES`]).
+/// Reads a scenario file (a regular file of at most [`crate::limits::Limit::TextBytes`]).
 pub fn read(path: &Path) -> Result<CrScenario, CrError> {
     let io = |source| CrError::Io {
         path: path.to_path_buf(),
         source,
     };
-    let bytes = crate::fsio::read_bounded(path, MAX_FILE_BYTES).map_err(io)?;
+    let bytes = crate::fsio::read_bounded(path, crate::limits::Limit::TextBytes).map_err(io)?;
     let text = String::from_utf8(bytes).map_err(|e| {
         io(std::io::Error::new(
             std::io::ErrorKind::InvalidData,
