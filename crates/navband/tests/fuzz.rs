@@ -2,15 +2,20 @@
 //! shipped files and structure-aware mutation of their fields (hostile numbers, wrong types,
 //! over-long arrays, misspelt keys), each fed to the library's parser. Every case must return
 //! (Ok or a typed error whose message is not empty) without a panic, and whatever parses must be
-//! finite and parse again to the same value.
+//! finite and parse again to the same value. What is accepted is also planned on: a scenario is
+//! driven closed-loop for a simulated second, a map image gets a costmap and a global plan, a
+//! MovingAI query is searched by A* and by jump points (which must agree), each output finite.
 //!
 //! CI runs `CASES` cases per kind; `cargo test --release --test fuzz -- --ignored` runs
 //! `LONG_CASES` per kind. A failing case prints its kind and seed; the inputs that once broken the
 //! promise live in tests/fuzz-corpus/ and are replayed first.
 
-use navband::global::GlobalPlannerParams;
+use navband::geom::Pose2;
+use navband::global::{GlobalPlanner, GlobalPlannerParams, OctileAStar, OctileGrid, OctileJps};
 use navband::map::movingai::{parse_map, parse_scen};
-use navband::map::{parse_pgm, parse_ros_yaml};
+use navband::map::{
+    decode_image, image_to_grid, parse_pgm, parse_ros_yaml, Costmap, CostmapParams, GrayImage, RosMapMeta,
+};
 use navband::scenario::file::Scenario;
 use navband::teb::TebParams;
 use rand::{Rng, SeedableRng};
@@ -240,6 +245,7 @@ fn scenarios(n: u64) {
         .map(|(_, b)| toml::from_str(std::str::from_utf8(b).unwrap()).unwrap())
         .collect();
     let path = Path::new("fuzz.toml");
+    let (mut accepted, mut driven) = (0usize, 0usize);
     run_cases("scenario TOML", n, |rng| {
         let k = rng.random_range(0..seeds.len());
         let text = if rng.random_bool(0.5) {
@@ -261,11 +267,56 @@ fn scenarios(n: u64) {
                         return Err("does not read back to itself".into());
                     }
                 }
+                accepted += 1;
+                // Driven for a simulated second (the map-less ones: a map names a file).
+                if s.map.is_none() {
+                    driven += 1;
+                    drive(s)?;
+                }
                 Ok(())
             }
             Err(e) => said::<_>(Err(e)),
         }
     });
+    eprintln!("scenario TOML: {accepted} of {n} accepted, {driven} driven closed-loop");
+    assert!(driven > 0, "the harness reached the closed loop");
+}
+
+/// One simulated second of `s` closed-loop (a deadline that cannot bind): a typed refusal with a
+/// message, or a log whose states, commands and figures are finite.
+fn drive(mut s: Scenario) -> Result<(), String> {
+    s.sim.max_time_s = s.sim.max_time_s.min(1.0);
+    s.sim.deadline_ms = 1e4;
+    match navband::sim::run(&s, None) {
+        Ok(log) => {
+            let bad_row = log.steps.iter().position(|r| {
+                let st = &r.state;
+                ![
+                    st.pose.x,
+                    st.pose.y,
+                    st.pose.theta,
+                    st.v,
+                    st.omega,
+                    st.steer,
+                    r.cmd.0,
+                    r.cmd.1,
+                    r.t,
+                ]
+                .iter()
+                .all(|v| v.is_finite())
+                    || r.clearance.is_nan()
+            });
+            if let Some(k) = bad_row {
+                return Err(format!("{}: a non-finite state or command at step {k}", s.name));
+            }
+            let m = &log.metrics;
+            if !m.path_length_m.is_finite() || m.min_clearance_m.is_nan() || m.limit_violation.is_nan() {
+                return Err(format!("{}: a non-finite figure in the metrics", s.name));
+            }
+            Ok(())
+        }
+        Err(e) => said::<_>(Err(e)),
+    }
 }
 
 fn ros_maps(n: u64) {
@@ -284,11 +335,153 @@ fn ros_maps(n: u64) {
                 if img.gray.len() != img.width * img.height || img.gray.iter().any(|g| !(0.0..=1.0).contains(g)) {
                     return Err("a PGM decoded to inconsistent pixels".into());
                 }
-                Ok(())
+                plan_on_image(&img, rng)
             }
             Err(e) => said::<_>(Err(e)),
         }
     });
+}
+
+/// A costmap of `img` (map_server's rules, 0.05 m cells) and a global plan between two random
+/// free cells: a typed refusal, or a finite path from the start to the goal.
+fn plan_on_image(img: &GrayImage, rng: &mut ChaCha8Rng) -> Result<(), String> {
+    let meta = RosMapMeta {
+        image: PathBuf::from("fuzz.png"),
+        resolution: 0.05,
+        origin: [0.0, 0.0, 0.0],
+        negate: false,
+        occupied_thresh: 0.65,
+        free_thresh: 0.196,
+        mode: navband::map::MapMode::Trinary,
+    };
+    let grid = image_to_grid(img, &meta);
+    if grid.data.len() != grid.info.len() {
+        return Err("a grid of inconsistent cells".into());
+    }
+    let cm = Costmap::from_occupancy(
+        &grid,
+        &CostmapParams {
+            robot_radius: 0.1,
+            ..CostmapParams::default()
+        },
+    );
+    let free: Vec<usize> = (0..grid.data.len()).filter(|&i| grid.data[i] == 0).collect();
+    if free.len() < 2 {
+        return Ok(());
+    }
+    let at = |i: usize| {
+        let (x, y) = (i % grid.info.width, i / grid.info.width);
+        Pose2::new((x as f64 + 0.5) * 0.05, (y as f64 + 0.5) * 0.05, 0.0)
+    };
+    let (a, b) = (
+        at(free[rng.random_range(0..free.len())]),
+        at(free[rng.random_range(0..free.len())]),
+    );
+    let mut planner = GlobalPlanner::new(GlobalPlannerParams::default()).map_err(|e| e.to_string())?;
+    match planner.plan(&cm, a, b) {
+        Ok(p) => {
+            if !p.length_m.is_finite()
+                || p.poses
+                    .iter()
+                    .any(|q| !(q.x.is_finite() && q.y.is_finite() && q.theta.is_finite()))
+            {
+                return Err("a non-finite global path".into());
+            }
+            Ok(())
+        }
+        Err(e) => said::<_>(Err(e)),
+    }
+}
+
+/// A PNG of `img` (8-bit gray).
+fn png_of(width: u32, height: u32, pixels: Vec<u8>) -> Vec<u8> {
+    let img = image::GrayImage::from_raw(width, height, pixels).unwrap();
+    let mut out = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut out, image::ImageFormat::Png).unwrap();
+    out.into_inner()
+}
+
+/// The CRC-32 of PNG chunks.
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut c = 0xffff_ffffu32;
+    for &b in bytes {
+        c ^= b as u32;
+        for _ in 0..8 {
+            c = if c & 1 == 1 { 0xedb8_8320 ^ (c >> 1) } else { c >> 1 };
+        }
+    }
+    !c
+}
+
+/// Recomputes the CRC of every whole chunk after the PNG signature (as far as the lengths hold).
+fn fix_crcs(b: &mut [u8]) {
+    let mut at = 8;
+    while at + 12 <= b.len() {
+        let len = u32::from_be_bytes([b[at], b[at + 1], b[at + 2], b[at + 3]]) as usize;
+        let Some(end) = (at + 8).checked_add(len).filter(|&e| e + 4 <= b.len()) else {
+            return;
+        };
+        let crc = crc32(&b[at + 4..end]);
+        b[end..end + 4].copy_from_slice(&crc.to_be_bytes());
+        at = end + 4;
+    }
+}
+
+fn png_maps(n: u64) {
+    // A crop of the shipped parking map as the valid seed, and an 8 x 8 one.
+    let pgm = parse_pgm(&std::fs::read(root().join("scenarios/maps/parking.pgm")).unwrap()).unwrap();
+    let (w, h) = (pgm.width.min(96), pgm.height.min(64));
+    let crop: Vec<u8> = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (y, x)))
+        .map(|(y, x)| (pgm.gray[y * pgm.width + x] * 255.0).round() as u8)
+        .collect();
+    let seeds = [png_of(w as u32, h as u32, crop), png_of(8, 8, vec![254; 64])];
+    let dims: [u32; 10] = [0, 1, 7, 8, 255, 4097, 8192, 16_000, 1 << 30, u32::MAX];
+    let (mut decoded, mut planned) = (0usize, 0usize);
+    let path = Path::new("fuzz.png");
+    run_cases("PNG map images", n, |rng| {
+        let mut b = seeds[rng.random_range(0..seeds.len())].clone();
+        if rng.random_bool(0.4) {
+            // The header's width and height rewritten, its CRC made right so the decoder trusts it.
+            let (wd, hd) = (
+                dims[rng.random_range(0..dims.len())],
+                dims[rng.random_range(0..dims.len())],
+            );
+            b[16..20].copy_from_slice(&wd.to_be_bytes());
+            b[20..24].copy_from_slice(&hd.to_be_bytes());
+            let crc = crc32(&b[12..29]);
+            b[29..33].copy_from_slice(&crc.to_be_bytes());
+        } else {
+            // Byte mutations, mostly in the header and the first chunk.
+            let head = b.len().min(80);
+            let mut m = mutate_bytes(rng, &b[..head]);
+            m.extend_from_slice(&b[head..]);
+            b = if rng.random_bool(0.3) { mutate_bytes(rng, &m) } else { m };
+            // Half of them with every chunk's CRC made right again: past the checksum, into the
+            // chunk parser and the inflater.
+            if rng.random_bool(0.5) {
+                fix_crcs(&mut b);
+            }
+        }
+        match decode_image(path, &b) {
+            Ok(img) => {
+                decoded += 1;
+                let n = img.width * img.height;
+                let in_range = |v: &Vec<f64>| v.len() == n && v.iter().all(|g| (0.0..=1.0).contains(g));
+                if !in_range(&img.gray) || !in_range(&img.alpha) {
+                    return Err("a PNG decoded to inconsistent pixels".into());
+                }
+                if n > navband::limits::Limit::MapCells.get_usize() {
+                    return Err("a PNG above the map-cells limit was decoded".into());
+                }
+                planned += 1;
+                plan_on_image(&img, rng)
+            }
+            Err(e) => said::<_>(Err(e)),
+        }
+    });
+    eprintln!("PNG map images: {decoded} of {n} decoded, {planned} planned on");
+    assert!(decoded > 0, "the harness reached the decoder's output");
 }
 
 fn movingai(n: u64) {
@@ -297,19 +490,35 @@ fn movingai(n: u64) {
     let path = Path::new("fuzz.map");
     run_cases("MovingAI .map and .scen", n, |rng| {
         let m = String::from_utf8_lossy(&mutate_bytes(rng, map.as_bytes())).into_owned();
-        match parse_map(path, &m) {
+        let grid = match parse_map(path, &m) {
             Ok(g) => {
                 if g.passable.len() != g.width * g.height {
                     return Err("a map with inconsistent cells".into());
                 }
+                Some(OctileGrid::new(g.width, g.height, &g.passable))
             }
-            Err(e) => said::<_>(Err(e))?,
-        }
+            Err(e) => {
+                said::<_>(Err(e))?;
+                None
+            }
+        };
         let s = String::from_utf8_lossy(&mutate_bytes(rng, scen.as_bytes())).into_owned();
         match parse_scen(Path::new("fuzz.map.scen"), &s) {
             Ok(q) => {
                 if q.iter().any(|q| !q.optimal.is_finite()) {
                     return Err("a non-finite optimum accepted".into());
+                }
+                // The queries on the map, inside it or not: A* and jump points agree.
+                if let Some(g) = &grid {
+                    for q in &q {
+                        let a = OctileAStar::default().search(g, q.start, q.goal);
+                        let j = OctileJps::default().search(g, q.start, q.goal);
+                        match (&a, &j) {
+                            (None, None) => {}
+                            (Some(a), Some(j)) if (a.length - j.length).abs() <= 1e-9 && a.length.is_finite() => {}
+                            _ => return Err(format!("A* and JPS disagree on {:?} -> {:?}", q.start, q.goal)),
+                        }
+                    }
                 }
                 Ok(())
             }
@@ -458,6 +667,11 @@ fn recordings_never_panic() {
 }
 
 #[test]
+fn png_map_images_never_panic() {
+    png_maps(CASES);
+}
+
+#[test]
 #[ignore = "long: 10000 cases per input kind (cargo test --release --test fuzz -- --ignored)"]
 fn fuzz_long() {
     scenarios(LONG_CASES);
@@ -465,4 +679,5 @@ fn fuzz_long() {
     movingai(LONG_CASES);
     param_files(LONG_CASES);
     recordings(LONG_CASES);
+    png_maps(LONG_CASES);
 }
