@@ -229,6 +229,7 @@ pub fn run(a: Args) -> Outcome {
     let crowd_entries = crowd_section(&a.out)?;
     let commonroad_entries = commonroad_section(&a.out)?;
     let ros2_entries = crate::demo_ros2::ros2_section(&a.out)?;
+    let limit_entries = limits_section(&a.out)?;
     let rows = navband::report::paper_report::write_report(&a.out.join("paper"), 200, &mut |_| {})?;
     outln!();
     outln!("Table 2 (homotopy planner, 200 warm cycles from the fixed start; the paper's figures in brackets)");
@@ -285,6 +286,7 @@ pub fn run(a: Args) -> Outcome {
             }],
         ),
         ("Kalman filter experiments".to_string(), kf_entries),
+        ("Resource limits (hostile input)".to_string(), limit_entries),
     ];
     let index = a.out.join("index.html");
     write_out(
@@ -295,6 +297,30 @@ pub fn run(a: Args) -> Outcome {
     outln!("open {}", index.display());
     let ok = runs.iter().all(|m| m.reached_goal && !m.collision);
     Ok(if ok { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
+/// The resource limits in force (`navband limits`), written to OUT/limits.json: what this run
+/// would have refused, and how to raise each.
+fn limits_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
+    let rows = navband::limits::table();
+    outln!();
+    outln!("resource limits in force (input above one is refused with exit 2 naming it; `navband --limit NAME=VALUE` raises one)");
+    for r in &rows {
+        let set = if r.value == r.default { "" } else { " (set)" };
+        outln!("{:<18} {:>12}{set}  {}", r.name, r.value, r.about);
+    }
+    write_out(
+        &out.join("limits.json"),
+        serde_json::to_string_pretty(&rows)?.as_bytes(),
+    )?;
+    Ok(rows
+        .iter()
+        .map(|r| Entry {
+            title: r.name.to_string(),
+            summary: format!("{} (default {}): {}", r.value, r.default, r.about),
+            links: vec![("limits.json".into(), "limits.json".into())],
+        })
+        .collect())
 }
 
 /// The ETH/UCY prediction benchmark on the shared scenes (skipped with a note when absent): a

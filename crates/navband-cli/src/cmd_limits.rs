@@ -1,7 +1,6 @@
 //! `navband limits`: the resource limits in force, their defaults and how to set them.
 
 use crate::Outcome;
-use navband::limits::Limit;
 use std::process::ExitCode;
 
 /// Arguments of `navband limits`.
@@ -14,31 +13,14 @@ pub struct Args {
 
 /// Runs the subcommand.
 pub fn run(a: Args) -> Outcome {
+    let rows = navband::limits::table();
     if a.json {
-        let rows: Vec<_> = Limit::ALL
-            .iter()
-            .map(|l| {
-                serde_json::json!({
-                    "name": l.name(),
-                    "value": l.get(),
-                    "default": l.default_value(),
-                    "env": l.env_var(),
-                    "about": l.about(),
-                })
-            })
-            .collect();
         outln!("{}", serde_json::to_string_pretty(&rows)?);
         return Ok(ExitCode::SUCCESS);
     }
     outln!("{:<18} {:>12} {:>12}  what", "limit", "value", "default");
-    for l in Limit::ALL {
-        outln!(
-            "{:<18} {:>12} {:>12}  {}",
-            l.name(),
-            l.get(),
-            l.default_value(),
-            l.about()
-        );
+    for r in &rows {
+        outln!("{:<18} {:>12} {:>12}  {}", r.name, r.value, r.default, r.about);
     }
     outln!("Set one for a command with `navband --limit NAME=VALUE COMMAND ...` (VALUE: 100000, 1e8, 64Mi) or the environment variable NAVBAND_LIMIT_<NAME> (NAVBAND_LIMIT_MAP_CELLS=1e8).");
     Ok(ExitCode::SUCCESS)

@@ -264,11 +264,19 @@ fn movingai_scores_a_benchmark() {
 #[test]
 fn main_job_writes_the_figure() {
     let d = tmp("demo");
-    let o = navband(&["demo", "--out", d.to_str().unwrap()]);
+    let o = navband(&["--limit", "runs=50000", "demo", "--out", d.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0));
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("gradient") && out.contains("grid"));
     assert!(d.join("fig1-parking.svg").exists());
+    // The limits in force, the one set marked, and in limits.json.
+    assert!(out.contains("runs                      50000 (set)"), "{out}");
+    let limits: serde_json::Value = serde_json::from_slice(&std::fs::read(d.join("limits.json")).unwrap()).unwrap();
+    let runs = limits.as_array().unwrap().iter().find(|r| r["name"] == "runs").unwrap();
+    assert_eq!(
+        (runs["value"].as_u64(), runs["default"].as_u64()),
+        (Some(50000), Some(100000))
+    );
     // The report page: the summary table first, every figure inline and decoded, nothing
     // requested from outside the file.
     let page = d.join("index.html");

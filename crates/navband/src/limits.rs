@@ -43,7 +43,7 @@ pub enum Limit {
 static VALUES: [AtomicU64; Limit::ALL.len()] = [const { AtomicU64::new(0) }; Limit::ALL.len()];
 
 impl Limit {
-    /// Every limit, in the order `navband --limit help` lists them.
+    /// Every limit, in the order `navband limits` lists them.
     pub const ALL: [Limit; 12] = [
         Limit::TextBytes,
         Limit::BinaryBytes,
@@ -156,6 +156,35 @@ impl Limit {
     pub fn from_name(name: &str) -> Option<Limit> {
         Limit::ALL.into_iter().find(|l| l.name() == name)
     }
+}
+
+/// One limit as `navband limits --json` and the main job's report list it.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct LimitRow {
+    /// Its name (`map-cells`).
+    pub name: &'static str,
+    /// The value in force.
+    pub value: u64,
+    /// Its default.
+    pub default: u64,
+    /// The environment variable that sets it.
+    pub env: String,
+    /// What it bounds, with its unit.
+    pub about: &'static str,
+}
+
+/// Every limit with the value in force, in the order of [`Limit::ALL`].
+pub fn table() -> Vec<LimitRow> {
+    Limit::ALL
+        .iter()
+        .map(|&l| LimitRow {
+            name: l.name(),
+            value: l.get(),
+            default: l.default_value(),
+            env: l.env_var(),
+            about: l.about(),
+        })
+        .collect()
 }
 
 /// A `--limit` setting or `NAVBAND_LIMIT_*` variable that cannot be taken.
