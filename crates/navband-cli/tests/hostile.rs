@@ -128,16 +128,6 @@ fn a_goal_a_thousand_kilometres_away_gets_a_band_of_max_samples_poses() {
 
 /// A PNG of `w` x `h` pixels that holds only its header (no pixel data).
 fn png_header(w: u32, h: u32) -> Vec<u8> {
-    fn crc32(bytes: &[u8]) -> u32 {
-        let mut c = 0xffff_ffffu32;
-        for &b in bytes {
-            c ^= b as u32;
-            for _ in 0..8 {
-                c = if c & 1 == 1 { 0xedb8_8320 ^ (c >> 1) } else { c >> 1 };
-            }
-        }
-        !c
-    }
     let mut ihdr = Vec::new();
     ihdr.extend(w.to_be_bytes());
     ihdr.extend(h.to_be_bytes());
@@ -148,7 +138,7 @@ fn png_header(w: u32, h: u32) -> Vec<u8> {
         png.extend((data.len() as u32).to_be_bytes());
         let body: Vec<u8> = kind.iter().chain(data).copied().collect();
         png.extend(&body);
-        png.extend(crc32(&body).to_be_bytes());
+        png.extend(crc32fast::hash(&body).to_be_bytes());
     }
     png
 }
@@ -432,27 +422,23 @@ fn an_output_path_that_is_not_a_regular_file_is_refused_not_replaced() {
     let _ = std::fs::remove_file(&sock);
     let _listener = std::os::unix::net::UnixListener::bind(&sock).unwrap();
     let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/maps/parking.yaml");
-    let o = navband(&[
-        "costmap",
-        "--map",
-        map.to_str().unwrap(),
-        "--out",
-        sock.to_str().unwrap(),
-    ]);
-    refused(&o, "not a regular file");
+    let costmap_to = |out: &Path| {
+        let o = navband(&[
+            "costmap",
+            "--map",
+            map.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        refused(&o, "not a regular file");
+    };
+    costmap_to(&sock);
     assert!(
         !std::fs::metadata(&sock).unwrap().is_file(),
         "the socket is still a socket"
     );
     let folder = d.join("folder.png");
     std::fs::create_dir_all(&folder).unwrap();
-    let o = navband(&[
-        "costmap",
-        "--map",
-        map.to_str().unwrap(),
-        "--out",
-        folder.to_str().unwrap(),
-    ]);
-    refused(&o, "not a regular file");
+    costmap_to(&folder);
     assert!(folder.is_dir());
 }

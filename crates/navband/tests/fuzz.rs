@@ -401,18 +401,6 @@ fn png_of(width: u32, height: u32, pixels: Vec<u8>) -> Vec<u8> {
     out.into_inner()
 }
 
-/// The CRC-32 of PNG chunks.
-fn crc32(bytes: &[u8]) -> u32 {
-    let mut c = 0xffff_ffffu32;
-    for &b in bytes {
-        c ^= b as u32;
-        for _ in 0..8 {
-            c = if c & 1 == 1 { 0xedb8_8320 ^ (c >> 1) } else { c >> 1 };
-        }
-    }
-    !c
-}
-
 /// Recomputes the CRC of every whole chunk after the PNG signature (as far as the lengths hold).
 fn fix_crcs(b: &mut [u8]) {
     let mut at = 8;
@@ -421,7 +409,7 @@ fn fix_crcs(b: &mut [u8]) {
         let Some(end) = (at + 8).checked_add(len).filter(|&e| e + 4 <= b.len()) else {
             return;
         };
-        let crc = crc32(&b[at + 4..end]);
+        let crc = crc32fast::hash(&b[at + 4..end]);
         b[end..end + 4].copy_from_slice(&crc.to_be_bytes());
         at = end + 4;
     }
@@ -449,7 +437,7 @@ fn png_maps(n: u64) {
             );
             b[16..20].copy_from_slice(&wd.to_be_bytes());
             b[20..24].copy_from_slice(&hd.to_be_bytes());
-            let crc = crc32(&b[12..29]);
+            let crc = crc32fast::hash(&b[12..29]);
             b[29..33].copy_from_slice(&crc.to_be_bytes());
         } else {
             // Byte mutations, mostly in the header and the first chunk.
