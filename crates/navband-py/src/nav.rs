@@ -176,6 +176,14 @@ impl Navigator {
         })
     }
 
+    /// Caps the band's speed at `limit` (m/s) from the next update on, or lifts the cap (None),
+    /// as Nav2's speed limit does; raises ValueError unless finite and at least 0.001 m/s.
+    #[pyo3(signature = (limit))]
+    fn set_speed_limit(&self, py: Python<'_>, limit: Option<f64>) -> PyResult<()> {
+        let mut n = self.nav.lock().unwrap_or_else(|e| e.into_inner());
+        n.set_speed_limit(limit).map_err(|e| nav_error(py, e))
+    }
+
     /// Drops the goal; the next command is a safe stop (cancelled).
     fn cancel(&self) {
         self.nav.lock().unwrap_or_else(|e| e.into_inner()).cancel();

@@ -245,6 +245,23 @@ def test_navigator_drives_a_simulated_robot_to_the_goal():
     assert e.value.status == "goal_blocked"
 
 
+def test_a_speed_limit_caps_the_navigators_band_and_bad_limits_are_refused():
+    nav = navband.Navigator(footprint=0.2, nav={"deadline_ms": 1e7})
+    nav.set_goal((6.0, 0.0, 0.0))
+    for bad in (float("nan"), float("inf"), 0.0, -1.0):
+        with pytest.raises(ValueError, match="speed limit"):
+            nav.set_speed_limit(bad)
+    nav.set_speed_limit(0.15)
+    c = nav.update(0.0, (0.0, 0.0, 0.0))
+    assert c.mode == "follow" and 0.0 < c.v <= 0.15 + 1e-9, c
+    nav.set_speed_limit(None)
+    v = 0.0
+    for k in range(1, 20):
+        c = nav.update(0.1 * k, (0.0, 0.0, 0.0, v, 0.0))
+        v = c.v
+    assert v > 0.3, c
+
+
 def test_threads_plan_in_parallel_with_the_gil_released():
     # While one thread plans on a large map, another keeps running Python code: with the GIL
     # held through the plan the counter could only move before and after it.

@@ -250,3 +250,100 @@ fn the_braking_guard_slows_a_robot_that_could_not_stop_short_of_a_person_ahead()
         "{guarded:?}"
     );
 }
+
+#[test]
+fn a_speed_limit_caps_the_band_slows_a_faster_robot_gradually_and_can_be_lifted() {
+    let mut nav = navigator();
+    let configured = nav.planner_params().robot.max_vel_x;
+    nav.set_goal(Pose2::new(6.0, 0.0, 0.0)).unwrap();
+    for bad in [f64::NAN, f64::INFINITY, 0.0, -1.0, 1e-4] {
+        assert!(
+            matches!(nav.set_speed_limit(Some(bad)), Err(NavError::Params(_))),
+            "{bad}"
+        );
+    }
+    let band_speed = |nav: &Navigator| {
+        let c = nav.last_cycle().unwrap();
+        c.plan.candidates[c.followed.unwrap()].plan.figures.max_speed_mps
+    };
+    let odom = Odometry::default();
+    nav.update(0.0, &odom, &[]);
+    assert!(band_speed(&nav) > 0.3, "unlimited: {}", band_speed(&nav));
+    nav.set_speed_limit(Some(0.15)).unwrap();
+    let c = nav.update(0.1, &odom, &[]);
+    assert_eq!(nav.planner_params().robot.max_vel_x, 0.15);
+    assert!(c.v <= 0.15 + 1e-9, "{c:?}");
+    assert!(band_speed(&nav) <= 0.15 * 1.01, "limited: {}", band_speed(&nav));
+    // A robot at 0.4 m/s is slowed at acc_lim_x: this cycle's cap is 0.4 - acc_lim_x · dt_ref.
+    let fast = Odometry {
+        v: 0.4,
+        ..Odometry::default()
+    };
+    nav.update(0.2, &fast, &[]);
+    let p = nav.planner_params();
+    let want = 0.4 - p.robot.acc_lim_x * p.trajectory.dt_ref;
+    assert!(
+        (p.robot.max_vel_x - want.max(0.15)).abs() < 1e-12,
+        "{}",
+        p.robot.max_vel_x
+    );
+    nav.set_speed_limit(None).unwrap();
+    nav.update(0.3, &odom, &[]);
+    assert_eq!(nav.planner_params().robot.max_vel_x, configured);
+    assert!(band_speed(&nav) > 0.3, "lifted: {}", band_speed(&nav));
+}
+
+/// Largest distance (m) of the followed band's poses from the polyline `route`.
+fn band_offset(nav: &Navigator, route: &[navband::geom::Vec2]) -> f64 {
+    let c = nav.last_cycle().unwrap();
+    let band = &c.plan.candidates[c.followed.unwrap()].plan.band;
+    band.poses
+        .iter()
+        .map(|q| {
+            route
+                .windows(2)
+                .map(|w| {
+                    let (a, b, p) = (w[0], w[1], q.pos());
+                    let ab = b - a;
+                    let t = ((p - a).dot(ab) / ab.dot(ab)).clamp(0.0, 1.0);
+                    p.dist(a + ab * t)
+                })
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn via_points_along_the_route_keep_the_band_from_cutting_its_corner() {
+    use navband::geom::Vec2;
+    let route = vec![Vec2::new(0.0, 0.0), Vec2::new(4.0, 0.0), Vec2::new(4.0, 4.0)];
+    let offset = |sep: f64, w: f64| {
+        let mut p = TebParams::default();
+        p.trajectory.global_plan_viapoint_sep = sep;
+        p.optim.weight_viapoint = w;
+        let mut nav = Navigator::new(
+            p,
+            NavParams::default(),
+            Kinematics::DiffDrive,
+            Footprint::Circular { radius: 0.2 },
+            None,
+        )
+        .unwrap();
+        nav.set_goal(Pose2::new(4.0, 4.0, std::f64::consts::FRAC_PI_2)).unwrap();
+        nav.set_route(route.clone(), 0.0);
+        let odom = Odometry::default();
+        for k in 0..5 {
+            nav.update(0.1 * k as f64, &odom, &[]);
+        }
+        band_offset(&nav, &route)
+    };
+    // teb's default weight_viapoint (1) barely pulls against the time-optimal term here; a
+    // strong one holds the band to the route.
+    let (free, held) = (offset(-0.1, 50.0), offset(0.5, 50.0));
+    eprintln!("band offset from the route: without via-points {free:.3} m, every 0.5 m {held:.3} m");
+    assert!(free > 0.15, "the time-optimal band cuts the corner: {free}");
+    assert!(
+        held < 0.5 * free,
+        "via-points hold it to the route: {held} against {free}"
+    );
+}

@@ -37,6 +37,10 @@ struct Slot {
 #[derive(Debug)]
 pub struct HomotopyPlanner {
     params: TebParams,
+    /// The speed limit in force (m/s), given to every candidate's planner.
+    speed_limit: Option<f64>,
+    /// The parameters as configured, before a speed limit.
+    configured: TebParams,
     slots: Vec<Slot>,
     next_id: u64,
     selected: Option<u64>,
@@ -58,7 +62,9 @@ impl HomotopyPlanner {
     pub fn new(params: TebParams) -> Result<Self, TebParamError> {
         params.validate("parameters")?;
         Ok(Self {
+            configured: params.clone(),
             params,
+            speed_limit: None,
             slots: Vec::new(),
             next_id: 0,
             selected: None,
@@ -74,6 +80,17 @@ impl HomotopyPlanner {
     /// The validated parameters in force.
     pub fn params(&self) -> &TebParams {
         &self.params
+    }
+
+    /// Caps max_vel_x and max_vel_x_backwards of every candidate at `limit` (m/s), or lifts the
+    /// cap (None): [`TebPlanner::set_speed_limit`].
+    pub fn set_speed_limit(&mut self, limit: Option<f64>) {
+        self.speed_limit = limit;
+        let c = &self.configured.robot;
+        crate::teb::apply_speed_limit(&mut self.params, (c.max_vel_x, c.max_vel_x_backwards), limit);
+        for s in &mut self.slots {
+            s.planner.set_speed_limit(limit);
+        }
     }
 
     /// The homotopy signature of the candidate `id` as last optimised, while it lives.
@@ -92,7 +109,8 @@ impl HomotopyPlanner {
     }
 
     fn add_slot(&mut self, path: Option<Vec<Vec2>>, initial: bool, signature: Signature) {
-        let planner = TebPlanner::new(self.params.clone()).expect("validated in new");
+        let mut planner = TebPlanner::new(self.configured.clone()).expect("validated in new");
+        planner.set_speed_limit(self.speed_limit);
         self.slots.push(Slot {
             id: self.next_id,
             planner,
@@ -329,6 +347,10 @@ impl LocalPlanner for HomotopyPlanner {
 
     fn params(&self) -> &TebParams {
         HomotopyPlanner::params(self)
+    }
+
+    fn set_speed_limit(&mut self, limit: Option<f64>) {
+        HomotopyPlanner::set_speed_limit(self, limit);
     }
 }
 

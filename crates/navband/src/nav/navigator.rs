@@ -50,6 +50,10 @@ pub struct Navigator {
     last: Option<Cycle>,
     /// Time of the previous update (s): the control period the braking guard allows for.
     last_update_s: Option<f64>,
+    /// The speed limit set (m/s).
+    speed_limit: Option<f64>,
+    /// Via-points along the route this cycle (global_plan_viapoint_sep), reused.
+    via: Vec<Vec2>,
 }
 
 impl std::fmt::Debug for Navigator {
@@ -104,6 +108,8 @@ impl Navigator {
             stats: NavStats::default(),
             last: None,
             last_update_s: None,
+            speed_limit: None,
+            via: Vec::new(),
         })
     }
 
@@ -182,7 +188,25 @@ impl Navigator {
         })
     }
 
-    /// The planner parameters in force.
+    /// Caps the band's speed at `limit` (m/s) from the next cycle on, as Nav2's speed limit
+    /// does (a slow zone, an arrival time to keep), or lifts the cap (None): the local planner
+    /// then plans with max_vel_x and max_vel_x_backwards at most `limit`, so the band's timing is
+    /// the one the robot will drive. A robot faster than the limit is slowed to it at acc_lim_x:
+    /// each cycle's cap is at least its speed less acc_lim_x · dt_ref, a band it can follow.
+    /// Fails unless `limit` is finite and at least 0.001 m/s.
+    pub fn set_speed_limit(&mut self, limit: Option<f64>) -> Result<(), NavError> {
+        if let Some(l) = limit {
+            if !(l.is_finite() && l >= 1e-3) {
+                return Err(NavError::Params(format!(
+                    "speed limit: expected a finite speed of at least 0.001 m/s, got {l}"
+                )));
+            }
+        }
+        self.speed_limit = limit;
+        Ok(())
+    }
+
+    /// The planner parameters in force (max_vel_x capped by a speed limit).
     pub fn planner_params(&self) -> &TebParams {
         self.local.params()
     }
@@ -213,6 +237,13 @@ impl Navigator {
             return self.give_up(StopReason::NoGlobalPath);
         }
         let plan_goal = self.local_goal(now_s, odom.pose).unwrap_or(goal);
+        if let Some(l) = self.speed_limit {
+            let r = &self.local.params().robot;
+            let reachable = odom.v.abs() - r.acc_lim_x * self.local.params().trajectory.dt_ref;
+            self.local.set_speed_limit(Some(l.max(reachable)));
+        } else {
+            self.local.set_speed_limit(None);
+        }
         let out = self.plan_local(now_s, odom, plan_goal, obstacles);
         let state = self.state_of(odom);
         if self.escape_hold.is_some_and(|(_, until)| now_s >= until) {
@@ -336,12 +367,20 @@ impl Navigator {
             .ok()
             .and_then(|budget| t0.checked_add(budget));
         let field = self.map.as_ref().map(|m| &m.1);
+        let t = &self.local.params().trajectory;
+        super::route::via_points_along(
+            rest.unwrap_or(&[]),
+            t.global_plan_viapoint_sep,
+            t.max_samples,
+            &mut self.via,
+        );
         let req = Request::new(odom.pose, goal)
             .with_start_vel(odom.v, odom.omega)
             .with_obstacles(obstacles)
             .with_vehicle(self.kinematics, self.footprint.clone())
             .with_initial_path(rest)
             .with_field(field)
+            .with_via_points(&self.via)
             .with_deadline(deadline);
         let timed = run_cycles(self.local.as_mut(), &req, now_s, 1);
         let compute_ms = timed.ms[0];

@@ -128,3 +128,56 @@ pub(crate) fn narrow_passage(
         needed_m: needed,
     })
 }
+
+/// Fills `out` with points along `path` (m) every `sep` (m) of its length, the first `sep` from
+/// its start, none within `sep` of its end (the goal holds the band there), at most `most` of
+/// them (spaced wider on a long path): teb's via-points along the global plan
+/// (global_plan_viapoint_sep). Nothing when `sep` <= 0.
+pub(crate) fn via_points_along(path: &[Vec2], sep: f64, most: usize, out: &mut Vec<Vec2>) {
+    out.clear();
+    if !(sep > 0.0) || path.len() < 2 || most == 0 {
+        return;
+    }
+    let total: f64 = path.windows(2).map(|w| w[0].dist(w[1])).sum();
+    let sep = sep.max(total / most as f64);
+    let mut next = sep;
+    let mut walked = 0.0;
+    for w in path.windows(2) {
+        let len = w[0].dist(w[1]);
+        while next <= walked + len && next <= total - sep {
+            let t = if len > 0.0 { (next - walked) / len } else { 0.0 };
+            out.push(w[0] + (w[1] - w[0]) * t);
+            next += sep;
+        }
+        walked += len;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn via_points_are_spaced_along_the_path_and_capped_in_number() {
+        let path = [Vec2::new(0.0, 0.0), Vec2::new(3.0, 0.0), Vec2::new(3.0, 2.0)];
+        let mut out = Vec::new();
+        via_points_along(&path, 1.0, 100, &mut out);
+        // 5 m long: at 1, 2, 3 (the corner) and 4 m; none within 1 m of the end.
+        let want = [(1.0, 0.0), (2.0, 0.0), (3.0, 0.0), (3.0, 1.0)];
+        assert_eq!(out.len(), want.len(), "{out:?}");
+        for (p, w) in out.iter().zip(want) {
+            assert!(p.dist(Vec2::new(w.0, w.1)) < 1e-12, "{out:?}");
+        }
+        // At most 2: spaced 2.5 m apart, so only the one at 2.5 m is more than a spacing from the end.
+        via_points_along(&path, 1.0, 2, &mut out);
+        assert_eq!(out.len(), 1);
+        assert!(out[0].dist(Vec2::new(2.5, 0.0)) < 1e-12, "{out:?}");
+        // teb's default -0.1 (and 0) takes none; so does a path of one point.
+        via_points_along(&path, -0.1, 100, &mut out);
+        assert!(out.is_empty());
+        via_points_along(&path, 0.0, 100, &mut out);
+        assert!(out.is_empty());
+        via_points_along(&path[..1], 1.0, 100, &mut out);
+        assert!(out.is_empty());
+    }
+}

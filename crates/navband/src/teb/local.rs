@@ -68,6 +68,9 @@ pub trait LocalPlanner: Send {
     fn reset(&mut self);
     /// The validated parameters in force.
     fn params(&self) -> &TebParams;
+    /// Caps max_vel_x and max_vel_x_backwards at `limit` (m/s, finite and positive) from the
+    /// next cycle on, or lifts the cap (None): the configured limits hold again.
+    fn set_speed_limit(&mut self, limit: Option<f64>);
 }
 
 /// Penalty added to the selection cost of an infeasible candidate (s).
@@ -100,6 +103,10 @@ impl LocalPlanner for TebPlanner {
 
     fn params(&self) -> &TebParams {
         TebPlanner::params(self)
+    }
+
+    fn set_speed_limit(&mut self, limit: Option<f64>) {
+        TebPlanner::set_speed_limit(self, limit);
     }
 }
 

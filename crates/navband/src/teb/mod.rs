@@ -34,4 +34,5 @@ pub use params::{
     GoalToleranceParams, HomotopyParams, NavbandParams, ObstacleParams, OptimParams, RecoveryParams, RobotParams,
     TebParams, TrajectoryParams,
 };
+pub(crate) use planner::apply_speed_limit;
 pub use planner::{Infeasibility, Plan, Request, Status, TebPlanner};

@@ -114,6 +114,10 @@ pub struct TrajectoryParams {
     /// each path going on along the rest of the route (teb: the length of the global plan the
     /// local plan takes; navband's band follows the whole route).
     pub max_global_plan_lookahead_dist: f64,
+    /// Spacing of the via-points the band is pulled toward along the global route (m), each with
+    /// weight_viapoint; a value <= 0 takes none (teb's default -0.1). At most max_samples of them:
+    /// on a longer route they are spaced wider.
+    pub global_plan_viapoint_sep: f64,
 }
 
 impl Default for TrajectoryParams {
@@ -126,6 +130,7 @@ impl Default for TrajectoryParams {
             teb_autosize: true,
             feasibility_check_no_poses: 5,
             max_global_plan_lookahead_dist: 3.0,
+            global_plan_viapoint_sep: -0.1,
         }
     }
 }

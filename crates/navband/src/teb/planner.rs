@@ -101,6 +101,18 @@ impl<'a> Request<'a> {
     }
 }
 
+/// Sets `p`'s max_vel_x and max_vel_x_backwards to the `configured` ones (m/s) capped at
+/// `limit` (m/s; a non-finite or non-positive limit counts as 0.001 m/s, the smallest valid
+/// max_vel_x).
+pub(crate) fn apply_speed_limit(p: &mut TebParams, configured: (f64, f64), limit: Option<f64>) {
+    let cap = limit.map_or(
+        f64::INFINITY,
+        |l| if l.is_finite() && l > 0.0 { l.max(1e-3) } else { 1e-3 },
+    );
+    p.robot.max_vel_x = configured.0.min(cap);
+    p.robot.max_vel_x_backwards = configured.1.min(cap);
+}
+
 /// Why a band is not feasible, with the figures.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
@@ -239,6 +251,8 @@ fn dense_warm_clearance(b: &Band, req: &Request, p: &TebParams) -> f64 {
 #[derive(Debug, Default)]
 pub struct TebPlanner {
     params: TebParams,
+    /// The configured max_vel_x and max_vel_x_backwards (m/s), which a speed limit caps.
+    configured_vel: (f64, f64),
     band: Option<Band>,
     /// Whether the last plan was ok (its warm band then gets only the cheap check by poses).
     last_ok: bool,
@@ -252,6 +266,7 @@ impl TebPlanner {
     pub fn new(params: TebParams) -> Result<Self, super::param_file::TebParamError> {
         params.validate("parameters")?;
         Ok(Self {
+            configured_vel: (params.robot.max_vel_x, params.robot.max_vel_x_backwards),
             params,
             band: None,
             last_ok: false,
@@ -263,6 +278,13 @@ impl TebPlanner {
     /// The validated parameters in force.
     pub fn params(&self) -> &TebParams {
         &self.params
+    }
+
+    /// Caps max_vel_x and max_vel_x_backwards at `limit` (m/s; a non-finite or non-positive
+    /// limit is taken as the smallest valid max_vel_x, 0.001 m/s), or lifts the cap (None). The
+    /// warm band is kept: the next cycle re-times it under the new limit.
+    pub fn set_speed_limit(&mut self, limit: Option<f64>) {
+        apply_speed_limit(&mut self.params, self.configured_vel, limit);
     }
 
     /// Forgets the warm-start band.

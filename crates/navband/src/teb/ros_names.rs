@@ -37,7 +37,6 @@ pub const IGNORED: &[&str] = &[
     "global_plan_overwrite_orientation",
     "global_plan_prune_distance",
     "global_plan_via_point_sep",
-    "global_plan_viapoint_sep",
     "h_signature_prescaler",
     "h_signature_threshold",
     "include_costmap_obstacles",
