@@ -39,6 +39,11 @@ pub struct Args {
     /// Local planner: teb (one band) or homotopy (several classes, the cheapest followed).
     #[arg(long, value_enum, default_value = "homotopy")]
     planner: PlannerKind,
+    /// teb's global_plan_viapoint_sep along the lane route (m): via-points every that many metres
+    /// pull the band toward the lane centre (each weight_viapoint 1); 0 or less: none (default).
+    /// docs/commonroad.md has what 1 m does on the shared scenarios.
+    #[arg(long, default_value_t = -0.1, allow_negative_numbers = true)]
+    viapoint_sep: f64,
     /// Print JSON: {"status", "benchmark_id", "goal_reached_step", "min_clearance_m", "plan_ms", "plan_s", "driven_s", "realtime_factor", "solution", ...}.
     #[arg(long)]
     json: bool,
@@ -46,6 +51,7 @@ pub struct Args {
 
 /// Runs the subcommand.
 pub fn run(a: Args) -> Outcome {
+    check_viapoint_sep(a.viapoint_sep)?;
     let sc = commonroad::read(&a.scenario)?;
     if !(a.deadline_ms.is_finite() && a.deadline_ms > 0.0 && a.deadline_ms <= 1e6) {
         anyhow::bail!("--deadline-ms: expected a number in (0, 1e6] ms, got {}", a.deadline_ms);
@@ -53,6 +59,7 @@ pub fn run(a: Args) -> Outcome {
     let v = vehicle::vehicle(a.vehicle).ok_or_else(|| anyhow::anyhow!("--vehicle: 1, 2 or 3"))?;
     let opts = CrOptions {
         deadline_ms: a.deadline_ms,
+        viapoint_sep: a.viapoint_sep,
         planner: match a.planner {
             PlannerKind::Teb => LocalPlannerKind::Teb,
             PlannerKind::Homotopy => LocalPlannerKind::Homotopy,
@@ -103,4 +110,12 @@ pub fn run(a: Args) -> Outcome {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// `--viapoint-sep` must be a finite number of at most 1000 m (0 or less: no via-points).
+pub(crate) fn check_viapoint_sep(m: f64) -> anyhow::Result<()> {
+    if !(m.is_finite() && m <= 1e3) {
+        anyhow::bail!("--viapoint-sep: expected a finite spacing of at most 1000 m (0 or less: none), got {m}");
+    }
+    Ok(())
 }

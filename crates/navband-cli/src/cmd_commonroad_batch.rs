@@ -18,6 +18,10 @@ pub struct Args {
     /// How the others are predicted: recorded, cv or ca (see `navband commonroad --help`).
     #[arg(long, default_value = "recorded", value_parser = CrPrediction::named)]
     prediction: CrPrediction,
+    /// teb's global_plan_viapoint_sep along the lane route (m): via-points every that many metres
+    /// pull the band toward the lane centre (each weight_viapoint 1); 0 or less: none (default).
+    #[arg(long, default_value_t = -0.1, allow_negative_numbers = true)]
+    viapoint_sep: f64,
     /// Files driven at once (0: one per core).
     #[arg(long, default_value_t = 0)]
     jobs: usize,
@@ -38,7 +42,12 @@ pub fn run(a: Args) -> Outcome {
     navband::sim::batch::check_threads(a.jobs)?;
     let v = vehicle::vehicle(a.vehicle).ok_or_else(|| anyhow::anyhow!("--vehicle: 1, 2 or 3"))?;
     let bar = crate::cli_progress::bar(files.len() as u64, "{bar:40} {pos}/{len} scenarios, {elapsed} elapsed");
-    let rows = run_batch(&a.out, &files, &CrOptions::new(v, a.prediction), a.jobs, &|| bar.inc(1))?;
+    crate::cmd_commonroad::check_viapoint_sep(a.viapoint_sep)?;
+    let opts = CrOptions {
+        viapoint_sep: a.viapoint_sep,
+        ..CrOptions::new(v, a.prediction)
+    };
+    let rows = run_batch(&a.out, &files, &opts, a.jobs, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let solved = rows.iter().filter(|r| r.status == "solved").count();
     if a.json {

@@ -383,7 +383,7 @@ fn prediction_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
 fn commonroad_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
     use navband::report::commonroad_report::{scenario_files, write_report};
     outln!();
-    outln!("CommonRoad traffic, vehicle 2 (BMW_320i), KS model; solutions written only where every planning problem was solved (the official checker judges them in the tests; `navband commonroad` for one file)");
+    outln!("CommonRoad traffic, vehicle 2 (BMW_320i), KS model; solutions written only where every planning problem was solved (the official checker judges them in the tests; `navband commonroad` for one file); recorded+via: with via-points every metre along the lane route (`--viapoint-sep 1`, not the default; docs/commonroad.md)");
     let Some(files) = scenario_files(std::path::Path::new("../shared/data/commonroad")) else {
         outln!("skipped: ../shared/data/commonroad not found");
         return Ok(Vec::new());
@@ -401,7 +401,11 @@ fn commonroad_section(out: &std::path::Path) -> anyhow::Result<Vec<Entry>> {
     );
     let mut entries = Vec::new();
     for r in &rows {
-        let pred = r.prediction.name();
+        let pred = if r.viapoint_sep > 0.0 {
+            format!("{}+via", r.prediction.name())
+        } else {
+            r.prediction.name().to_string()
+        };
         let clear = r
             .summary
             .min_clearance_m

@@ -78,6 +78,12 @@ fn absurd_flags_are_refused_or_bounded() {
     let sc = scenario("paper-static.toml");
     let sc = sc.to_str().unwrap();
     refused(&navband(&["optimize", sc, "--cycles", "99999999999"]), "--cycles");
+    for bad in ["nan", "inf", "1e9"] {
+        refused(
+            &navband(&["commonroad", "no-such.xml", "--viapoint-sep", bad]),
+            "--viapoint-sep",
+        );
+    }
     let d = tmp("flags");
     let out = d.join("b");
     let out = out.to_str().unwrap();

@@ -2,7 +2,7 @@
 //! files), the solution writer and the KS model judged by the official checker
 //! (commonroad-drivability-checker 2025.4.0 in the CI venv `.venv-commonroad`): the reference solutions accepted
 //! (the harness can say yes), navband's closed-loop solutions of the six scenarios it solves
-//! accepted and, where a reference solution exists, costing no more than it under the
+//! by default, and of ZAM_Tjunction with via-points along the lane route, accepted and, where a reference solution exists, costing no more than it under the
 //! scenario's cost function, and one of them with a state moved rejected (the harness can say no).
 
 use navband::scenario::commonroad::{self, vehicle, Role};
@@ -89,15 +89,21 @@ fn the_official_checker_accepts_references_navbands_solutions_and_rejects_a_move
         ("ZAM_Over-1_1", CrPrediction::Recorded),
         ("DEU_A9-3_1_T-1", CrPrediction::ConstantVelocity),
         ("DEU_A9-3_1_T-1", CrPrediction::ConstantAcceleration),
+        // With via-points along the lane route every metre (`--viapoint-sep 1`), not the default.
+        ("ZAM_Tjunction-1_18_T-1", CrPrediction::Recorded),
+        ("ZAM_Tjunction-1_18_T-1", CrPrediction::ConstantVelocity),
     ] {
         let path = dir.join(format!("{name}.xml"));
         let sc = commonroad::read(&path).unwrap();
         // A deadline that cannot bind: the same run on any machine.
-        let opts = CrOptions::new(vehicle::vehicle(2).unwrap(), prediction);
+        let mut opts = CrOptions::new(vehicle::vehicle(2).unwrap(), prediction);
+        if name.starts_with("ZAM_Tjunction") {
+            opts.viapoint_sep = 1.0;
+        }
         let (summary, xml) = solve(&sc, &opts);
         assert!(summary.solved, "{name}: {:?}", summary.problems[0].status);
         assert_eq!(summary.status, "solved");
-        let out = tmp.join(format!("{name}-{}.xml", prediction.name()));
+        let out = tmp.join(format!("{name}-{}-{}.xml", prediction.name(), opts.viapoint_sep));
         std::fs::write(&out, xml.unwrap()).unwrap();
         let v = check(&py, &path, &out);
         assert_eq!(v["valid"], true, "{name}: {v}");

@@ -368,12 +368,14 @@ impl Navigator {
             .and_then(|budget| t0.checked_add(budget));
         let field = self.map.as_ref().map(|m| &m.1);
         let t = &self.local.params().trajectory;
-        super::route::via_points_along(
-            rest.unwrap_or(&[]),
-            t.global_plan_viapoint_sep,
-            t.max_samples,
-            &mut self.via,
-        );
+        // No closer than the band's poses at the robot's speed (about dt_ref apart in time): each
+        // via-point then has a pose of its own, instead of several pulling one pose along the
+        // route against the time-optimal spacing (a car at 20 m/s slowed to miss its goal window).
+        let sep = match t.global_plan_viapoint_sep {
+            s if s > 0.0 => s.max(odom.v.abs() * t.dt_ref),
+            off => off,
+        };
+        super::route::via_points_along(rest.unwrap_or(&[]), sep, t.max_samples, &mut self.via);
         let req = Request::new(odom.pose, goal)
             .with_start_vel(odom.v, odom.omega)
             .with_obstacles(obstacles)

@@ -27,6 +27,8 @@ pub struct CommonRoadRow {
     pub scenario: String,
     /// The prediction.
     pub prediction: CrPrediction,
+    /// The via-point spacing along the lane route (m; <= 0: none, the default).
+    pub viapoint_sep: f64,
     /// The solution file, relative to the report folder, when written.
     pub solution: Option<String>,
     /// The figure of the drive, relative to the report folder.
@@ -61,7 +63,11 @@ fn drive_into(
     stem: &str,
     opts: &CrOptions,
 ) -> Result<CommonRoadRow, CommonRoadReportError> {
-    let tag = opts.prediction.name();
+    let tag = if opts.viapoint_sep > 0.0 {
+        format!("{}-via{}m", opts.prediction.name(), opts.viapoint_sep)
+    } else {
+        opts.prediction.name().to_string()
+    };
     let (summary, xml) = solve(sc, opts);
     let solution = match xml {
         Some(x) => {
@@ -86,6 +92,7 @@ fn drive_into(
     Ok(CommonRoadRow {
         scenario: stem.to_string(),
         prediction: opts.prediction,
+        viapoint_sep: opts.viapoint_sep,
         solution,
         figure,
         replay,
@@ -99,8 +106,9 @@ fn stem_of(f: &Path) -> String {
         .map_or_else(|| "scenario".to_string(), |s| s.to_string_lossy().to_string())
 }
 
-/// Drives every file of `files` with every prediction and writes the solutions, figures and
-/// summary.json into `out`.
+/// Drives every file of `files` with every prediction, and with the recorded one again with
+/// via-points every metre along the lane route (`--viapoint-sep 1`), and writes the solutions,
+/// figures and summary.json into `out`.
 pub fn write_report(out: &Path, files: &[PathBuf]) -> Result<Vec<CommonRoadRow>, CommonRoadReportError> {
     crate::fsio::create_dir(out)?;
     let mut rows = Vec::new();
@@ -115,6 +123,11 @@ pub fn write_report(out: &Path, files: &[PathBuf]) -> Result<Vec<CommonRoadRow>,
                 &CrOptions::new(vehicle::VEHICLES[1], prediction),
             )?);
         }
+        let via = CrOptions {
+            viapoint_sep: 1.0,
+            ..CrOptions::new(vehicle::VEHICLES[1], CrPrediction::Recorded)
+        };
+        rows.push(drive_into(out, &sc, &stem, &via)?);
     }
     crate::fsio::write_json(&out.join("summary.json"), &rows)?;
     Ok(rows)

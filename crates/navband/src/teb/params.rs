@@ -115,8 +115,9 @@ pub struct TrajectoryParams {
     /// local plan takes; navband's band follows the whole route).
     pub max_global_plan_lookahead_dist: f64,
     /// Spacing of the via-points the band is pulled toward along the global route (m), each with
-    /// weight_viapoint; a value <= 0 takes none (teb's default -0.1). At most max_samples of them:
-    /// on a longer route they are spaced wider.
+    /// weight_viapoint; a value <= 0 takes none (teb's default -0.1). Spaced at least the band's
+    /// pose spacing at the robot's speed (|v| · dt_ref) and at most max_samples of them (wider on
+    /// a longer route).
     pub global_plan_viapoint_sep: f64,
 }
 

@@ -85,6 +85,9 @@ pub struct CrOptions {
     pub deadline_ms: f64,
     /// The local planner: the single band or the homotopy classes.
     pub planner: LocalPlannerKind,
+    /// teb's global_plan_viapoint_sep along the lane route (m; <= 0: no via-points, the
+    /// default). docs/commonroad.md has what 1 m does.
+    pub viapoint_sep: f64,
 }
 
 impl CrOptions {
@@ -97,6 +100,7 @@ impl CrOptions {
             resolution: 0.2,
             deadline_ms: 1e5,
             planner: LocalPlannerKind::Homotopy,
+            viapoint_sep: -0.1,
         }
     }
 }
@@ -369,6 +373,7 @@ fn navigator_for(sc: &CrScenario, pp: &PlanningProblem, o: &CrOptions, d: &Drive
         ..NavParams::default()
     };
     let mut tp = car_params(&v, top);
+    tp.trajectory.global_plan_viapoint_sep = o.viapoint_sep;
     // A car's turn rate ω = v tan(δ) / l can change as fast as its steering allows: at the start
     // speed, v δ̇_max / l (rad/s²), above the 2 rad/s² of a slow car (passing a block at 20 m/s
     // needs 2.1).
