@@ -56,6 +56,13 @@ class Header(IdlStruct, typename=ros("std_msgs", "Header")):
 
 
 @dataclass
+class SpeedLimit(IdlStruct, typename=ros("nav2_msgs", "SpeedLimit")):
+    header: Header = field(default_factory=Header)
+    percentage: bool = False
+    speed_limit: float64 = 0.0
+
+
+@dataclass
 class StringMsg(IdlStruct, typename=ros("std_msgs", "String")):
     data: str = ""
 
@@ -275,6 +282,7 @@ def hostile(args, dp, reliable, latched):
     w_odom = DataWriter(dp, Topic(dp, "rt/odom", Odometry), qos=reliable)
     w_obst = DataWriter(dp, Topic(dp, "rt/obstacles", ObstacleArrayMsg), qos=reliable)
     w_goal = DataWriter(dp, Topic(dp, "rt/goal_pose", PoseStamped), qos=reliable)
+    w_speed = DataWriter(dp, Topic(dp, "rt/speed_limit", SpeedLimit), qos=reliable)
     r_status = DataReader(dp, Topic(dp, "rt/navband/status", StringMsg), qos=reliable)
     r_cmd = DataReader(dp, Topic(dp, "rt/cmd_vel", TwistStamped), qos=reliable)
     dp_short = DomainParticipant(args.domain)
@@ -301,6 +309,10 @@ def hostile(args, dp, reliable, latched):
     steps["map_short_data"] = latest()
     w_map.write(free_map([[0, 0], [4, 4]]))
     steps["map_good"] = latest()
+    w_speed.write(SpeedLimit(percentage=True, speed_limit=150.0))
+    steps["speed_limit_bad"] = latest()
+    w_speed.write(SpeedLimit(percentage=False, speed_limit=0.1))
+    steps["speed_limit_good"] = latest()
 
     def odom(x, frame="odom"):
         return Odometry(header=Header(stamp=stamp(time.time()), frame_id=frame), child_frame_id="base_link",

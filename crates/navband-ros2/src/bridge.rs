@@ -77,6 +77,8 @@ pub struct Status {
     pub last_rejection: Option<Rejection>,
     /// Samples that did not decode as their topic's type, so far.
     pub undecodable: u64,
+    /// The speed limit in force from speed_limit_topic (m/s).
+    pub speed_limit_mps: Option<f64>,
 }
 
 /// What one control cycle publishes.
@@ -122,6 +124,8 @@ pub struct Bridge {
     published_route: Option<Vec<Vec2>>,
     last_rejection: Option<Rejection>,
     undecodable: u64,
+    /// The speed limit in force (m/s), from speed_limit_topic.
+    speed_limit: Option<f64>,
 }
 
 impl Bridge {
@@ -150,6 +154,7 @@ impl Bridge {
             published_route: None,
             last_rejection: None,
             undecodable: 0,
+            speed_limit: None,
             cfg,
         };
         if b.cfg.node.map_topic.is_empty() {
@@ -170,13 +175,43 @@ impl Bridge {
 
     fn navigator(&self, map: Option<Costmap>) -> Result<Navigator, navband::nav::NavError> {
         let c = &self.cfg;
-        Navigator::new(
+        let mut nav = Navigator::new(
             c.teb.clone(),
             c.node.navigator.clone(),
             c.teb.kinematics(),
             c.footprint.clone(),
             map,
-        )
+        )?;
+        nav.set_speed_limit(self.speed_limit)?;
+        Ok(nav)
+    }
+
+    /// A speed limit (Nav2's): in percent of max_vel_x or in m/s, 0 lifting it; it caps the
+    /// band from the next cycle and holds across new maps. Refused with the reason unless finite,
+    /// a percentage in 0-100 or at least 0.001 m/s.
+    pub fn on_speed_limit(&mut self, m: &msg::SpeedLimit, now_s: f64) {
+        let topic = self.cfg.node.speed_limit_topic.clone();
+        let (v, pct) = (m.speed_limit, m.percentage);
+        let limit = if v == 0.0 {
+            None
+        } else if pct && v.is_finite() && v > 0.0 && v <= 100.0 {
+            Some(self.cfg.teb.robot.max_vel_x * v / 100.0)
+        } else if !pct && v.is_finite() && v >= 1e-3 {
+            Some(v)
+        } else {
+            let want = if pct {
+                "a percentage in (0, 100], or 0 for none"
+            } else {
+                "a speed of at least 0.001 m/s, or 0 for none"
+            };
+            return self.reject(&topic, format!("speed_limit: expected {want}, found {v}"), now_s);
+        };
+        if let Some(nav) = self.nav.as_mut() {
+            if let Err(e) = nav.set_speed_limit(limit) {
+                return self.reject(&topic, e.to_string(), now_s);
+            }
+        }
+        self.speed_limit = limit;
     }
 
     fn reject(&mut self, topic: &str, reason: String, now_s: f64) {
@@ -377,6 +412,7 @@ impl Bridge {
             cycles: nav.map_or(0, |n| n.stats().cycles),
             last_rejection: self.last_rejection.clone(),
             undecodable: self.undecodable,
+            speed_limit_mps: self.speed_limit,
         });
         out
     }
@@ -522,6 +558,51 @@ mod tests {
             }
         }
         assert!(moved);
+    }
+
+    #[test]
+    fn a_speed_limit_caps_the_commands_holds_across_a_new_map_and_bad_ones_are_refused() {
+        let mut b = bridge();
+        let limit = |percentage: bool, speed_limit: f64| msg::SpeedLimit {
+            percentage,
+            speed_limit,
+            ..msg::SpeedLimit::default()
+        };
+        // Given before the map: held until the navigator exists.
+        b.on_speed_limit(&limit(true, 20.0), 0.0);
+        b.on_map(&free_map(), 0.0);
+        b.on_goal(&goal(3.0, 0.0), 0.0);
+        let cap = b.config().teb.robot.max_vel_x * 20.0 / 100.0;
+        let drive = |b: &mut Bridge, from: usize| {
+            let mut top = 0.0f64;
+            for k in from..from + 10 {
+                b.on_odom(&odom_at(-3.0, 0.0), k as f64 * 0.1);
+                top = top.max(b.control(k as f64 * 0.1).cmd.0);
+            }
+            top
+        };
+        let top = drive(&mut b, 1);
+        assert!(top > 0.0 && top <= cap + 1e-9, "{top} against {cap}");
+        assert_eq!(b.control(1.1).status.unwrap().speed_limit_mps, Some(cap));
+        // A new map makes a new navigator: the limit holds.
+        let mut other = free_map();
+        other.data[0] = 100;
+        b.on_map(&other, 1.2);
+        assert_eq!(b.nav.as_ref().map(|n| n.stats().cycles), Some(0));
+        b.on_goal(&goal(3.0, 0.0), 1.2);
+        let top = drive(&mut b, 13);
+        assert!(top > 0.0 && top <= cap + 1e-9, "{top} against {cap}");
+        for (pct, v) in [(true, 150.0), (true, -5.0), (false, f64::NAN), (false, 1e-5)] {
+            b.on_speed_limit(&limit(pct, v), 3.0);
+            let r = b.control(3.0).status.unwrap().last_rejection.unwrap();
+            assert!(r.topic == "/speed_limit" && r.reason.contains("speed_limit"), "{r:?}");
+        }
+        assert_eq!(b.control(3.0).status.unwrap().speed_limit_mps, Some(cap));
+        // 0 lifts it (Nav2's no-limit), and an absolute limit is taken as m/s.
+        b.on_speed_limit(&limit(false, 0.0), 3.0);
+        assert_eq!(b.control(3.0).status.unwrap().speed_limit_mps, None);
+        b.on_speed_limit(&limit(false, 0.05), 3.0);
+        assert_eq!(b.control(3.0).status.unwrap().speed_limit_mps, Some(0.05));
     }
 
     #[test]

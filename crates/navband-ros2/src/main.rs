@@ -9,7 +9,7 @@ use navband_ros2::params::Config;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// navband as a ROS 2 node: subscribes /map, /odom, /goal_pose and obstacles (/obstacles, /scan
+/// navband as a ROS 2 node: subscribes /map, /odom, /goal_pose, /speed_limit and obstacles (/obstacles, /scan
 /// or a local costmap); publishes /cmd_vel, /plan, /local_plan, /navband/candidates,
 /// /navband/predicted_obstacles and /navband/status.
 #[derive(Parser, Debug)]

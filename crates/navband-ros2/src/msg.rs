@@ -175,6 +175,18 @@ pub struct PoseStamped {
 }
 ros_message!(PoseStamped, "geometry_msgs", "PoseStamped");
 
+/// nav2_msgs/SpeedLimit: a speed limit in percent of the robot's top speed or in m/s; 0 lifts it.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct SpeedLimit {
+    /// Stamp and frame.
+    pub header: Header,
+    /// Whether `speed_limit` is a percentage of the top speed (else m/s).
+    pub percentage: bool,
+    /// The limit: percent or m/s; 0.0 means no limit.
+    pub speed_limit: f64,
+}
+ros_message!(SpeedLimit, "nav2_msgs", "SpeedLimit");
+
 /// geometry_msgs/Twist: linear (m/s) and angular (rad/s) velocity.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Twist {

@@ -216,6 +216,10 @@ pub fn run(mut bridge: Bridge, opts: &WireOptions) -> Result<(), WireError> {
     let p = bridge.config().node.clone();
     let mut odom = w.subscribe::<msg::Odometry>("odom_topic", &p.odom_topic, &sensor_qos())?;
     let mut goal = w.subscribe::<msg::PoseStamped>("goal_topic", &p.goal_topic, &reliable_qos())?;
+    let mut speed_limit = match p.speed_limit_topic.is_empty() {
+        true => None,
+        false => Some(w.subscribe::<msg::SpeedLimit>("speed_limit_topic", &p.speed_limit_topic, &reliable_qos())?),
+    };
     let mut map = match p.map_topic.is_empty() {
         true => None,
         false => Some(w.subscribe::<msg::OccupancyGrid>("map_topic", &p.map_topic, &latched_qos())?),
@@ -271,6 +275,9 @@ pub fn run(mut bridge: Bridge, opts: &WireOptions) -> Result<(), WireError> {
     if let Some(s) = costmap.as_mut() {
         reg.register(s, Token(5), Interest::READABLE).map_err(dds)?;
     }
+    if let Some(s) = speed_limit.as_mut() {
+        reg.register(s, Token(6), Interest::READABLE).map_err(dds)?;
+    }
     let mut events = Events::with_capacity(16);
     let period = 1.0 / p.controller_frequency;
     let t0 = Instant::now();
@@ -293,6 +300,9 @@ pub fn run(mut bridge: Bridge, opts: &WireOptions) -> Result<(), WireError> {
             drain(s, b, |m| bridge.on_map(&m, t));
         }
         drain(&goal, b, |m| bridge.on_goal(&m, t));
+        if let Some(s) = &speed_limit {
+            drain(s, b, |m| bridge.on_speed_limit(&m, t));
+        }
         if let Some(s) = &obstacles {
             drain(s, b, |m| bridge.on_obstacles(&m, t));
         }

@@ -42,6 +42,9 @@ pub struct NodeParams {
     pub map_topic: String,
     /// Goals (geometry_msgs/PoseStamped), as rviz's "2D Goal Pose" sends them.
     pub goal_topic: String,
+    /// Speed limits in (nav2_msgs/SpeedLimit, as Nav2's speed filter publishes them; Nav2's
+    /// name); empty: none.
+    pub speed_limit_topic: String,
     /// Velocity commands out.
     pub cmd_vel_topic: String,
     /// Publish geometry_msgs/TwistStamped rather than Twist on cmd_vel_topic (Nav2's name).
@@ -93,6 +96,7 @@ impl Default for NodeParams {
             odom_topic: "/odom".into(),
             map_topic: "/map".into(),
             goal_topic: "/goal_pose".into(),
+            speed_limit_topic: "/speed_limit".into(),
             cmd_vel_topic: "/cmd_vel".into(),
             enable_stamped_cmd_vel: false,
             obstacle_source: ObstacleSource::Obstacles,
@@ -380,6 +384,7 @@ impl NodeParams {
             ("odom_topic", &self.odom_topic),
             ("map_topic", &self.map_topic),
             ("goal_topic", &self.goal_topic),
+            ("speed_limit_topic", &self.speed_limit_topic),
             ("cmd_vel_topic", &self.cmd_vel_topic),
             ("obstacles_topic", &self.obstacles_topic),
             ("scan_topic", &self.scan_topic),
@@ -391,7 +396,7 @@ impl NodeParams {
             ("status_topic", &self.status_topic),
         ] {
             // The map and the local costmap may be switched off with an empty name.
-            let optional = matches!(key, "map_topic" | "costmap_topic") && topic.is_empty();
+            let optional = matches!(key, "map_topic" | "costmap_topic" | "speed_limit_topic") && topic.is_empty();
             if !optional && crate::node::topic_name(topic).is_none() {
                 return Err((
                     key,

@@ -124,6 +124,13 @@ fn hostile_input_is_refused_with_reasons_and_the_robot_held_still() {
         "{r}"
     );
     assert_eq!(s["map_good"]["state"]["kind"], "waiting_for_odometry", "{r}");
+    // Nav2's speed limit: 150% refused by name, 0.1 m/s taken.
+    assert!(
+        reason("speed_limit_bad").contains("speed_limit: expected a percentage"),
+        "{r}"
+    );
+    assert!(s["speed_limit_bad"]["speed_limit_mps"].is_null(), "{r}");
+    assert_eq!(s["speed_limit_good"]["speed_limit_mps"], 0.1, "{r}");
     assert!(reason("odom_nan").contains("pose.pose.position.x"), "{r}");
     assert!(reason("odom_unknown_frame").contains("camera"), "{r}");
     assert!(s["odom_truncated"]["undecodable"].as_u64() >= Some(1), "{r}");

@@ -232,6 +232,9 @@ fn gray_alpha(img: &image::DynamicImage) -> GrayImage {
     let (gray, alpha): (Vec<f64>, Vec<f64>) = match img {
         D::ImageLuma8(b) => {
             let l = table(luma(), 0);
+            // The float path averages r = g = b = l as (l + l + l) / 3, which is not always l
+            // itself; 3 l rounds as l + l + l does (l + l is exact), so 3 l / 3 is that average
+            // bit for bit.
             (
                 b.pixels().map(|p| 3.0 * l[p.0[0] as usize] / 3.0).collect(),
                 vec![1.0; n],
