@@ -14,7 +14,9 @@ use std::sync::Mutex;
 /// Multi-object tracker (per-axis constant-acceleration Kalman filters, Mahalanobis gating,
 /// Hungarian assignment, M-of-N birth, K-miss death). Keyword arguments: sigma_a (m/s²),
 /// measurement_std (m), gate, birth_hits, birth_window, death_misses, moving_significance,
-/// min_moving_speed (m/s), classifier_sigma_a, initial_velocity_std, initial_acceleration_std.
+/// min_moving_speed (m/s), classifier_sigma_a, initial_velocity_std, initial_acceleration_std,
+/// prediction, prediction_margin_sigmas, imm (a dict: quiet_sigma_a, manoeuvre_sigma_a (m/s²),
+/// quiet_sojourn_s, manoeuvre_sojourn_s (s): the IMM velocity a constant-velocity prediction uses).
 #[pyclass(module = "navband", frozen)]
 pub struct Tracker {
     state: Mutex<(lib::Tracker, Option<f64>)>,

@@ -5,6 +5,7 @@
 use navband::geom::Vec2;
 use navband::map::{Costmap, GridInfo};
 use navband::obstacle::extract::ExtractParams;
+use navband::obstacle::MotionPrediction;
 use navband::sim::sensor::{CentroidSensor, CostmapSensor};
 use navband::track::perception::{CostmapPerception, PerceivedShape};
 use navband::track::{Assignment, Detection, Tracker, TrackerParams};
@@ -151,6 +152,58 @@ fn static_obstacles_are_static_and_predictions_extrapolate() {
     // 2 s ahead the prediction is near the truth (x = -2 + 0.5 * (9.9 + 2)).
     let want = Vec2::new(-2.0 + 0.5 * 11.9, 4.0);
     assert!(mover.position_at(2.0).dist(want) < 0.4, "{:?}", mover.position_at(2.0));
+}
+
+/// RMS error (m) of the prediction 2 s ahead of a walker seen with 0.05 m noise at 10 Hz,
+/// under `prediction`, over seeds 1-20: (steady walking at 0.5 m/s, 4-9 s; the 2 s after a
+/// right-angle turn at 10 s, predictions made at 10-12 s).
+fn two_second_error(prediction: MotionPrediction) -> (f64, f64) {
+    let dt = 0.1;
+    let pos = |t: f64| {
+        if t <= 10.0 {
+            Vec2::new(0.5 * t, 0.0)
+        } else {
+            Vec2::new(5.0, 0.5 * (t - 10.0))
+        }
+    };
+    let mut acc = [(0.0, 0usize); 2];
+    for seed in 1..=20 {
+        let mut sensor = CentroidSensor::new(0.05, 0.0, seed);
+        let params = TrackerParams {
+            prediction,
+            ..TrackerParams::default()
+        };
+        let mut tracker = Tracker::new(params.clone());
+        for step in 0..=120 {
+            let t = step as f64 * dt;
+            tracker.update(dt, &sensor.scan(&[(pos(t), 0.3)]));
+            let phase = if (4.0..9.0).contains(&t) {
+                0
+            } else if t > 10.0 && t <= 12.0 {
+                1
+            } else {
+                continue;
+            };
+            let track = tracker.confirmed().next().expect("one walker, one track");
+            assert!(track.moving, "seed {seed}, t {t}: still");
+            let e = track.prediction(&params).at(2.0).dist(pos(t + 2.0));
+            acc[phase].0 += e * e;
+            acc[phase].1 += 1;
+        }
+    }
+    let rms = |a: (f64, usize)| (a.0 / a.1 as f64).sqrt();
+    (rms(acc[0]), rms(acc[1]))
+}
+
+#[test]
+fn the_imm_velocity_predicts_a_steady_walker_better_than_the_ca_filters_and_follows_a_turn() {
+    let imm = two_second_error(MotionPrediction::ConstantVelocity);
+    let ca = two_second_error(MotionPrediction::CaVelocity);
+    eprintln!("2 s-ahead RMS error (m), steady / after a turn: IMM {imm:?}, CA velocity {ca:?}");
+    // Steady walking: the CA filter's velocity swings the prediction about; the IMM's does not.
+    assert!(imm.0 < 0.7 * ca.0, "steady: IMM {imm:?}, CA velocity {ca:?}");
+    // After a turn the IMM switches to its manoeuvring model and is not much behind.
+    assert!(imm.1 < 1.3 * ca.1, "after the turn: IMM {imm:?}, CA velocity {ca:?}");
 }
 
 #[test]

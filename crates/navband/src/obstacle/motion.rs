@@ -162,9 +162,14 @@ fn reach(lambda: f64, t: f64) -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum MotionPrediction {
-    /// Constant velocity from the CA filter's velocity.
+    /// Constant velocity from the tracker's IMM velocity estimate (a quiet and a manoeuvring
+    /// constant-velocity model, `track::imm`): the CA filter's velocity is too noisy to
+    /// extrapolate seconds ahead (docs/tracking.md).
     #[default]
     ConstantVelocity,
+    /// Constant velocity from the CA filter's velocity (what `constant_velocity` was until
+    /// 2026-12-22).
+    CaVelocity,
     /// Constant acceleration from the CA filter (the paper's model).
     ConstantAcceleration,
     /// Frozen where it is now (what teb_local_planner does with costmap obstacles).
@@ -177,8 +182,9 @@ pub enum MotionPrediction {
 
 impl MotionPrediction {
     /// Every kind with its name in files and on the command line.
-    pub const ALL: [(&'static str, MotionPrediction); 4] = [
+    pub const ALL: [(&'static str, MotionPrediction); 5] = [
         ("constant_velocity", MotionPrediction::ConstantVelocity),
+        ("ca_velocity", MotionPrediction::CaVelocity),
         ("constant_acceleration", MotionPrediction::ConstantAcceleration),
         ("frozen", MotionPrediction::Frozen),
         ("acv", MotionPrediction::Acv),

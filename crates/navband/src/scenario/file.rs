@@ -165,7 +165,8 @@ pub struct SimSpec {
     pub seed: u64,
     /// Global re-planning rate (Hz) when the scenario has a map (0: once at the start).
     pub global_rate: f64,
-    /// How the tracker of the centroid perception predicts moving obstacles: constant_velocity,
+    /// How the tracker of the centroid perception predicts moving obstacles: constant_velocity
+    /// (the IMM velocity of its quiet and manoeuvring models), ca_velocity (the CA filter's),
     /// constant_acceleration, frozen or acv (docs/prediction.md).
     pub prediction: crate::obstacle::MotionPrediction,
     /// The optimiser keeps this many standard deviations of a tracked obstacle's predicted

@@ -3,6 +3,7 @@
 //! (extraction + tracking), and predictors of people's motion from their observed track. The simulated sensors live in `sim`, the filter experiments in `eval`.
 
 mod assign;
+pub mod imm;
 pub mod kalman;
 pub mod perception;
 pub mod predict;
@@ -10,5 +11,6 @@ pub mod scan;
 mod tracker;
 
 pub use assign::Assignment;
+pub use imm::{Imm, ImmParams};
 pub use kalman::{AxisFilter, CaFilter, CvFilter, Formulation, Rejection};
 pub use tracker::{Detection, Track, Tracker, TrackerParams, HISTORY};

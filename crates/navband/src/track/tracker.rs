@@ -11,12 +11,16 @@
 //! track is moving when the velocity of a smoother constant-velocity filter run beside the CA
 //! state is significant (vᵀ P_v⁻¹ v above `moving_significance`) and faster than
 //! `min_moving_speed`: the CA velocity alone is too noisy to tell a still obstacle from a slow one.
+//! A constant-velocity prediction extrapolates a third estimate, an IMM of a quiet and a
+//! manoeuvring constant-velocity model ([`super::imm`]): smooth while the obstacle keeps its
+//! course, quick after it turns.
 //!
 //! Each track also keeps its last [`HISTORY`] positions sampled every `history_period_s` (the
 //! detection when hit, else the estimate): the history the `acv` predictor of people
 //! ([`MotionPrediction::Acv`], `track::predict`) works on.
 
 use super::assign::Assignment;
+use super::imm::{Imm, ImmParams};
 use super::kalman::{CaFilter, CvFilter, Formulation};
 use super::predict::{acv_estimate, AcvParams};
 use crate::geom::Vec2;
@@ -72,6 +76,8 @@ pub struct TrackerParams {
     pub prediction: MotionPrediction,
     /// Settings of the `acv` prediction.
     pub acv: AcvParams,
+    /// Settings of the IMM velocity estimate a `constant_velocity` prediction extrapolates.
+    pub imm: ImmParams,
     /// Time between two samples of a track's history (s).
     pub history_period_s: f64,
 }
@@ -94,6 +100,7 @@ impl Default for TrackerParams {
             prediction_margin_max_m: 0.5,
             prediction: MotionPrediction::ConstantVelocity,
             acv: AcvParams::default(),
+            imm: ImmParams::default(),
             history_period_s: 0.4,
         }
     }
@@ -109,6 +116,8 @@ pub struct Track {
     /// Constant-velocity filters that decide moving or static.
     cx: CvFilter,
     cy: CvFilter,
+    /// The IMM velocity estimate (quiet and manoeuvring constant-velocity models).
+    imm: Imm,
     /// Whether the track has reached its hit quota.
     pub confirmed: bool,
     /// Bit k set: hit k updates ago.
@@ -161,19 +170,13 @@ impl Track {
             }
         }
     }
-    /// The track as the planners are given it: a circle of its radius, predicted at constant
-    /// velocity when moving (its noisy acceleration, extrapolated over a 20 s band, would move it
-    /// metres off), fixed otherwise.
+    /// The track as the planners are given it, without an uncertainty margin: a circle of its
+    /// radius, predicted at the IMM velocity when moving (its noisy
+    /// acceleration, extrapolated over a 20 s band, would move it metres off), fixed otherwise.
     pub fn predicted_obstacle(&self) -> PredictedObstacle {
         let shape = Shape::Circle { radius: self.radius };
         if self.moving {
-            PredictedObstacle::moving(
-                shape,
-                ObstacleMotion::ConstantVelocity {
-                    position: self.position(),
-                    velocity: self.velocity(),
-                },
-            )
+            PredictedObstacle::moving(shape, self.cv_motion())
         } else {
             PredictedObstacle::fixed(shape, self.position())
         }
@@ -185,31 +188,34 @@ impl Track {
 
     /// The track as the planners are given it under `p.prediction`: a circle of its radius,
     /// fixed when not moving (or frozen), else predicted by the chosen model; with the
-    /// uncertainty of its predicted position when `p.prediction_margin_sigmas` > 0.
+    /// uncertainty of its predicted position when `p.prediction_margin_sigmas` > 0 (the
+    /// covariance of the filter whose velocity the prediction uses).
     pub fn prediction(&self, p: &TrackerParams) -> PredictedObstacle {
         let shape = Shape::Circle { radius: self.radius };
         if !self.moving || p.prediction == MotionPrediction::Frozen {
             return PredictedObstacle::fixed(shape, self.position());
         }
         let (px, py) = self.covariance();
-        let axis = |m: &Matrix3<f64>| (m[(0, 0)], m[(0, 1)], m[(1, 1)]);
-        let mut axes = [axis(&px), axis(&py)];
-        let motion = match p.prediction {
-            MotionPrediction::ConstantAcceleration => self.motion(),
+        let ca = |m: &Matrix3<f64>| (m[(0, 0)], m[(0, 1)], m[(1, 1)]);
+        let cv = |m: &Matrix2<f64>| (m[(0, 0)], m[(0, 1)], m[(1, 1)]);
+        let smooth = [cv(&self.imm.axis(0).1), cv(&self.imm.axis(1).1)];
+        let (motion, axes) = match p.prediction {
+            MotionPrediction::ConstantAcceleration => (self.motion(), [ca(&px), ca(&py)]),
+            MotionPrediction::CaVelocity => (self.ca_velocity_motion(), [ca(&px), ca(&py)]),
             MotionPrediction::Acv if self.history_len >= 3 && p.history_period_s > 0.0 => {
                 match acv_estimate(&p.acv, self.history(), p.history_period_s) {
-                    Some(e) => {
-                        axes = [(e.position_var, 0.0, e.velocity_var); 2];
+                    Some(e) => (
                         ObstacleMotion::DiffusingHeading {
                             position: self.position(),
                             velocity: e.velocity,
                             diffusion: e.diffusion,
-                        }
-                    }
-                    None => self.cv_motion(),
+                        },
+                        [(e.position_var, 0.0, e.velocity_var); 2],
+                    ),
+                    None => (self.cv_motion(), smooth),
                 }
             }
-            _ => self.cv_motion(),
+            _ => (self.cv_motion(), smooth),
         };
         let o = PredictedObstacle::moving(shape, motion);
         if p.prediction_margin_sigmas > 0.0 {
@@ -223,7 +229,27 @@ impl Track {
         }
     }
 
+    /// The IMM velocity estimate (m/s): what a constant-velocity prediction extrapolates.
+    pub fn imm_velocity(&self) -> Vec2 {
+        let v = self.imm.velocity();
+        Vec2::new(v[0], v[1])
+    }
+
+    /// Probability that the track is manoeuvring (the IMM's manoeuvring mode).
+    pub fn manoeuvre_probability(&self) -> f64 {
+        self.imm.manoeuvre_probability()
+    }
+
+    /// Constant velocity at the IMM velocity.
     fn cv_motion(&self) -> ObstacleMotion {
+        ObstacleMotion::ConstantVelocity {
+            position: self.position(),
+            velocity: self.imm_velocity(),
+        }
+    }
+
+    /// Constant velocity at the CA filter's velocity.
+    fn ca_velocity_motion(&self) -> ObstacleMotion {
         ObstacleMotion::ConstantVelocity {
             position: self.position(),
             velocity: self.velocity(),
@@ -308,6 +334,7 @@ impl Tracker {
             t.fy.predict(dt);
             t.cx.predict(dt);
             t.cy.predict(dt);
+            t.imm.predict(dt, &self.params.imm);
             t.age += 1;
             t.hits <<= 1;
             t.detected = None;
@@ -455,6 +482,7 @@ impl Tracker {
             let _ = t.fy.update(d.position.y);
             let _ = t.cx.update(d.position.x);
             let _ = t.cy.update(d.position.y);
+            t.imm.update(Vector2::new(d.position.x, d.position.y));
             t.radius = d.radius;
             t.detected = Some(d.position);
             t.hits |= 1;
@@ -520,6 +548,12 @@ impl Tracker {
                 fy: mk(d.position.y),
                 cx: mkc(d.position.x),
                 cy: mkc(d.position.y),
+                imm: Imm::new(
+                    Vector2::new(d.position.x, d.position.y),
+                    r,
+                    p.initial_velocity_std,
+                    &p.imm,
+                ),
                 confirmed: p.birth_hits <= 1,
                 hits: 1,
                 misses: 0,
