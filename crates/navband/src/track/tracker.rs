@@ -197,8 +197,13 @@ impl Track {
         }
         let (px, py) = self.covariance();
         let ca = |m: &Matrix3<f64>| (m[(0, 0)], m[(0, 1)], m[(1, 1)]);
+        let ((vx, cx), (vy, cy)) = (self.imm.axis(0), self.imm.axis(1));
         let cv = |m: &Matrix2<f64>| (m[(0, 0)], m[(0, 1)], m[(1, 1)]);
-        let smooth = [cv(&self.imm.axis(0).1), cv(&self.imm.axis(1).1)];
+        let smooth = [cv(&cx), cv(&cy)];
+        let imm = ObstacleMotion::ConstantVelocity {
+            position: self.position(),
+            velocity: Vec2::new(vx[1], vy[1]),
+        };
         let (motion, axes) = match p.prediction {
             MotionPrediction::ConstantAcceleration => (self.motion(), [ca(&px), ca(&py)]),
             MotionPrediction::CaVelocity => (self.ca_velocity_motion(), [ca(&px), ca(&py)]),
@@ -212,10 +217,10 @@ impl Track {
                         },
                         [(e.position_var, 0.0, e.velocity_var); 2],
                     ),
-                    None => (self.cv_motion(), smooth),
+                    None => (imm, smooth),
                 }
             }
-            _ => (self.cv_motion(), smooth),
+            _ => (imm, smooth),
         };
         let o = PredictedObstacle::moving(shape, motion);
         if p.prediction_margin_sigmas > 0.0 {
@@ -233,11 +238,6 @@ impl Track {
     pub fn imm_velocity(&self) -> Vec2 {
         let v = self.imm.velocity();
         Vec2::new(v[0], v[1])
-    }
-
-    /// Probability that the track is manoeuvring (the IMM's manoeuvring mode).
-    pub fn manoeuvre_probability(&self) -> f64 {
-        self.imm.manoeuvre_probability()
     }
 
     /// Constant velocity at the IMM velocity.
