@@ -24,7 +24,7 @@ pub struct Navigator {
 }
 
 /// A command: `v` (m/s), `omega` (rad/s), `steering` (rad, car-like; None otherwise), `mode`
-/// (follow, evade, escape, safe_stop, reached), `mode_info` (the mode with its figures, a dict),
+/// (follow, evade, escape, align, safe_stop, reached), `mode_info` (the mode with its figures, a dict),
 /// `reason` (why it stopped, in words; None unless stopping), `is_final` (reached or given up).
 #[pyclass(module = "navband", frozen)]
 pub struct Command {
@@ -196,7 +196,7 @@ impl Navigator {
     }
 
     /// Counters: cycles, deadline_misses, deadline_stops, safe_stops, oscillation_recoveries,
-    /// shrink_horizon_backups (dict).
+    /// shrink_horizon_backups, braking_guard_cycles, stall_resets (dict).
     #[getter]
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let s = *self.nav.lock().unwrap_or_else(|e| e.into_inner()).stats();

@@ -150,3 +150,29 @@ fn a_crowd_run_on_a_recording_is_deterministic_and_writes_its_replays() {
         );
     }
 }
+
+/// Two pairs of `navband crowd --pairs 100 --seed 1` that gave up before the navigator's arrival
+/// turn and stall reset: on HOTEL the robot stood 0.15 m from its goal, 0.5 rad off its heading,
+/// for 8 s (its band would not turn it on the spot); on ETH feasible bands kept it at rest with
+/// nobody near (warm starts waiting at their first interval). All reach now.
+#[test]
+fn robots_that_stood_at_their_goal_or_behind_a_waiting_band_reach_it() {
+    let cases = [("biwi_hotel", 53), ("biwi_eth", 22), ("biwi_eth", 27)];
+    for (scene, index) in cases {
+        let Some(file) = common::shared_data(&format!("pedestrians/{scene}.txt")) else {
+            return;
+        };
+        let rec = Recording::load(&file).unwrap();
+        let pair = navband::sim::crowd::pairs(&rec, index + 1, 1).pop().unwrap();
+        assert_eq!(pair.index, index);
+        let mut sc = navband::sim::crowd::scenario(&rec, scene, &pair, Variant::Acv);
+        sc.sim.deadline_ms = 1e7;
+        let log = run(&sc, None).unwrap();
+        assert_eq!(
+            log.metrics.outcome,
+            Outcome::Reached,
+            "{scene} {index}: {}",
+            log.metrics.reason
+        );
+    }
+}

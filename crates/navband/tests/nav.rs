@@ -347,3 +347,114 @@ fn via_points_along_the_route_keep_the_band_from_cutting_its_corner() {
         "via-points hold it to the route: {held} against {free}"
     );
 }
+
+/// Drives `nav` from `odom` at 10 Hz with a plant that does what it is told, up to `cycles`;
+/// the modes commanded and the odometry at the end.
+fn drive(nav: &mut Navigator, mut odom: Odometry, cycles: usize) -> (Vec<Mode>, Odometry) {
+    let mut modes = Vec::new();
+    for i in 0..cycles {
+        let c = nav.update(i as f64 * 0.1, &odom, &[]);
+        modes.push(c.mode);
+        if c.is_final() {
+            break;
+        }
+        let p = &mut odom.pose;
+        p.x += c.v * p.theta.cos() * 0.1;
+        p.y += c.v * p.theta.sin() * 0.1;
+        p.theta += c.omega * 0.1;
+        (odom.v, odom.omega) = (c.v, c.omega);
+    }
+    (modes, odom)
+}
+
+#[test]
+fn at_its_goal_position_a_diff_drive_robot_turns_on_the_spot_to_the_heading() {
+    let mut nav = navigator();
+    // 0.1 m from the goal (xy_goal_tolerance 0.2 m), 1.5 rad off its heading, still moving.
+    nav.set_goal(Pose2::new(0.1, 0.0, 1.5)).unwrap();
+    let odom = Odometry {
+        pose: Pose2::new(0.0, 0.0, 0.0),
+        v: 0.05,
+        omega: 0.0,
+    };
+    let (modes, end) = drive(&mut nav, odom, 100);
+    assert_eq!(modes.last(), Some(&Mode::Reached), "{modes:?}");
+    assert!(modes.iter().filter(|m| **m == Mode::Align).count() >= 10, "{modes:?}");
+    // About 1.5 rad at up to max_vel_theta 0.3 rad/s: 5-6 s, then reached.
+    assert!(modes.len() <= 70, "{}", modes.len());
+    assert!(
+        end.pose.pos().dist(Pose2::new(0.0, 0.0, 0.0).pos()) < 0.01,
+        "braked, not driven: {end:?}"
+    );
+    assert!((end.pose.theta - 1.5).abs() <= TebParams::default().goal_tolerance.yaw_goal_tolerance);
+
+    // Switched off, or for a car that cannot turn on the spot, the band does the arriving.
+    let mut off = Navigator::new(
+        TebParams::default(),
+        NavParams {
+            rotate_to_goal: false,
+            ..NavParams::default()
+        },
+        Kinematics::DiffDrive,
+        Footprint::Circular { radius: 0.2 },
+        None,
+    )
+    .unwrap();
+    off.set_goal(Pose2::new(0.1, 0.0, 1.5)).unwrap();
+    let (modes, _) = drive(&mut off, odom, 20);
+    assert!(!modes.contains(&Mode::Align), "{modes:?}");
+    let car = Kinematics::CarLike {
+        min_turning_radius: 1.0,
+        wheelbase: 0.5,
+    };
+    let mut car_nav = Navigator::new(
+        TebParams::default(),
+        NavParams::default(),
+        car,
+        Footprint::Circular { radius: 0.2 },
+        None,
+    )
+    .unwrap();
+    car_nav.set_goal(Pose2::new(0.1, 0.0, 1.5)).unwrap();
+    let (modes, _) = drive(&mut car_nav, odom, 20);
+    assert!(!modes.contains(&Mode::Align), "{modes:?}");
+}
+
+#[test]
+fn a_latched_goal_position_stays_reached_while_the_robot_turns() {
+    let latched = |latch: bool| {
+        let mut nav = Navigator::new(
+            TebParams::default(),
+            NavParams {
+                latch_xy_goal_tolerance: latch,
+                ..NavParams::default()
+            },
+            Kinematics::DiffDrive,
+            Footprint::Circular { radius: 0.2 },
+            None,
+        )
+        .unwrap();
+        nav.set_goal(Pose2::new(0.0, 0.0, 1.0)).unwrap();
+        // Within the 0.2 m tolerance, off the heading: the position is reached (and latched).
+        let inside = Odometry {
+            pose: Pose2::new(0.15, 0.0, 0.0),
+            ..Odometry::default()
+        };
+        assert_eq!(nav.update(0.0, &inside, &[]).mode, Mode::Align);
+        // Drifted 0.25 m out while turning, now at the heading.
+        let drifted = Odometry {
+            pose: Pose2::new(0.25, 0.0, 1.0),
+            ..Odometry::default()
+        };
+        let reached = nav.goal_reached(&drifted);
+        // Far out (beyond twice the tolerance) the latch lets go.
+        let far = Odometry {
+            pose: Pose2::new(0.5, 0.0, 1.0),
+            ..Odometry::default()
+        };
+        nav.update(0.1, &far, &[]);
+        (reached, nav.goal_reached(&drifted))
+    };
+    assert_eq!(latched(true), (true, false));
+    assert_eq!(latched(false), (false, false));
+}

@@ -219,7 +219,7 @@ class Command:
     v: float
     omega: float
     steering: Optional[float]
-    mode: str  # follow, evade, escape, safe_stop, reached
+    mode: str  # follow, evade, escape, align, safe_stop, reached
     class_id: Optional[int]
     reason: Optional[str]
     is_final: bool

@@ -127,6 +127,9 @@ pub enum Mode {
     /// An obstacle comes at the robot and no band gets away: a constant command rolled out
     /// through the vehicle model (backing off, turning away).
     Escape,
+    /// Within xy_goal_tolerance of the goal, not at its heading: braking and turning on the
+    /// spot to it (`rotate_to_goal`).
+    Align,
     /// Decelerating to rest, or at rest.
     SafeStop(StopReason),
     /// The goal is reached within xy_goal_tolerance and yaw_goal_tolerance.
@@ -142,12 +145,13 @@ impl Mode {
         }
     }
 
-    /// A short stable name: `follow`, `evade`, `escape`, `safe_stop`, `reached`.
+    /// A short stable name: `follow`, `evade`, `escape`, `align`, `safe_stop`, `reached`.
     pub fn name(&self) -> &'static str {
         match self {
             Self::Follow { .. } => "follow",
             Self::Evade { .. } => "evade",
             Self::Escape => "escape",
+            Self::Align => "align",
             Self::SafeStop(_) => "safe_stop",
             Self::Reached => "reached",
         }
@@ -164,6 +168,7 @@ impl std::fmt::Display for Mode {
             }
             Self::Evade { class } => write!(f, "evading along class {class}"),
             Self::Escape => write!(f, "escaping (backing off / turning away)"),
+            Self::Align => write!(f, "turning on the spot to the goal's heading"),
             Self::SafeStop(r) => write!(f, "safe stop: {r}"),
             Self::Reached => write!(f, "goal reached"),
         }

@@ -3,7 +3,8 @@
 //! the map and the rest of the path that seeds the local band, the local goal (teb's shrink-horizon
 //! backup), the local planner ([`crate::teb::LocalPlanner`]: the single band or the homotopy-class
 //! planner), the choice between following a band, evading, an escape command and a safe stop, the
-//! oscillation recovery, the detection of a robot that makes no progress, and the goal check.
+//! oscillation recovery, the detection of a robot that makes no progress, the turn on the spot to
+//! the goal's heading on arrival, and the goal check.
 //! Every moving command then passes the braking guard: it is slowed until the robot can stop,
 //! braking at acc_lim_x, short of every perceived obstacle where it is now
 //! (braking_guard_margin_m from its outline).
@@ -11,6 +12,7 @@
 //! It knows nothing of the simulator: `sim::run` is one plant loop around it; a ROS node or a
 //! Python binding is another.
 
+mod align;
 mod command;
 mod escape;
 mod guard;

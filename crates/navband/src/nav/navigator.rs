@@ -54,6 +54,10 @@ pub struct Navigator {
     speed_limit: Option<f64>,
     /// Via-points along the route this cycle (global_plan_viapoint_sep), reused.
     via: Vec<Vec2>,
+    /// The goal's position counts as reached (latch_xy_goal_tolerance).
+    xy_latched: bool,
+    /// Since when (s), and from where, feasible bands have kept the robot in place.
+    stalled_since: Option<(f64, Pose2)>,
 }
 
 impl std::fmt::Debug for Navigator {
@@ -110,6 +114,8 @@ impl Navigator {
             last_update_s: None,
             speed_limit: None,
             via: Vec::new(),
+            xy_latched: false,
+            stalled_since: None,
         })
     }
 
@@ -135,6 +141,8 @@ impl Navigator {
         self.last_escape = None;
         self.given_up = None;
         self.infeasible_since = None;
+        self.xy_latched = false;
+        self.stalled_since = None;
         self.progress.clear();
         Ok(())
     }
@@ -179,11 +187,13 @@ impl Navigator {
         self.map.as_ref().map(|m| &m.1)
     }
 
-    /// Whether `odom` is within xy_goal_tolerance and yaw_goal_tolerance of the goal.
+    /// Whether `odom` is within xy_goal_tolerance (or, latched there by latch_xy_goal_tolerance,
+    /// within twice it) and yaw_goal_tolerance of the goal.
     pub fn goal_reached(&self, odom: &Odometry) -> bool {
         let p = self.local.params();
         self.goal.is_some_and(|g| {
-            odom.pose.pos().dist(g.pos()) <= p.goal_tolerance.xy_goal_tolerance
+            let (d, tol) = (odom.pose.pos().dist(g.pos()), p.goal_tolerance.xy_goal_tolerance);
+            (d <= tol || (self.xy_latched && d <= 2.0 * tol))
                 && normalize_angle(odom.pose.theta - g.theta).abs() <= p.goal_tolerance.yaw_goal_tolerance
         })
     }
@@ -278,11 +288,27 @@ impl Navigator {
             Choice::Escape(command) => Some(command),
             _ => None,
         };
-        let cmd = self.command_of(now_s, odom, &out.plan, choice, (goal, obstacles));
-        let followed = match choice {
-            Choice::Follow { k, .. } | Choice::Evade(k) => Some(k),
+        let turn = match choice {
+            Choice::Follow { .. } if self.arriving(odom, goal) => self.turn_to(now_s, odom, goal, obstacles),
+            Choice::Evade(_) | Choice::Escape(_) => {
+                self.xy_latched = false;
+                None
+            }
             _ => None,
         };
+        let cmd = match turn {
+            Some(cmd) => {
+                self.in_stop = false;
+                self.infeasible_since = None;
+                cmd
+            }
+            None => self.command_of(now_s, odom, &out.plan, choice, (goal, obstacles)),
+        };
+        let followed = match choice {
+            Choice::Follow { k, .. } | Choice::Evade(k) if turn.is_none() => Some(k),
+            _ => None,
+        };
+        self.watch_stall(now_s, odom, &cmd, obstacles);
         self.last = Some(Cycle { followed, ..out });
         if cmd.is_final() {
             return cmd;
@@ -291,13 +317,52 @@ impl Navigator {
         self.watch_progress(now_s, odom, goal, obstacles).unwrap_or(cmd)
     }
 
+    /// Whether the robot is arriving: within xy_goal_tolerance of the goal (or latched there)
+    /// and able to turn on the spot, with rotate_to_goal on. Latches the position when asked.
+    fn arriving(&mut self, odom: &Odometry, goal: Pose2) -> bool {
+        let tol = self.local.params().goal_tolerance.xy_goal_tolerance;
+        let d = odom.pose.pos().dist(goal.pos());
+        if d > 2.0 * tol {
+            self.xy_latched = false;
+        } else if d <= tol && self.params.latch_xy_goal_tolerance {
+            self.xy_latched = true;
+        }
+        self.params.rotate_to_goal && self.kinematics == Kinematics::DiffDrive && (d <= tol || self.xy_latched)
+    }
+
+    /// The turn on the spot to the goal's heading, unless it would sweep the footprint into
+    /// something (module `align`).
+    fn turn_to(&self, now_s: f64, odom: &Odometry, goal: Pose2, obstacles: &[PredictedObstacle]) -> Option<Command> {
+        let r = &self.local.params().robot;
+        let turn = super::align::Turn {
+            footprint: &self.footprint,
+            obstacles,
+            field: self.field(),
+            min_clearance_m: self.local.params().obstacles.min_obstacle_dist,
+            limits: (r.acc_lim_x, r.max_vel_theta, r.acc_lim_theta),
+        };
+        let (v, omega) = turn.command(odom.pose, (odom.v, odom.omega), goal.theta, self.period(now_s))?;
+        Some(Command {
+            v,
+            omega,
+            steering: None,
+            mode: Mode::Align,
+        })
+    }
+
+    /// The control period: the time since the previous update, at most MAX_GUARD_PERIOD_S (s).
+    fn period(&self, now_s: f64) -> f64 {
+        match self.last_update_s {
+            Some(t) if now_s > t => (now_s - t).min(MAX_GUARD_PERIOD_S),
+            _ => DEFAULT_GUARD_PERIOD_S,
+        }
+    }
+
     /// `cmd` through the braking guard (slowed, speed and turn rate together, until the robot
     /// can stop short of every perceived obstacle where it is now).
     fn guarded(&mut self, now_s: f64, odom: &Odometry, cmd: Command, obstacles: &[PredictedObstacle]) -> Command {
-        let period = match self.last_update_s.replace(now_s) {
-            Some(t) if now_s > t => (now_s - t).min(MAX_GUARD_PERIOD_S),
-            _ => DEFAULT_GUARD_PERIOD_S,
-        };
+        let period = self.period(now_s);
+        self.last_update_s = Some(now_s);
         if !self.params.braking_guard {
             return cmd;
         }
@@ -483,6 +548,33 @@ impl Navigator {
     fn give_up(&mut self, r: StopReason) -> Command {
         self.given_up = Some(r);
         Command::stop(Mode::SafeStop(r))
+    }
+
+    /// The stall reset: following feasible bands, with no moving obstacle within
+    /// no_progress_dynamic_range_m to wait for, the robot moved less than 5% of what
+    /// max_vel_x covers in stall_reset_s, and turned less than 5% of what max_vel_theta turns,
+    /// over stall_reset_s (at rest, or dithering by a centimetre): a warm start stuck in a wait at
+    /// its first interval. The local planner forgets its bands and starts afresh.
+    fn watch_stall(&mut self, now_s: f64, odom: &Odometry, cmd: &Command, obstacles: &[PredictedObstacle]) {
+        let window = self.params.stall_reset_s;
+        let r = &self.local.params().robot;
+        let (far, turned) = (0.05 * r.max_vel_x * window, 0.05 * r.max_vel_theta * window);
+        let here = odom.pose;
+        let waiting = obstacles
+            .iter()
+            .any(|o| o.is_dynamic() && o.position.dist(here.pos()) <= self.params.no_progress_dynamic_range_m);
+        if window <= 0.0 || waiting || !matches!(cmd.mode, Mode::Follow { feasible: true, .. }) {
+            self.stalled_since = None;
+            return;
+        }
+        let (since, at) = *self.stalled_since.get_or_insert((now_s, here));
+        if at.pos().dist(here.pos()) >= far || normalize_angle(here.theta - at.theta).abs() >= turned {
+            self.stalled_since = Some((now_s, here));
+        } else if now_s - since >= window {
+            self.local.reset();
+            self.stats.stall_resets += 1;
+            self.stalled_since = None;
+        }
     }
 
     /// The oscillation recovery, and the no-progress stop with what blocks the robot.

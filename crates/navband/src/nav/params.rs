@@ -54,6 +54,19 @@ pub struct NavParams {
     pub braking_guard: bool,
     /// Clearance from an obstacle's outline the braking guard stops short of (m).
     pub braking_guard_margin_m: f64,
+    /// Arrival of a robot that turns on the spot (differential drive): within
+    /// xy_goal_tolerance of the goal but not at its heading, it brakes and turns to the heading
+    /// in place (`Mode::Align`) while no obstacle comes at it, instead of following the band.
+    pub rotate_to_goal: bool,
+    /// base_local_planner's latch: once within xy_goal_tolerance, the position counts as
+    /// reached until the next goal (the turn may drift it out), unless an evasion or escape
+    /// moves the robot or it ends more than twice xy_goal_tolerance away.
+    pub latch_xy_goal_tolerance: bool,
+    /// Stall reset: feasible bands that keep the robot in place this long (it moves less than 5%
+    /// of what max_vel_x covers in the time, turns less than 5% of what max_vel_theta turns),
+    /// with no moving obstacle within no_progress_dynamic_range_m, are forgotten and the local
+    /// planner starts afresh (s); 0 disables it.
+    pub stall_reset_s: f64,
 }
 
 impl Default for NavParams {
@@ -74,6 +87,9 @@ impl Default for NavParams {
             escape_hold_s: 1.0,
             braking_guard: true,
             braking_guard_margin_m: 0.1,
+            rotate_to_goal: true,
+            latch_xy_goal_tolerance: false,
+            stall_reset_s: 0.5,
         }
     }
 }
@@ -121,6 +137,7 @@ impl NavParams {
                 self.no_progress_lookahead_m >= 0.0,
             ),
             ("escape_hold_s", self.escape_hold_s, self.escape_hold_s >= 0.0),
+            ("stall_reset_s", self.stall_reset_s, self.stall_reset_s >= 0.0),
             (
                 "braking_guard_margin_m",
                 self.braking_guard_margin_m,

@@ -66,6 +66,8 @@ pub struct NavStats {
     pub shrink_horizon_backups: usize,
     /// Cycles in which the braking guard slowed or stopped the command.
     pub braking_guard_cycles: usize,
+    /// Times the stall reset made the local planner start afresh.
+    pub stall_resets: usize,
 }
 
 /// What the last cycle planned and chose.

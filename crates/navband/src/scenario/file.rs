@@ -176,7 +176,8 @@ pub struct SimSpec {
     /// goes on (people replayed from a recording walk through the robot); false: every contact
     /// ends the run as a collision. At fault: it touches a wall, or an obstacle it closes on
     /// faster than 0.05 m/s and at least as fast as the obstacle closes on it, which has been in
-    /// the scene longer than the vehicle needs to stop (v / acc_lim_x + 0.1 s).
+    /// the scene longer than the vehicle needs to stop (v / acc_lim_x + 0.1 s) and appeared no
+    /// closer than the vehicle, at its speed then, needed to stop in (v² / (2 acc_lim_x) + 0.1 s · v).
     pub count_contacts_not_at_fault: bool,
     /// People who give way: walking and recorded obstacles keep to their paths but are pushed
     /// off them by a social force from the robot (and the walls, on a map), and steer back; None:

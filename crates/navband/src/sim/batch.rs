@@ -335,6 +335,7 @@ fn failed(sc: &Scenario, reason: &str) -> Metrics {
         safe_stops: 0,
         oscillation_recoveries: 0,
         shrink_horizon_backups: 0,
+        stall_resets: 0,
         standing_contacts: 0,
         close_s: 0.0,
     }

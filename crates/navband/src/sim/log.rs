@@ -51,6 +51,9 @@ pub struct Metrics {
     pub oscillation_recoveries: usize,
     /// Times the shrink-horizon backup set a nearer goal.
     pub shrink_horizon_backups: usize,
+    /// Times the navigator's stall reset made the local planner start afresh.
+    #[serde(default)]
+    pub stall_resets: usize,
     /// Contacts the vehicle was not at fault for (it stood still or gave way), which did not
     /// end the run (sim.count_contacts_not_at_fault).
     #[serde(default)]

@@ -145,12 +145,13 @@ impl<'a> Plant<'a> {
     }
 
     /// Whether a contact now is the vehicle's doing: it touches a wall, or an obstacle that it
-    /// closes on faster than 0.05 m/s and at least as fast as the obstacle closes on it, and
-    /// that has been in the scene for longer than the vehicle needs to stop (v / acc_lim_x +
-    /// 0.1 s). A contact is judged when it begins: a replayed person who walked into the
-    /// vehicle walks on through it, and the geometry of that overlap says nothing of fault. A
-    /// vehicle that stands still, gives way, is run into, or meets a person appearing next to it
-    /// is not at fault.
+    /// closes on faster than 0.05 m/s and at least as fast as the obstacle closes on it, that
+    /// has been in the scene for longer than the vehicle needs to stop (v / acc_lim_x + 0.1 s),
+    /// and that appeared no closer than the vehicle, at its speed then, needed to stop in
+    /// (v² / (2 acc_lim_x) + 0.1 s · v). A contact is judged when it begins: a replayed person
+    /// who walked into the vehicle walks on through it, and the geometry of that overlap says
+    /// nothing of fault. A vehicle that stands still, gives way, is run into, or meets a person
+    /// appearing next to it or within its braking distance is not at fault.
     pub(crate) fn at_fault(&self) -> bool {
         let pose = self.state.pose;
         if let Some(f) = &self.field {
@@ -169,15 +170,31 @@ impl<'a> Plant<'a> {
                 self.touching.get(*k).copied().unwrap_or(false)
                     && !self.touching_before.get(*k).copied().unwrap_or(false)
             })
-            .any(|(_, o)| {
+            .any(|(k, o)| {
                 let to = o.position - pose.pos();
                 let n = to.norm();
-                if !(n > 0.0) || now - o.appeared_s < stop_s {
+                if !(n > 0.0) || now - o.appeared_s < stop_s || self.appeared_within_braking(k, o) {
                     return false;
                 }
                 let (closing, theirs) = (mine.dot(to) / n, -o.velocity.dot(to) / n);
                 closing > 0.05 && closing >= theirs
             })
+    }
+
+    /// Whether obstacle `k` appeared (after the start) closer to the vehicle than it needed, at
+    /// its speed then, to stop: v² / (2 acc_lim_x) + 0.1 s · v.
+    fn appeared_within_braking(&self, k: usize, o: &TrueObstacle) -> bool {
+        // The row of the step after which it was first present (row j is at time (j + 1) dt).
+        let j = (o.appeared_s / self.dt).round() as usize;
+        let Some(row) = j.checked_sub(1).and_then(|j| self.steps.get(j)) else {
+            return false;
+        };
+        let (Some(&at), Some(true)) = (row.obstacles.get(k), row.present.get(k).copied()) else {
+            return false;
+        };
+        let v = row.state.v.abs();
+        let braking = v * v / (2.0 * self.limits.acc_lim_x.max(1e-9)) + 0.1 * v;
+        self.footprint.clearance(row.state.pose, &o.shape, at).0 < braking
     }
 
     pub(crate) fn odometry(&self) -> Odometry {
@@ -199,5 +216,65 @@ impl<'a> Plant<'a> {
             }
         }
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::obstacle::Shape;
+    use crate::scenario::file::{ObstacleSpec, TruthMotion};
+    use std::path::Path;
+
+    /// A robot (radius 0.3 m, 1 m/s, acc_lim_x 1 m/s²) and a person (0.25 m) standing at x who
+    /// appears at 0.5 s, when the robot is at 0.5 m.
+    fn appearing_at(x: f64) -> Scenario {
+        let text = r#"
+name = "appears"
+start = [0.0, 0.0, 0.0]
+goal = [8.0, 0.0, 0.0]
+start_velocity = [1.0, 0.0]
+[vehicle]
+footprint = { type = "circular", radius = 0.3 }
+[planner]
+max_vel_x = 1.0
+acc_lim_x = 1.0
+"#;
+        let mut sc = Scenario::parse(Path::new("appears.toml"), text).unwrap();
+        sc.obstacles.push(ObstacleSpec {
+            shape: Shape::Circle { radius: 0.25 },
+            position: [x, 0.0],
+            velocity: None,
+            acceleration: None,
+            truth: Some(TruthMotion::Recorded {
+                samples: vec![[0.5, x, 0.0], [9.0, x, 0.0]],
+            }),
+            label: None,
+        });
+        sc
+    }
+
+    /// Drives on at `v` until the footprint touches the person, braking at acc_lim_x from
+    /// `brake_at_s` on; whether the contact is the robot's fault.
+    fn contact_blamed(sc: &Scenario, brake_at_s: f64) -> bool {
+        let mut plant = Plant::new(sc, None).unwrap();
+        for _ in 0..1000 {
+            let t = plant.i as f64 * plant.dt;
+            let v = if t < brake_at_s { 1.0 } else { 0.0 };
+            if plant.step((v, 0.0), Mode::Escape) <= 0.0 {
+                return plant.at_fault();
+            }
+        }
+        panic!("no contact");
+    }
+
+    #[test]
+    fn a_person_appearing_within_the_braking_distance_is_not_the_robots_fault() {
+        // 1.0 m between centres: 0.45 m to the person's outline, less than the 0.6 m the robot
+        // needs to stop from 1 m/s (0.5 m braking + 0.1 s); braking at once, it still touches,
+        // at 0.32 m/s 0.68 s later (longer than that speed needs to stop).
+        assert!(!contact_blamed(&appearing_at(1.5), 0.5));
+        // 2.5 m ahead there was room to stop: driving on into the person is the robot's doing.
+        assert!(contact_blamed(&appearing_at(3.0), f64::INFINITY));
     }
 }

@@ -206,6 +206,7 @@ fn finish(sc: &Scenario, plant: &mut Plant, end: End, mode: Mode, mut stats: Nav
         safe_stops: stats.safe_stops,
         oscillation_recoveries: stats.oscillation_recoveries,
         shrink_horizon_backups: stats.shrink_horizon_backups,
+        stall_resets: stats.stall_resets,
         standing_contacts: 0,
         close_s: plant.close_s,
     }
