@@ -20,10 +20,15 @@ fn scenario_path(name: &str) -> PathBuf {
 }
 
 fn navigator() -> Navigator {
+    navigator_with(NavParams::default(), Kinematics::DiffDrive)
+}
+
+/// A navigator with teb's defaults, a 0.2 m circle and no map.
+fn navigator_with(params: NavParams, kinematics: Kinematics) -> Navigator {
     Navigator::new(
         TebParams::default(),
-        NavParams::default(),
-        Kinematics::DiffDrive,
+        params,
+        kinematics,
         Footprint::Circular { radius: 0.2 },
         None,
     )
@@ -389,17 +394,11 @@ fn at_its_goal_position_a_diff_drive_robot_turns_on_the_spot_to_the_heading() {
     assert!((end.pose.theta - 1.5).abs() <= TebParams::default().goal_tolerance.yaw_goal_tolerance);
 
     // Switched off, or for a car that cannot turn on the spot, the band does the arriving.
-    let mut off = Navigator::new(
-        TebParams::default(),
-        NavParams {
-            rotate_to_goal: false,
-            ..NavParams::default()
-        },
-        Kinematics::DiffDrive,
-        Footprint::Circular { radius: 0.2 },
-        None,
-    )
-    .unwrap();
+    let off_params = NavParams {
+        rotate_to_goal: false,
+        ..NavParams::default()
+    };
+    let mut off = navigator_with(off_params, Kinematics::DiffDrive);
     off.set_goal(Pose2::new(0.1, 0.0, 1.5)).unwrap();
     let (modes, _) = drive(&mut off, odom, 20);
     assert!(!modes.contains(&Mode::Align), "{modes:?}");
@@ -407,14 +406,7 @@ fn at_its_goal_position_a_diff_drive_robot_turns_on_the_spot_to_the_heading() {
         min_turning_radius: 1.0,
         wheelbase: 0.5,
     };
-    let mut car_nav = Navigator::new(
-        TebParams::default(),
-        NavParams::default(),
-        car,
-        Footprint::Circular { radius: 0.2 },
-        None,
-    )
-    .unwrap();
+    let mut car_nav = navigator_with(NavParams::default(), car);
     car_nav.set_goal(Pose2::new(0.1, 0.0, 1.5)).unwrap();
     let (modes, _) = drive(&mut car_nav, odom, 20);
     assert!(!modes.contains(&Mode::Align), "{modes:?}");
@@ -423,17 +415,11 @@ fn at_its_goal_position_a_diff_drive_robot_turns_on_the_spot_to_the_heading() {
 #[test]
 fn a_latched_goal_position_stays_reached_while_the_robot_turns() {
     let latched = |latch: bool| {
-        let mut nav = Navigator::new(
-            TebParams::default(),
-            NavParams {
-                latch_xy_goal_tolerance: latch,
-                ..NavParams::default()
-            },
-            Kinematics::DiffDrive,
-            Footprint::Circular { radius: 0.2 },
-            None,
-        )
-        .unwrap();
+        let params = NavParams {
+            latch_xy_goal_tolerance: latch,
+            ..NavParams::default()
+        };
+        let mut nav = navigator_with(params, Kinematics::DiffDrive);
         nav.set_goal(Pose2::new(0.0, 0.0, 1.0)).unwrap();
         // Within the 0.2 m tolerance, off the heading: the position is reached (and latched).
         let inside = Odometry {

@@ -56,8 +56,6 @@ pub struct Navigator {
     via: Vec<Vec2>,
     /// The goal's position counts as reached (latch_xy_goal_tolerance).
     xy_latched: bool,
-    /// Since when (s), and from where, feasible bands have kept the robot in place.
-    stalled_since: Option<(f64, Pose2)>,
 }
 
 impl std::fmt::Debug for Navigator {
@@ -115,7 +113,6 @@ impl Navigator {
             speed_limit: None,
             via: Vec::new(),
             xy_latched: false,
-            stalled_since: None,
         })
     }
 
@@ -142,7 +139,6 @@ impl Navigator {
         self.given_up = None;
         self.infeasible_since = None;
         self.xy_latched = false;
-        self.stalled_since = None;
         self.progress.clear();
         Ok(())
     }
@@ -550,31 +546,31 @@ impl Navigator {
         Command::stop(Mode::SafeStop(r))
     }
 
-    /// The stall reset: following feasible bands, with no moving obstacle within
-    /// no_progress_dynamic_range_m to wait for, the robot moved less than 5% of what
-    /// max_vel_x covers in stall_reset_s, and turned less than 5% of what max_vel_theta turns,
-    /// over stall_reset_s (at rest, or dithering by a centimetre): a warm start stuck in a wait at
-    /// its first interval. The local planner forgets its bands and starts afresh.
+    /// The stall reset: following feasible bands, with no moving obstacle near to wait for, the
+    /// robot moved less than 5% of what max_vel_x covers in stall_reset_s and turned less than 5%
+    /// of what max_vel_theta turns, over stall_reset_s (at rest, or dithering by a centimetre):
+    /// a warm start stuck in a wait at its first interval. The local planner starts afresh.
     fn watch_stall(&mut self, now_s: f64, odom: &Odometry, cmd: &Command, obstacles: &[PredictedObstacle]) {
         let window = self.params.stall_reset_s;
         let r = &self.local.params().robot;
-        let (far, turned) = (0.05 * r.max_vel_x * window, 0.05 * r.max_vel_theta * window);
-        let here = odom.pose;
-        let waiting = obstacles
-            .iter()
-            .any(|o| o.is_dynamic() && o.position.dist(here.pos()) <= self.params.no_progress_dynamic_range_m);
-        if window <= 0.0 || waiting || !matches!(cmd.mode, Mode::Follow { feasible: true, .. }) {
-            self.stalled_since = None;
-            return;
-        }
-        let (since, at) = *self.stalled_since.get_or_insert((now_s, here));
-        if at.pos().dist(here.pos()) >= far || normalize_angle(here.theta - at.theta).abs() >= turned {
-            self.stalled_since = Some((now_s, here));
-        } else if now_s - since >= window {
+        let still = (0.05 * r.max_vel_x * window, 0.05 * r.max_vel_theta * window);
+        let following = matches!(cmd.mode, Mode::Follow { feasible: true, .. });
+        let waiting = self.waiting(odom.pose.pos(), obstacles);
+        if self
+            .progress
+            .stalled(&self.params, now_s, odom.pose, still, following, waiting)
+        {
             self.local.reset();
             self.stats.stall_resets += 1;
-            self.stalled_since = None;
         }
+    }
+
+    /// Whether a moving obstacle within no_progress_dynamic_range_m of `here` is near enough
+    /// that the robot may be waiting for it.
+    fn waiting(&self, here: Vec2, obstacles: &[PredictedObstacle]) -> bool {
+        obstacles
+            .iter()
+            .any(|o| o.is_dynamic() && o.position.dist(here) <= self.params.no_progress_dynamic_range_m)
     }
 
     /// The oscillation recovery, and the no-progress stop with what blocks the robot.
@@ -591,10 +587,8 @@ impl Navigator {
             self.stats.oscillation_recoveries += 1;
             self.local.reset();
         }
-        let waiting = obstacles
-            .iter()
-            .any(|o| o.is_dynamic() && o.position.dist(here) <= p.no_progress_dynamic_range_m);
-        if !self.progress.stuck(p, now_s, odom.pose, waiting) {
+        let waiting = self.waiting(here, obstacles);
+        if !self.progress.stuck(&self.params, now_s, odom.pose, waiting) {
             return None;
         }
         let infeasibility = self.last.as_ref().and_then(|c| c.plan.best().status.infeasibility());

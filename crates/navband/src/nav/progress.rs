@@ -1,7 +1,8 @@
 //! Progress of the robot over time: the oscillation recovery's window on the distance to the
 //! goal (teb's oscillation idea), and the no-progress window on motion itself — a robot that
 //! neither moves nor turns for no_progress_window_s, with nothing moving near it to wait for, is
-//! stuck, however feasible its band looks.
+//! stuck, however feasible its band looks; and the stall window, the same test over
+//! stall_reset_s while feasible bands are followed.
 
 use super::params::NavParams;
 use crate::geom::{normalize_angle, Pose2};
@@ -15,6 +16,8 @@ pub(crate) struct Progress {
     toward_goal: VecDeque<(f64, f64)>,
     /// (time (s), pose) over the no-progress window.
     motion: VecDeque<(f64, Pose2)>,
+    /// Since when (s), and from where, feasible bands have kept the robot in place.
+    stall: Option<(f64, Pose2)>,
 }
 
 impl Progress {
@@ -22,6 +25,7 @@ impl Progress {
     pub(crate) fn clear(&mut self) {
         self.toward_goal.clear();
         self.motion.clear();
+        self.stall = None;
     }
 
     /// Records the distance to the goal at `t`; true when the oscillation recovery is due: the
@@ -44,6 +48,35 @@ impl Progress {
         });
         if due {
             self.toward_goal.clear();
+        }
+        due
+    }
+
+    /// Records the pose at `t`; true when the stall reset is due: over the last stall_reset_s
+    /// the robot followed feasible bands (`following`) with nothing moving near it (`waiting`
+    /// false), moved less than `far` (m) and turned less than `turned` (rad) from where the
+    /// window began. The window then starts anew.
+    pub(crate) fn stalled(
+        &mut self,
+        p: &NavParams,
+        t: f64,
+        pose: Pose2,
+        (far, turned): (f64, f64),
+        following: bool,
+        waiting: bool,
+    ) -> bool {
+        if p.stall_reset_s <= 0.0 || waiting || !following {
+            self.stall = None;
+            return false;
+        }
+        let (since, at) = *self.stall.get_or_insert((t, pose));
+        if at.pos().dist(pose.pos()) >= far || normalize_angle(pose.theta - at.theta).abs() >= turned {
+            self.stall = Some((t, pose));
+            return false;
+        }
+        let due = t - since >= p.stall_reset_s;
+        if due {
+            self.stall = None;
         }
         due
     }
@@ -110,5 +143,23 @@ mod tests {
         assert_eq!(fired, vec![100, 201], "every 10 s of no progress");
         let mut pr = Progress::default();
         assert!((0..250).all(|k| !pr.oscillating(&p, 0.1 * k as f64, 20.0 - 0.05 * k as f64, false)));
+    }
+
+    #[test]
+    fn the_stall_reset_fires_on_a_dither_after_its_window_but_not_while_driving_or_waiting() {
+        let p = NavParams::default();
+        let still = (0.025, 0.025);
+        let dither = |k: usize| Pose2::new(if k % 2 == 0 { 0.001 } else { -0.001 }, 0.0, 0.0);
+        let mut pr = Progress::default();
+        let fired: Vec<usize> = (0..12)
+            .filter(|&k| pr.stalled(&p, 0.1 * k as f64, dither(k), still, true, false))
+            .collect();
+        assert_eq!(fired, vec![5, 11], "every 0.5 s at 10 Hz, the window anew after each");
+        let mut pr = Progress::default();
+        let driving = |k: usize| Pose2::new(0.05 * k as f64, 0.0, 0.0);
+        assert!((0..50).all(|k| !pr.stalled(&p, 0.1 * k as f64, driving(k), still, true, false)));
+        let mut pr = Progress::default();
+        assert!((0..50).all(|k| !pr.stalled(&p, 0.1 * k as f64, dither(k), still, true, true)));
+        assert!((0..50).all(|k| !pr.stalled(&p, 0.1 * k as f64, dither(k), still, false, false)));
     }
 }
