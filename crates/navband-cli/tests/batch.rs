@@ -28,7 +28,7 @@ fn without_timing(mut v: Value) -> Value {
 
 #[test]
 fn two_hundred_random_runs_without_a_collision() {
-    let d = std::env::temp_dir().join(format!("navband-batch-{}", std::process::id()));
+    let d = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("navband-batch-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     let (summary, runs) = batch("200", "2", &d.join("two"), &[]);
     eprintln!("{summary}");

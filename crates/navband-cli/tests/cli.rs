@@ -31,7 +31,8 @@ fn json(o: &Output) -> Value {
 }
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("navband-cli-{name}-{}", std::process::id()));
+    let d =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("navband-cli-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
 }

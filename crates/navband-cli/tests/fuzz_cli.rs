@@ -294,7 +294,8 @@ fn bases(files: &Files) -> Vec<Vec<String>> {
 
 fn fuzz(n: u64) {
     // Three levels down, so that the traversing path `../../../x` stays inside the folder.
-    let top = std::env::temp_dir().join(format!("navband-fuzz-cli-{}", std::process::id()));
+    let top =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("navband-fuzz-cli-{}", std::process::id()));
     let dir = top.join("a/b/c");
     std::fs::create_dir_all(&dir).unwrap();
     let files = Files::new(top.join("files"));

@@ -14,7 +14,7 @@ fn rgb(v: &serde_json::Value) -> Vec<u64> {
 #[test]
 fn the_replay_plays_in_headless_chromium() {
     let Some(chrome) = common::chromium() else { return };
-    let d = std::env::temp_dir().join(format!("navband-replay-{}", std::process::id()));
+    let d = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("navband-replay-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     let sc = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-all.toml");
     let o = Command::new(env!("CARGO_BIN_EXE_navband"))
@@ -79,7 +79,7 @@ fn a_commonroad_drive_replays_with_the_cars_outlines() {
         eprintln!("skipped: shared data commonroad not found");
         return;
     }
-    let d = std::env::temp_dir().join(format!("navband-cr-replay-{}", std::process::id()));
+    let d = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("navband-cr-replay-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     let page = d.join("us101.html");
     let sc = data.join("USA_US101-3_3_T-1.xml");

@@ -36,6 +36,9 @@ impl Tracker {
     #[pyo3(signature = (**params))]
     fn new(params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let p: TrackerParams = conv::with_overrides(&TrackerParams::default(), conv::kwargs_json(params)?, "Tracker")?;
+        if let Some((k, expected)) = p.invalid() {
+            return Err(bad_input(format!("Tracker: `{k}`: expected {expected}")));
+        }
         Ok(Self {
             state: Mutex::new((lib::Tracker::new(p), None)),
         })

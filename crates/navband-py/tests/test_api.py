@@ -75,6 +75,12 @@ def test_bad_parameters_raise_with_their_names():
         navband.HomotopyPlanner(max_vel_x=-1.0)
     with pytest.raises(ValueError, match="gate"):
         navband.Tracker(gate="wide")
+    with pytest.raises(ValueError, match="`measurement_std`: expected a finite number above 0"):
+        navband.Tracker(measurement_std=0.0)  # a singular innovation: refused, not NaN tracks
+    with pytest.raises(ValueError, match="`birth_window`"):
+        navband.Tracker(birth_window=40)  # wider than the 32-update hit mask
+    with pytest.raises(ValueError, match="`imm.quiet_sojourn_s`"):
+        navband.Tracker(imm={"quiet_sojourn_s": -1.0})
     with pytest.raises(ValueError, match="deadline_m"):
         navband.Navigator(nav={"deadline_m": 5})
     with pytest.raises(ValueError, match="kinematics"):

@@ -148,7 +148,8 @@ fn hostile_input_is_refused_with_reasons_and_the_robot_held_still() {
 
 #[test]
 fn bad_parameters_exit_2_naming_file_and_key() {
-    let dir = std::env::temp_dir().join(format!("navband-ros2-params-{}", std::process::id()));
+    let dir =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("navband-ros2-params-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let f = dir.join("bad.yaml");
     std::fs::write(

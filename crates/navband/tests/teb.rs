@@ -118,7 +118,7 @@ fn bad_scenarios_name_the_field() {
 #[test]
 fn walls_of_a_map_are_kept_at_min_obstacle_dist() {
     // A 10 m x 4 m map at 0.05 m, origin (-5, -2); a wall block below the axis, 0.3 m from it.
-    let d = std::env::temp_dir().join(format!("navband-teb-map-{}", std::process::id()));
+    let d = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("navband-teb-map-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     let (w, h) = (200usize, 80usize);
     let mut pgm = format!("P5\n{w} {h}\n255\n").into_bytes();

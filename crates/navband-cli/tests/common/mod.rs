@@ -91,7 +91,8 @@ pub fn screenshot(chrome: &std::path::Path, url: &str, png: &std::path::Path) {
     let stem = png
         .file_stem()
         .map_or_else(String::new, |s| s.to_string_lossy().to_string());
-    let profile = std::env::temp_dir().join(format!("navband-shot-{}-{stem}", std::process::id()));
+    let profile =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("navband-shot-{}-{stem}", std::process::id()));
     let o = Command::new(chrome)
         .args(chromium_args(&profile))
         .args([

@@ -390,5 +390,6 @@ mod tests {
             let e = Experiment::load(&f).unwrap_err().to_string();
             assert!(e.contains("bad.toml") && e.contains(needle), "{e}");
         }
+        std::fs::remove_dir_all(&d).unwrap();
     }
 }

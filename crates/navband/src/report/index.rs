@@ -218,5 +218,6 @@ mod tests {
         assert!(summary < html.find("<h2>S</h2>").unwrap());
         assert!(html.contains("(paper 20.14)") && html.contains("src=\"data:image/svg+xml;base64,"));
         assert!(html.contains("href=\"a/replay.html\""));
+        std::fs::remove_dir_all(&d).unwrap();
     }
 }

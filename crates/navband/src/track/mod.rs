@@ -9,6 +9,7 @@ pub mod perception;
 pub mod predict;
 pub mod scan;
 mod tracker;
+mod validate;
 
 pub use assign::Assignment;
 pub use imm::{Imm, ImmParams};

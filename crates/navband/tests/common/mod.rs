@@ -20,7 +20,8 @@ pub fn shared_data(sub: &str) -> Option<PathBuf> {
 /// A fresh temporary folder for one test.
 #[allow(dead_code)]
 pub fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("navband-test-{name}-{}", std::process::id()));
+    let d =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("navband-test-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("temp dir");
     d
