@@ -25,6 +25,8 @@ const AT_REST_MPS: f64 = 1e-3;
 const DEFAULT_GUARD_PERIOD_S: f64 = 0.1;
 /// Longest control period the braking guard allows for (s).
 const MAX_GUARD_PERIOD_S: f64 = 1.0;
+/// The shrink-horizon backup shrinks only a horizon longer than this (m), teb's figure.
+const SHRINK_MIN_TO_GOAL_M: f64 = 2.0;
 
 /// The navigation controller (module docs: [`crate::nav`]).
 pub struct Navigator {
@@ -510,11 +512,11 @@ impl Navigator {
         }
         let best = out.best();
         let p = self.local.params();
-        // Shrink the horizon: plan for a while to the pose halfway along the band.
-        let n = best.band.len();
-        if p.recovery.shrink_horizon_backup && self.local_goal.is_none() && n >= 6 {
-            let mid = best.band.poses[n / 2];
-            if mid.pos().dist(odom.pose.pos()) > 0.5 {
+        // Shrink the horizon: plan for a while to the pose halfway along the band, where that is
+        // progress (ETH pair 418 planned 8 s to a pose 1 m beyond its goal while 0.7 m from the
+        // goal; pair 274 to poses behind it, and ended 10.6 m from its goal).
+        if p.recovery.shrink_horizon_backup && self.local_goal.is_none() {
+            if let Some(mid) = super::progress::shrink_goal(&best.band.poses, odom.pose, goal, SHRINK_MIN_TO_GOAL_M) {
                 self.local_goal = Some((mid, now_s + p.recovery.shrink_horizon_min_duration));
                 self.stats.shrink_horizon_backups += 1;
             }

@@ -2,7 +2,8 @@
 //! goal (teb's oscillation idea), and the no-progress window on motion itself — a robot that
 //! neither moves nor turns for no_progress_window_s, with nothing moving near it to wait for, is
 //! stuck, however feasible its band looks; and the stall window, the same test over
-//! stall_reset_s while feasible bands are followed.
+//! stall_reset_s while feasible bands are followed; and whether a shrink-horizon goal would be
+//! progress at all.
 
 use super::params::NavParams;
 use crate::geom::{normalize_angle, Pose2};
@@ -106,9 +107,45 @@ impl Progress {
     }
 }
 
+/// The shrink-horizon goal for a robot at `here` with `goal` to reach: the pose halfway along
+/// `band`, when more than `min_to_goal` (m) are left to the goal (teb shrinks only a band longer
+/// than 2 m), that pose is nearer the goal than the robot, and more than 0.5 m from the robot. A
+/// band knotted round predicted people has its middle anywhere, beyond the goal or behind the
+/// robot: then None.
+pub(crate) fn shrink_goal(band: &[Pose2], here: Pose2, goal: Pose2, min_to_goal: f64) -> Option<Pose2> {
+    let n = band.len();
+    if n < 6 {
+        return None;
+    }
+    let mid = band[n / 2];
+    let to_goal = here.pos().dist(goal.pos());
+    let progress = to_goal > min_to_goal && mid.pos().dist(goal.pos()) < to_goal;
+    (progress && mid.pos().dist(here.pos()) > 0.5).then_some(mid)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_shrink_goal_is_taken_only_where_it_is_progress() {
+        let line = |from: f64, to: f64| -> Vec<Pose2> {
+            (0..=10)
+                .map(|i| Pose2::new(from + (to - from) * i as f64 / 10.0, 0.0, 0.0))
+                .collect()
+        };
+        let here = Pose2::new(0.0, 0.0, 0.0);
+        let goal = Pose2::new(10.0, 0.0, 0.0);
+        // A band toward the goal: its middle, 5 m on.
+        assert_eq!(shrink_goal(&line(0.0, 10.0), here, goal, 2.0).map(|m| m.x), Some(5.0));
+        // A band that doubles back behind the robot: no goal there.
+        assert_eq!(shrink_goal(&line(0.0, -6.0), here, goal, 2.0), None);
+        // 1.5 m from the goal, a band that overshoots it: none either.
+        let near = Pose2::new(8.5, 0.0, 0.0);
+        assert_eq!(shrink_goal(&line(8.5, 14.0), near, goal, 2.0), None);
+        // Too short a band to have a middle worth planning to.
+        assert_eq!(shrink_goal(&line(0.0, 10.0)[..5], here, goal, 2.0), None);
+    }
 
     #[test]
     fn a_robot_shaking_in_place_is_stuck_and_one_turning_or_waiting_is_not() {

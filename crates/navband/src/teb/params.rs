@@ -285,8 +285,8 @@ impl Default for HomotopyParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(default)]
 pub struct RecoveryParams {
-    /// Closed loop: when no band is feasible, plan for a while to a nearer goal on the band
-    /// (teb's shrink-horizon backup).
+    /// Closed loop: when no band is feasible, plan for a while to a nearer goal halfway along
+    /// the band, if it is nearer the goal than the robot (teb's shrink-horizon backup).
     pub shrink_horizon_backup: bool,
     /// Closed loop: how long the shrunk horizon is kept at least (s).
     pub shrink_horizon_min_duration: f64,
