@@ -1,21 +1,25 @@
 //! The navigator's cycle: goal check, route, local goal, local plan under the compute deadline,
-//! the choice of command, the shrink-horizon backup, the oscillation recovery and the detection
-//! of a robot that makes no progress.
+//! the choice of command and the braking guard; arriving (the shrink-horizon goal and the turn on
+//! the spot) is in `arrive`, and the safe stop, the shrink-horizon backup, the
+//! oscillation recovery and the detection of a robot that makes no progress in `recover`.
 
-use super::command::{xy, Blockage, Command, Mode, Odometry, StopReason};
+use super::command::{Command, Mode, Odometry, StopReason};
 use super::params::{LocalPlannerKind, NavParams};
 use super::progress::Progress;
 use super::report::{Cycle, NavError, NavStats};
-use super::route::{narrow_passage, Route};
+use super::route::Route;
 use super::select::{choose, Choice, Situation};
 use crate::geom::{normalize_angle, Pose2, Vec2};
 use crate::global::GlobalPlanner;
 use crate::homotopy::HomotopyPlanner;
 use crate::map::{Costmap, DistanceField};
 use crate::obstacle::PredictedObstacle;
-use crate::teb::{run_cycles, LocalPlan, LocalPlanner, Request, TebParams, TebPlanner};
+use crate::teb::{run_cycles, LocalPlanner, Request, TebParams, TebPlanner};
 use crate::vehicle::{Footprint, Kinematics, Limits, VehicleState};
 use std::time::{Duration, Instant};
+
+mod arrive;
+mod recover;
 
 /// Share of the cycle's deadline the optimisation may use; the band checks take the rest.
 const OPTIMISATION_SHARE: f64 = 0.8;
@@ -315,39 +319,6 @@ impl Navigator {
         self.watch_progress(now_s, odom, goal, obstacles).unwrap_or(cmd)
     }
 
-    /// Whether the robot is arriving: within xy_goal_tolerance of the goal (or latched there)
-    /// and able to turn on the spot, with rotate_to_goal on. Latches the position when asked.
-    fn arriving(&mut self, odom: &Odometry, goal: Pose2) -> bool {
-        let tol = self.local.params().goal_tolerance.xy_goal_tolerance;
-        let d = odom.pose.pos().dist(goal.pos());
-        if d > 2.0 * tol {
-            self.xy_latched = false;
-        } else if d <= tol && self.params.latch_xy_goal_tolerance {
-            self.xy_latched = true;
-        }
-        self.params.rotate_to_goal && self.kinematics == Kinematics::DiffDrive && (d <= tol || self.xy_latched)
-    }
-
-    /// The turn on the spot to the goal's heading, unless it would sweep the footprint into
-    /// something (module `align`).
-    fn turn_to(&self, now_s: f64, odom: &Odometry, goal: Pose2, obstacles: &[PredictedObstacle]) -> Option<Command> {
-        let r = &self.local.params().robot;
-        let turn = super::align::Turn {
-            footprint: &self.footprint,
-            obstacles,
-            field: self.field(),
-            min_clearance_m: self.local.params().obstacles.min_obstacle_dist,
-            limits: (r.acc_lim_x, r.max_vel_theta, r.acc_lim_theta),
-        };
-        let (v, omega) = turn.command(odom.pose, (odom.v, odom.omega), goal.theta, self.period(now_s))?;
-        Some(Command {
-            v,
-            omega,
-            steering: None,
-            mode: Mode::Align,
-        })
-    }
-
     /// The control period: the time since the previous update, at most MAX_GUARD_PERIOD_S (s).
     fn period(&self, now_s: f64) -> f64 {
         match self.last_update_s {
@@ -406,17 +377,6 @@ impl Navigator {
         self.route.path.is_some()
     }
 
-    /// The shrink-horizon goal while it holds (it lapses at its time or when the robot is near it).
-    fn local_goal(&mut self, now_s: f64, at: Pose2) -> Option<Pose2> {
-        let tol = self.local.params().goal_tolerance.xy_goal_tolerance;
-        if let Some((g, until)) = self.local_goal {
-            if now_s >= until || at.pos().dist(g.pos()) <= 2.0 * tol {
-                self.local_goal = None;
-            }
-        }
-        self.local_goal.map(|g| g.0)
-    }
-
     /// The local planner's cycle under the deadline, seeded with the rest of the route.
     fn plan_local(&mut self, now_s: f64, odom: &Odometry, goal: Pose2, obstacles: &[PredictedObstacle]) -> Cycle {
         let rest = if self.local_goal.is_some() {
@@ -461,170 +421,5 @@ impl Navigator {
             followed: None,
             compute_ms,
         }
-    }
-
-    /// The command of `choice`; a stop also starts the shrink-horizon backup and, after
-    /// blocked_after_s at rest, gives up.
-    fn command_of(
-        &mut self,
-        now_s: f64,
-        odom: &Odometry,
-        out: &LocalPlan,
-        choice: Choice,
-        (goal, obstacles): (Pose2, &[PredictedObstacle]),
-    ) -> Command {
-        let follow = |k: usize, mode: Mode| {
-            let (v, omega, steering) = out.candidates[k].plan.command(self.kinematics);
-            Command {
-                v,
-                omega,
-                steering,
-                mode,
-            }
-        };
-        match choice {
-            Choice::Follow { k, feasible } => {
-                self.in_stop = false;
-                self.infeasible_since = None;
-                return follow(
-                    k,
-                    Mode::Follow {
-                        class: out.candidates[k].id,
-                        feasible,
-                    },
-                );
-            }
-            Choice::Evade(k) => {
-                self.in_stop = false;
-                self.infeasible_since = None;
-                return follow(
-                    k,
-                    Mode::Evade {
-                        class: out.candidates[k].id,
-                    },
-                );
-            }
-            Choice::Escape(_) | Choice::Stop => {}
-        }
-        if !self.in_stop {
-            self.stats.safe_stops += 1;
-            self.in_stop = true;
-        }
-        let best = out.best();
-        let p = self.local.params();
-        // Shrink the horizon: plan for a while to the pose halfway along the band, where that is
-        // progress (ETH pair 418 planned 8 s to a pose 1 m beyond its goal while 0.7 m from the
-        // goal; pair 274 to poses behind it, and ended 10.6 m from its goal).
-        if p.recovery.shrink_horizon_backup && self.local_goal.is_none() {
-            if let Some(mid) = super::progress::shrink_goal(&best.band.poses, odom.pose, goal, SHRINK_MIN_TO_GOAL_M) {
-                self.local_goal = Some((mid, now_s + p.recovery.shrink_horizon_min_duration));
-                self.stats.shrink_horizon_backups += 1;
-            }
-        }
-        let infeasibility = best.status.infeasibility();
-        let since = *self.infeasible_since.get_or_insert(now_s);
-        if now_s - since >= self.params.blocked_after_s && odom.v.abs() < AT_REST_MPS {
-            let here = odom.pose.pos();
-            let reason = self.blockage(here, goal, obstacles, infeasibility);
-            return self.give_up(StopReason::NoProgress {
-                at: xy(here),
-                for_s: now_s - since,
-                reason,
-            });
-        }
-        match choice {
-            Choice::Escape((v, omega)) => Command {
-                v,
-                omega,
-                steering: None,
-                mode: Mode::Escape,
-            },
-            _ => Command::stop(Mode::SafeStop(StopReason::NoFeasibleBand { infeasibility })),
-        }
-    }
-
-    fn give_up(&mut self, r: StopReason) -> Command {
-        self.given_up = Some(r);
-        Command::stop(Mode::SafeStop(r))
-    }
-
-    /// The stall reset: following feasible bands, with no moving obstacle near to wait for, the
-    /// robot moved less than 5% of what max_vel_x covers in stall_reset_s and turned less than 5%
-    /// of what max_vel_theta turns, over stall_reset_s (at rest, or dithering by a centimetre):
-    /// a warm start stuck in a wait at its first interval. The local planner starts afresh.
-    fn watch_stall(&mut self, now_s: f64, odom: &Odometry, cmd: &Command, obstacles: &[PredictedObstacle]) {
-        let window = self.params.stall_reset_s;
-        let r = &self.local.params().robot;
-        let still = (0.05 * r.max_vel_x * window, 0.05 * r.max_vel_theta * window);
-        let following = matches!(cmd.mode, Mode::Follow { feasible: true, .. });
-        let waiting = self.waiting(odom.pose.pos(), obstacles);
-        if self
-            .progress
-            .stalled(&self.params, now_s, odom.pose, still, following, waiting)
-        {
-            self.local.reset();
-            self.stats.stall_resets += 1;
-        }
-    }
-
-    /// Whether a moving obstacle within no_progress_dynamic_range_m of `here` is near enough
-    /// that the robot may be waiting for it.
-    fn waiting(&self, here: Vec2, obstacles: &[PredictedObstacle]) -> bool {
-        obstacles
-            .iter()
-            .any(|o| o.is_dynamic() && o.position.dist(here) <= self.params.no_progress_dynamic_range_m)
-    }
-
-    /// The oscillation recovery, and the no-progress stop with what blocks the robot.
-    fn watch_progress(
-        &mut self,
-        now_s: f64,
-        odom: &Odometry,
-        goal: Pose2,
-        obstacles: &[PredictedObstacle],
-    ) -> Option<Command> {
-        let p = &self.params;
-        let here = odom.pose.pos();
-        if self.progress.oscillating(p, now_s, here.dist(goal.pos()), self.in_stop) {
-            self.stats.oscillation_recoveries += 1;
-            self.local.reset();
-        }
-        let waiting = self.waiting(here, obstacles);
-        if !self.progress.stuck(&self.params, now_s, odom.pose, waiting) {
-            return None;
-        }
-        let infeasibility = self.last.as_ref().and_then(|c| c.plan.best().status.infeasibility());
-        let reason = self.blockage(here, goal, obstacles, infeasibility);
-        let for_s = self.params.no_progress_window_s;
-        Some(self.give_up(StopReason::NoProgress {
-            at: xy(here),
-            for_s,
-            reason,
-        }))
-    }
-
-    /// What blocks the robot at `here`: a passage narrower than the band needs on the route (or
-    /// the straight line to the goal) ahead, else the selected band's infeasibility.
-    fn blockage(
-        &self,
-        here: Vec2,
-        goal: Pose2,
-        obstacles: &[PredictedObstacle],
-        infeasibility: Option<crate::teb::Infeasibility>,
-    ) -> Blockage {
-        let tp = self.local.params();
-        let needed = 2.0 * (tp.obstacles.min_obstacle_dist + self.footprint.bounding_radius());
-        let line = [here, goal.pos()];
-        let rest = self.route.rest(here);
-        let path = rest.as_deref().unwrap_or(&line);
-        narrow_passage(
-            path,
-            self.field(),
-            obstacles,
-            needed,
-            self.params.no_progress_lookahead_m,
-        )
-        .or(infeasibility.map(Blockage::Infeasible))
-        .unwrap_or(Blockage::Unknown)
     }
 }

@@ -9,6 +9,11 @@ use super::params::NavParams;
 use crate::geom::{normalize_angle, Pose2};
 use std::collections::VecDeque;
 
+/// A shrink-horizon goal must bring the robot nearer its goal by at least this share of the way
+/// to it (a heading within 60° of the goal's): ZARA1 pair 344 turned round for 5 s toward a pose
+/// 1.5 m aside that was 0.09 m nearer the goal.
+const SHRINK_MIN_GAIN: f64 = 0.5;
+
 /// Samples of the recent past, one per cycle.
 #[derive(Debug, Default)]
 pub(crate) struct Progress {
@@ -109,7 +114,8 @@ impl Progress {
 
 /// The shrink-horizon goal for a robot at `here` with `goal` to reach: the pose halfway along
 /// `band`, when more than `min_to_goal` (m) are left to the goal (teb shrinks only a band longer
-/// than 2 m), that pose is nearer the goal than the robot, and more than 0.5 m from the robot. A
+/// than 2 m), that pose is more than 0.5 m from the robot and the way to it brings the robot
+/// nearer the goal by at least SHRINK_MIN_GAIN of its length. A
 /// band knotted round predicted people has its middle anywhere, beyond the goal or behind the
 /// robot: then None.
 pub(crate) fn shrink_goal(band: &[Pose2], here: Pose2, goal: Pose2, min_to_goal: f64) -> Option<Pose2> {
@@ -119,8 +125,9 @@ pub(crate) fn shrink_goal(band: &[Pose2], here: Pose2, goal: Pose2, min_to_goal:
     }
     let mid = band[n / 2];
     let to_goal = here.pos().dist(goal.pos());
-    let progress = to_goal > min_to_goal && mid.pos().dist(goal.pos()) < to_goal;
-    (progress && mid.pos().dist(here.pos()) > 0.5).then_some(mid)
+    let step = mid.pos().dist(here.pos());
+    let gain = to_goal - mid.pos().dist(goal.pos());
+    (to_goal > min_to_goal && step > 0.5 && gain >= SHRINK_MIN_GAIN * step).then_some(mid)
 }
 
 #[cfg(test)]
@@ -140,6 +147,12 @@ mod tests {
         assert_eq!(shrink_goal(&line(0.0, 10.0), here, goal, 2.0).map(|m| m.x), Some(5.0));
         // A band that doubles back behind the robot: no goal there.
         assert_eq!(shrink_goal(&line(0.0, -6.0), here, goal, 2.0), None);
+        // A band off to the side, its middle 1.6 m away and 0.4 m nearer the goal: no goal
+        // there (ZARA1 pair 344 turned round for one such).
+        let aside: Vec<Pose2> = (0..=10)
+            .map(|i| Pose2::new(0.1 * i as f64, 0.3 * i as f64, 0.0))
+            .collect();
+        assert_eq!(shrink_goal(&aside, here, goal, 2.0), None);
         // 1.5 m from the goal, a band that overshoots it: none either.
         let near = Pose2::new(8.5, 0.0, 0.0);
         assert_eq!(shrink_goal(&line(8.5, 14.0), near, goal, 2.0), None);
