@@ -1,7 +1,7 @@
 //! The navigator's cycle: goal check, route, local goal, local plan under the compute deadline,
-//! the choice of command and the braking guard; arriving (the shrink-horizon goal and the turn on
-//! the spot) is in `arrive`, and the safe stop, the shrink-horizon backup, the
-//! oscillation recovery and the detection of a robot that makes no progress in `recover`.
+//! the choice of command and the braking guard; the arrival turn on the spot is in `arrive`, and
+//! the safe stop, the shrink-horizon backup, the oscillation recovery and the detection of a
+//! robot that makes no progress in `recover`.
 
 use super::command::{Command, Mode, Odometry, StopReason};
 use super::params::{LocalPlannerKind, NavParams};
@@ -29,8 +29,6 @@ const AT_REST_MPS: f64 = 1e-3;
 const DEFAULT_GUARD_PERIOD_S: f64 = 0.1;
 /// Longest control period the braking guard allows for (s).
 const MAX_GUARD_PERIOD_S: f64 = 1.0;
-/// The shrink-horizon backup shrinks only a horizon longer than this (m), teb's figure.
-const SHRINK_MIN_TO_GOAL_M: f64 = 2.0;
 
 /// The navigation controller (module docs: [`crate::nav`]).
 pub struct Navigator {

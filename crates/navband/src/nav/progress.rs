@@ -13,6 +13,8 @@ use std::collections::VecDeque;
 /// to it (a heading within 60° of the goal's): ZARA1 pair 344 turned round for 5 s toward a pose
 /// 1.5 m aside that was 0.09 m nearer the goal.
 const SHRINK_MIN_GAIN: f64 = 0.5;
+/// The shrink-horizon backup shrinks only a horizon longer than this (m), teb's figure.
+const SHRINK_MIN_TO_GOAL_M: f64 = 2.0;
 
 /// Samples of the recent past, one per cycle.
 #[derive(Debug, Default)]
@@ -113,12 +115,11 @@ impl Progress {
 }
 
 /// The shrink-horizon goal for a robot at `here` with `goal` to reach: the pose halfway along
-/// `band`, when more than `min_to_goal` (m) are left to the goal (teb shrinks only a band longer
-/// than 2 m), that pose is more than 0.5 m from the robot and the way to it brings the robot
-/// nearer the goal by at least SHRINK_MIN_GAIN of its length. A
-/// band knotted round predicted people has its middle anywhere, beyond the goal or behind the
-/// robot: then None.
-pub(crate) fn shrink_goal(band: &[Pose2], here: Pose2, goal: Pose2, min_to_goal: f64) -> Option<Pose2> {
+/// `band`, when more than SHRINK_MIN_TO_GOAL_M are left to the goal, that pose is more than
+/// 0.5 m from the robot and the way to it brings the robot nearer the goal by at least
+/// SHRINK_MIN_GAIN of its length. A band knotted round predicted people has its middle anywhere,
+/// beyond the goal, behind the robot or off to its side: then None.
+pub(crate) fn shrink_goal(band: &[Pose2], here: Pose2, goal: Pose2) -> Option<Pose2> {
     let n = band.len();
     if n < 6 {
         return None;
@@ -127,7 +128,7 @@ pub(crate) fn shrink_goal(band: &[Pose2], here: Pose2, goal: Pose2, min_to_goal:
     let to_goal = here.pos().dist(goal.pos());
     let step = mid.pos().dist(here.pos());
     let gain = to_goal - mid.pos().dist(goal.pos());
-    (to_goal > min_to_goal && step > 0.5 && gain >= SHRINK_MIN_GAIN * step).then_some(mid)
+    (to_goal > SHRINK_MIN_TO_GOAL_M && step > 0.5 && gain >= SHRINK_MIN_GAIN * step).then_some(mid)
 }
 
 #[cfg(test)]
@@ -144,20 +145,20 @@ mod tests {
         let here = Pose2::new(0.0, 0.0, 0.0);
         let goal = Pose2::new(10.0, 0.0, 0.0);
         // A band toward the goal: its middle, 5 m on.
-        assert_eq!(shrink_goal(&line(0.0, 10.0), here, goal, 2.0).map(|m| m.x), Some(5.0));
+        assert_eq!(shrink_goal(&line(0.0, 10.0), here, goal).map(|m| m.x), Some(5.0));
         // A band that doubles back behind the robot: no goal there.
-        assert_eq!(shrink_goal(&line(0.0, -6.0), here, goal, 2.0), None);
+        assert_eq!(shrink_goal(&line(0.0, -6.0), here, goal), None);
         // A band off to the side, its middle 1.6 m away and 0.4 m nearer the goal: no goal
         // there (ZARA1 pair 344 turned round for one such).
         let aside: Vec<Pose2> = (0..=10)
             .map(|i| Pose2::new(0.1 * i as f64, 0.3 * i as f64, 0.0))
             .collect();
-        assert_eq!(shrink_goal(&aside, here, goal, 2.0), None);
+        assert_eq!(shrink_goal(&aside, here, goal), None);
         // 1.5 m from the goal, a band that overshoots it: none either.
         let near = Pose2::new(8.5, 0.0, 0.0);
-        assert_eq!(shrink_goal(&line(8.5, 14.0), near, goal, 2.0), None);
+        assert_eq!(shrink_goal(&line(8.5, 14.0), near, goal), None);
         // Too short a band to have a middle worth planning to.
-        assert_eq!(shrink_goal(&line(0.0, 10.0)[..5], here, goal, 2.0), None);
+        assert_eq!(shrink_goal(&line(0.0, 10.0)[..5], here, goal), None);
     }
 
     #[test]

@@ -286,7 +286,7 @@ impl Default for HomotopyParams {
 #[serde(default)]
 pub struct RecoveryParams {
     /// Closed loop: when no band is feasible, plan for a while to a nearer goal halfway along
-    /// the band, if it is nearer the goal than the robot (teb's shrink-horizon backup).
+    /// the band, if the way to it heads toward the goal (teb's shrink-horizon backup).
     pub shrink_horizon_backup: bool,
     /// Closed loop: how long the shrunk horizon is kept at least (s).
     pub shrink_horizon_min_duration: f64,

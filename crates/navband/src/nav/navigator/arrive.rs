@@ -1,5 +1,5 @@
-//! Arriving: the shrink-horizon goal while it holds, and the turn on the spot at the goal's
-//! position.
+//! Arriving: whether the robot is at its goal's position and may turn on the spot there, and
+//! the turn to the goal's heading.
 
 use super::Navigator;
 use crate::geom::Pose2;
@@ -45,16 +45,5 @@ impl Navigator {
             steering: None,
             mode: Mode::Align,
         })
-    }
-
-    /// The shrink-horizon goal while it holds (it lapses at its time or when the robot is near it).
-    pub(super) fn local_goal(&mut self, now_s: f64, at: Pose2) -> Option<Pose2> {
-        let tol = self.local.params().goal_tolerance.xy_goal_tolerance;
-        if let Some((g, until)) = self.local_goal {
-            if now_s >= until || at.pos().dist(g.pos()) <= 2.0 * tol {
-                self.local_goal = None;
-            }
-        }
-        self.local_goal.map(|g| g.0)
     }
 }

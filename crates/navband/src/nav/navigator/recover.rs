@@ -1,8 +1,9 @@
 //! What the Navigator does when it cannot simply follow a band: the safe stop and its
-//! shrink-horizon backup, giving up after blocked_after_s, the stall reset, the oscillation
-//! recovery and the no-progress stop with what blocks the robot.
+//! shrink-horizon backup (the nearer goal and how long it holds), giving up after
+//! blocked_after_s, the stall reset, the oscillation recovery and the no-progress stop with what
+//! blocks the robot.
 
-use super::{Navigator, AT_REST_MPS, SHRINK_MIN_TO_GOAL_M};
+use super::{Navigator, AT_REST_MPS};
 use crate::geom::{Pose2, Vec2};
 use crate::nav::command::{xy, Blockage, Command, Mode, Odometry, StopReason};
 use crate::nav::route::narrow_passage;
@@ -64,9 +65,7 @@ impl Navigator {
         // progress (ETH pair 418 planned 8 s to a pose 1 m beyond its goal while 0.7 m from the
         // goal; pair 274 to poses behind it, and ended 10.6 m from its goal).
         if p.recovery.shrink_horizon_backup && self.local_goal.is_none() {
-            if let Some(mid) =
-                crate::nav::progress::shrink_goal(&best.band.poses, odom.pose, goal, SHRINK_MIN_TO_GOAL_M)
-            {
+            if let Some(mid) = crate::nav::progress::shrink_goal(&best.band.poses, odom.pose, goal) {
                 self.local_goal = Some((mid, now_s + p.recovery.shrink_horizon_min_duration));
                 self.stats.shrink_horizon_backups += 1;
             }
@@ -176,5 +175,16 @@ impl Navigator {
         )
         .or(infeasibility.map(Blockage::Infeasible))
         .unwrap_or(Blockage::Unknown)
+    }
+
+    /// The shrink-horizon goal while it holds (it lapses at its time or when the robot is near it).
+    pub(super) fn local_goal(&mut self, now_s: f64, at: Pose2) -> Option<Pose2> {
+        let tol = self.local.params().goal_tolerance.xy_goal_tolerance;
+        if let Some((g, until)) = self.local_goal {
+            if now_s >= until || at.pos().dist(g.pos()) <= 2.0 * tol {
+                self.local_goal = None;
+            }
+        }
+        self.local_goal.map(|g| g.0)
     }
 }
