@@ -8,6 +8,7 @@ mod global;
 mod local;
 mod map;
 mod nav;
+mod obstacle;
 mod sim;
 mod track;
 
@@ -27,7 +28,7 @@ fn _navband(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<map::DistanceField>()?;
     m.add_class::<global::GlobalPlanner>()?;
     m.add_class::<global::GlobalPlan>()?;
-    m.add_class::<local::Obstacle>()?;
+    m.add_class::<obstacle::Obstacle>()?;
     m.add_class::<local::TebPlanner>()?;
     m.add_class::<local::HomotopyPlanner>()?;
     m.add_class::<local::Band>()?;

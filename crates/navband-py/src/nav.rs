@@ -155,7 +155,7 @@ impl Navigator {
             return Err(bad_input(format!("t: expected a finite time (s), found {t}")));
         }
         let o = odometry(odom)?;
-        let obs = local::obstacles(obstacles)?;
+        let obs = crate::obstacle::obstacles(obstacles)?;
         let c = py.detach(|| {
             let mut n = self.nav.lock().unwrap_or_else(|e| e.into_inner());
             n.update(t, &o, &obs)

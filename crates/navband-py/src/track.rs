@@ -2,7 +2,7 @@
 
 use crate::conv;
 use crate::err::bad_input;
-use crate::local::Obstacle;
+use crate::obstacle::Obstacle;
 use navband::geom::Vec2;
 use navband::track::{self as lib, Detection, TrackerParams};
 use numpy::ndarray::Array3;

@@ -5,7 +5,7 @@
 //! coming at the robot, when it follows the candidate that stays farthest away or, if it keeps
 //! more, a constant escape command rolled out through the vehicle model.
 
-use super::escape::{escape_command, rollout_clearance, Scene};
+use super::escape::{escape_command, rollout, Scene, AS_CLEAR_M};
 use crate::map::DistanceField;
 use crate::obstacle::PredictedObstacle;
 use crate::teb::clearance::dense_predicted_clearance;
@@ -159,22 +159,23 @@ pub(crate) fn choose(out: &LocalPlan, s: &Situation) -> Choice {
     // A held escape goes on while it keeps more than standing still; a new one must gain more.
     let gain = if s.held.is_some() { 0.0 } else { EVADE_GAIN_M };
     let c_band = evade.map_or(f64::NEG_INFINITY, |e| e.1);
-    // An escape is taken only when it keeps more than both, so each roll-out stops once it cannot.
-    let needed_escape = c_band.max(stay_long + gain);
     let escape = escaping.then(|| {
-        let (command, c) = escape_command(&s.state, long, &scene, needed_escape);
+        let (command, r) = escape_command(&s.state, long, &scene);
         match s.held.or(s.last_escape) {
             Some(h) if h != command => {
-                // Below c − ESCAPE_SWITCH_GAIN_M the held command loses whatever its figure.
-                let floor = c - ESCAPE_SWITCH_GAIN_M;
-                let c_held = rollout_clearance(&s.state, h, long, &scene, floor);
-                if c > c_held + ESCAPE_SWITCH_GAIN_M {
-                    (command, c)
+                // Below c − ESCAPE_SWITCH_GAIN_M the held command loses whatever its figure; it
+                // also gives way to one that leaves the robot where standing is that much safer.
+                let held = rollout(&s.state, h, long, &scene, r.clearance - ESCAPE_SWITCH_GAIN_M);
+                if r.clearance > held.clearance + ESCAPE_SWITCH_GAIN_M
+                    || (r.clearance > held.clearance - AS_CLEAR_M
+                        && r.then_standing > held.then_standing + ESCAPE_SWITCH_GAIN_M)
+                {
+                    (command, r.clearance)
                 } else {
-                    (h, c_held)
+                    (h, held.clearance)
                 }
             }
-            _ => (command, c),
+            _ => (command, r.clearance),
         }
     });
     match (evade, escape) {
