@@ -23,14 +23,15 @@ pub(crate) struct Scene<'a> {
     pub(crate) field: Option<&'a DistanceField>,
     /// The footprint.
     pub(crate) footprint: &'a crate::vehicle::Footprint,
-    /// Where the robot is going (m): of escapes nearly as clear as the clearest, the one that
-    /// ends nearest to it.
+    /// Where the robot is going (m): of escapes nearly as clear as the clearest (and nearly as
+    /// safe standing after), the one that ends nearest to it.
     pub(crate) goal: crate::geom::Vec2,
 }
 
-/// Escape commands within this much of the clearest one's clearance count as as good (m); of
-/// those, the one ending nearest to the goal is taken, so that an escape does not carry the
-/// robot off further than it must.
+/// Escape commands within this much of the clearest one's clearance count as as good (m), and
+/// so do those within this much of the safest standing after them; of those, the one ending
+/// nearest to the goal is taken, so that an escape does not carry the robot off further than it
+/// must.
 pub(crate) const AS_CLEAR_M: f64 = 0.1;
 
 /// An escape is also judged by braking and standing this long after its roll-out (s): of those
