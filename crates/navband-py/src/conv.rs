@@ -91,6 +91,18 @@ pub fn array2<'py, const W: usize>(py: Python<'py>, rows: &[[f64; W]]) -> Bound<
         .into_pyarray(py)
 }
 
+/// The positions `at` gives at each of `times` (s) as an (N, 2) array of x, y (m).
+pub fn positions_at<'py>(py: Python<'py>, times: &[f64], at: impl Fn(f64) -> Vec2) -> Bound<'py, PyArray2<f64>> {
+    let rows: Vec<[f64; 2]> = times
+        .iter()
+        .map(|&t| {
+            let p = at(t);
+            [p.x, p.y]
+        })
+        .collect();
+    array2(py, &rows)
+}
+
 /// Poses as an (N, 3) array of x (m), y (m), yaw (rad).
 pub fn poses_array<'py>(py: Python<'py>, poses: &[Pose2]) -> Bound<'py, PyArray2<f64>> {
     let rows: Vec<[f64; 3]> = poses.iter().map(|p| [p.x, p.y, p.theta]).collect();

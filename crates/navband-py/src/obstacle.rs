@@ -135,14 +135,7 @@ impl Obstacle {
     }
     /// Predicted positions at `times` (s from the epoch): (N, 2).
     fn at<'py>(&self, py: Python<'py>, times: Vec<f64>) -> Bound<'py, PyArray2<f64>> {
-        let rows: Vec<[f64; 2]> = times
-            .iter()
-            .map(|&t| {
-                let p = self.inner.at(t);
-                [p.x, p.y]
-            })
-            .collect();
-        conv::array2(py, &rows)
+        conv::positions_at(py, &times, |t| self.inner.at(t))
     }
     fn __repr__(&self) -> String {
         format!(

@@ -152,14 +152,7 @@ impl Track {
     /// Predicted positions at `times` (s from the last update) by the constant-acceleration model
     /// (static when not moving): (N, 2).
     fn predict<'py>(&self, py: Python<'py>, times: Vec<f64>) -> Bound<'py, PyArray2<f64>> {
-        let rows: Vec<[f64; 2]> = times
-            .iter()
-            .map(|&t| {
-                let p = self.inner.position_at(t);
-                [p.x, p.y]
-            })
-            .collect();
-        conv::array2(py, &rows)
+        conv::positions_at(py, &times, |t| self.inner.position_at(t))
     }
     /// The track as a planner obstacle (constant velocity when moving, static otherwise).
     fn obstacle(&self) -> Obstacle {
